@@ -1,0 +1,42 @@
+# tankside_core: the algorithms and data model. std + Eigen + OpenCV (+ YAML for presets) only;
+# no Qt, VTK or ZeroMQ (tests/layering_test.cpp enforces it).
+
+add_library(tankside_core
+  src/model/angle.cpp
+  src/model/pose2.cpp
+  src/model/range_scan.cpp
+  src/model/sensor_event.cpp
+  src/model/stamp.cpp
+  src/params/core_parameters.cpp
+  src/params/parameter_registry.cpp
+  src/params/parameter_spec.cpp
+  src/params/preset_file.cpp
+  src/logging/log_parameters.cpp
+  src/logging/logger.cpp
+)
+add_library(tankside::core ALIAS tankside_core)
+target_include_directories(tankside_core PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(tankside_core
+  PUBLIC Eigen3::Eigen opencv_core Threads::Threads
+  PRIVATE tankside_warnings yaml-cpp opencv_imgproc opencv_imgcodecs)
+
+# tankside-cli: the headless command line; links neither Qt nor VTK.
+add_library(tankside_cli_app STATIC
+  cli/cli_app.cpp
+  cli/command_line.cpp
+  cli/parameter_arguments.cpp
+  cli/params_command.cpp
+)
+target_include_directories(tankside_cli_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(tankside_cli_app
+  PUBLIC tankside::core
+  PRIVATE tankside_warnings nlohmann_json::nlohmann_json)
+
+add_executable(tankside-cli cli/main.cpp)
+target_link_libraries(tankside-cli PRIVATE tankside_cli_app tankside_warnings)
+install(TARGETS tankside-cli RUNTIME DESTINATION bin)
+
+# GCC 12 reports a false dangling-pointer warning inside yaml-cpp's inline node code.
+set_source_files_properties(src/params/preset_file.cpp PROPERTIES COMPILE_OPTIONS -Wno-dangling-pointer)

@@ -1,0 +1,70 @@
+#include "cli_app.h"
+
+#include <algorithm>
+#include <exception>
+#include <ostream>
+
+#include "command_line.h"
+#include "subcommands.h"
+#include "tankside/core/version.h"
+
+namespace tankside::cli {
+
+namespace {
+
+void printHelp(std::ostream& out) {
+  out << "tankside-cli " << core::kVersion
+      << " - headless tools of the Tankside station\n\n"
+         "usage: tankside-cli <command> [arguments]\n"
+         "       tankside-cli --version | --help\n\n"
+         "commands:\n";
+  for (const Subcommand& c : subcommands()) {
+    std::string name = c.name;
+    name.resize(std::max<std::size_t>(name.size() + 2, 12), ' ');
+    out << "  " << name << c.summary << "\n";
+  }
+  out << "\n'tankside-cli <command> --help' describes one command.\n"
+         "Exit status: 0 success, 1 bad input (reason on stderr), 2 bad usage.\n";
+}
+
+}  // namespace
+
+const std::vector<Subcommand>& subcommands() {
+  static const std::vector<Subcommand> kCommands = {
+      {"params", "list, check and save parameter presets", &runParamsCommand},
+  };
+  return kCommands;
+}
+
+int runCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.empty()) {
+    printHelp(err);
+    return kExitUsage;
+  }
+  const std::string& first = args.front();
+  if (first == "--help" || first == "-h" || first == "help") {
+    printHelp(out);
+    return kExitOk;
+  }
+  if (first == "--version") {
+    out << "tankside-cli " << core::kVersion << "\n";
+    return kExitOk;
+  }
+  for (const Subcommand& c : subcommands()) {
+    if (first != c.name) continue;
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    try {
+      return c.run(rest, out, err);
+    } catch (const UsageError& e) {
+      err << "tankside-cli " << e.what() << "\n";
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      err << "tankside-cli " << c.name << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  err << "tankside-cli: unknown command '" << first << "' (see tankside-cli --help)\n";
+  return kExitUsage;
+}
+
+}  // namespace tankside::cli

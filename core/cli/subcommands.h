@@ -1,0 +1,25 @@
+#pragma once
+// The tankside-cli subcommands. Each takes the arguments after its name and follows the
+// command-line contract in README.md: JSON on stdout, a one-line reason on stderr, exit 0/1/2.
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace tankside::cli {
+
+using SubcommandFunction = int (*)(const std::vector<std::string>& args, std::ostream& out,
+                                   std::ostream& err);
+
+struct Subcommand {
+  const char* name;
+  const char* summary;
+  SubcommandFunction run;
+};
+
+int runParamsCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+// Every subcommand, in the order `tankside-cli --help` lists them.
+const std::vector<Subcommand>& subcommands();
+
+}  // namespace tankside::cli

@@ -1,0 +1,81 @@
+#pragma once
+// The registry of every tunable parameter, by dotted name.
+//
+// Thread-safe: the station edits it on the GUI thread while the pipeline reads it on its
+// worker thread. A change is visible to the next read; the pipeline watches revision() and
+// rebuilds its options structs at the next frame when it has moved.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tankside/core/params/parameter_spec.h"
+
+namespace tankside::core {
+
+class ParameterRegistry {
+ public:
+  using Listener = std::function<void(const std::string& name, const ParameterValue& value)>;
+
+  ParameterRegistry() = default;
+  ParameterRegistry(const ParameterRegistry&) = delete;
+  ParameterRegistry& operator=(const ParameterRegistry&) = delete;
+
+  // Adds a parameter at its default. Throws std::logic_error for a malformed name, a
+  // duplicate or a default that its own spec refuses: those are programming errors.
+  void define(ParameterSpec spec);
+
+  bool contains(std::string_view name) const;
+  // Throws ParameterError for an unknown name (with the closest known name when there is one).
+  ParameterSpec spec(std::string_view name) const;
+  std::vector<std::string> names() const;  // sorted
+  std::vector<ParameterSpec> specs() const;  // sorted by name
+
+  ParameterValue value(std::string_view name) const;
+  double real(std::string_view name) const;
+  std::int64_t integer(std::string_view name) const;
+  bool flag(std::string_view name) const;
+  std::string text(std::string_view name) const;  // kText and kChoice
+
+  // Why `value` would be refused for `name`, or nullopt when set() would accept it.
+  std::optional<std::string> check(std::string_view name, const ParameterValue& value) const;
+
+  // Throws ParameterError with check()'s reason; the stored value is then unchanged.
+  void set(std::string_view name, const ParameterValue& value);
+  void setFromText(std::string_view name, std::string_view text);
+  // "laser.threshold=40", as given to --set.
+  void applyAssignment(std::string_view assignment);
+  // Sets several values at once: all are checked first, and none is applied if any is refused.
+  void setAll(const std::vector<std::pair<std::string, ParameterValue>>& values);
+
+  void resetToDefaults();
+  std::map<std::string, ParameterValue> values() const;
+
+  // Increases on every change that altered a value.
+  std::uint64_t revision() const;
+
+  // Called after each change, on the thread that made it, outside the registry's lock.
+  int addListener(Listener listener);
+  void removeListener(int handle);
+
+ private:
+  struct Entry {
+    ParameterSpec spec;
+    ParameterValue value;
+  };
+  const Entry& entryLocked(std::string_view name) const;
+  void notify(const std::vector<std::pair<std::string, ParameterValue>>& changes);
+
+  mutable std::mutex mutex_;
+  std::map<std::string, Entry, std::less<>> entries_;  // guarded by mutex_
+  std::uint64_t revision_ = 0;                         // guarded by mutex_
+  std::map<int, Listener> listeners_;                  // guarded by listeners_mutex_
+  int next_listener_ = 1;                              // guarded by listeners_mutex_
+  mutable std::mutex listeners_mutex_;
+};
+
+}  // namespace tankside::core

@@ -1,0 +1,9 @@
+#include "tankside/core/params/core_parameters.h"
+
+#include "tankside/core/logging/log_parameters.h"
+
+namespace tankside::core {
+
+void defineCoreParameters(ParameterRegistry& registry) { defineLogParameters(registry); }
+
+}  // namespace tankside::core

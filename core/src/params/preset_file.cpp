@@ -1,0 +1,176 @@
+#include "tankside/core/params/preset_file.h"
+
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include <yaml-cpp/yaml.h>
+
+namespace tankside::core {
+
+namespace {
+
+class PresetParser {
+ public:
+  PresetParser(const ParameterRegistry& registry, std::string_view source)
+      : registry_(registry), source_(source) {}
+
+  void walk(const YAML::Node& node, const std::string& prefix) {
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node& key_node = it->first;
+      const YAML::Node& value_node = it->second;
+      const int line = key_node.Mark().line + 1;
+      if (!key_node.IsScalar() || key_node.Scalar().empty()) fail(line, "a key must be a name");
+      const std::string key = prefix.empty() ? key_node.Scalar() : prefix + "." + key_node.Scalar();
+      if (value_node.IsMap()) {
+        walk(value_node, key);
+        continue;
+      }
+      if (!registry_.contains(key)) {
+        try {
+          registry_.spec(key);  // builds the message with its suggestion
+        } catch (const ParameterError& e) {
+          fail(line, e.what());
+        }
+      }
+      if (!seen_.insert(key).second) fail(line, key + ": set twice in this file");
+      if (value_node.IsNull()) fail(line, key + ": no value given");
+      if (!value_node.IsScalar()) fail(line, key + ": expected a single value, not a list");
+      const ParameterSpec spec = registry_.spec(key);
+      ParameterValue value;
+      try {
+        value = parseParameterValue(spec, value_node.Scalar());
+      } catch (const ParameterError& e) {
+        fail(line, e.what());
+      }
+      if (auto reason = registry_.check(key, value)) fail(line, *reason);
+      values_.emplace_back(key, std::move(value));
+    }
+  }
+
+  std::vector<std::pair<std::string, ParameterValue>> take() { return std::move(values_); }
+
+  [[noreturn]] void fail(int line, const std::string& reason) const {
+    throw PresetError(std::string(source_) + ":" + std::to_string(line) + ": " + reason);
+  }
+
+ private:
+  const ParameterRegistry& registry_;
+  std::string_view source_;
+  std::set<std::string> seen_;
+  std::vector<std::pair<std::string, ParameterValue>> values_;
+};
+
+std::string quoteText(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string describeRange(const ParameterSpec& spec) {
+  std::ostringstream out;
+  if (!spec.unit.empty()) out << spec.unit;
+  if (spec.minimum || spec.maximum) {
+    if (!spec.unit.empty()) out << ", ";
+    out << (spec.minimum ? formatParameterValue(*spec.minimum) : "")
+        << ".." << (spec.maximum ? formatParameterValue(*spec.maximum) : "");
+  }
+  if (!spec.choices.empty()) {
+    for (std::size_t i = 0; i < spec.choices.size(); ++i) out << (i ? "|" : "") << spec.choices[i];
+  }
+  return out.str();
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, ParameterValue>> parsePreset(const ParameterRegistry& registry,
+                                                                std::string_view text,
+                                                                std::string_view source_name) {
+  PresetParser parser(registry, source_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    parser.fail(e.mark.line + 1, "YAML syntax: " + e.msg);
+  }
+  if (root.IsNull()) return {};  // an empty preset sets nothing
+  if (!root.IsMap()) {
+    parser.fail(root.Mark().line + 1, "a preset is a mapping of parameter names to values");
+  }
+  try {
+    parser.walk(root, "");
+  } catch (const YAML::Exception& e) {
+    parser.fail(e.mark.line + 1, "YAML: " + e.msg);
+  }
+  return parser.take();
+}
+
+std::size_t loadPresetFile(ParameterRegistry& registry, const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const std::error_code ec(errno, std::generic_category());
+    throw PresetError(path.string() + ":0: cannot open: " + ec.message());
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  const auto values = parsePreset(registry, text.str(), path.string());
+  registry.setAll(values);
+  return values.size();
+}
+
+std::string formatPreset(const ParameterRegistry& registry, bool only_changed) {
+  const auto values = registry.values();
+  std::map<std::string, std::vector<ParameterSpec>> by_top_group;
+  for (const ParameterSpec& spec : registry.specs()) {
+    if (only_changed && values.at(spec.name) == spec.default_value) continue;
+    const auto dot = spec.name.find('.');
+    by_top_group[dot == std::string::npos ? std::string() : spec.name.substr(0, dot)].push_back(spec);
+  }
+  std::ostringstream out;
+  out << "# Tankside parameter preset\n";
+  for (const auto& [group, specs] : by_top_group) {
+    const bool nested = !group.empty();
+    if (nested) out << "\n" << group << ":\n";
+    for (const ParameterSpec& spec : specs) {
+      const std::string key = nested ? spec.name.substr(group.size() + 1) : spec.name;
+      const ParameterValue& v = values.at(spec.name);
+      const std::string text = spec.type == ParameterType::kText
+                                   ? quoteText(std::get<std::string>(v))
+                                   : formatParameterValue(v);
+      out << (nested ? "  " : "") << key << ": " << text << "  # " << spec.description;
+      const std::string range = describeRange(spec);
+      if (!range.empty()) out << " [" << range << "]";
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+void savePresetFile(const ParameterRegistry& registry, const std::filesystem::path& path,
+                    bool only_changed) {
+  const std::string text = formatPreset(registry, only_changed);
+  std::filesystem::path temporary = path;
+  temporary += ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      const std::error_code ec(errno, std::generic_category());
+      throw PresetError(path.string() + ":0: cannot write: " + ec.message());
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    std::filesystem::remove(temporary);
+    throw PresetError(path.string() + ":0: cannot replace: " + ec.message());
+  }
+}
+
+}  // namespace tankside::core

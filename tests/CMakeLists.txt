@@ -1,0 +1,56 @@
+# The test suite: GoogleTest programs registered with CTest, mirroring the source tree.
+# Benchmarks (tests/bench) are built here but run by hand (see README), never by ctest.
+
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# tankside_add_test(NAME SOURCES src... [LIBS lib...] [LABELS label...])
+function(tankside_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main tankside_warnings)
+  target_compile_definitions(${name} PRIVATE
+    TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TANKSIDE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+tankside_add_test(core_model_test
+  SOURCES core/model/pose2_test.cpp core/model/stamp_test.cpp core/model/angle_test.cpp
+          core/model/sensor_event_test.cpp core/model/range_scan_test.cpp
+  LIBS tankside::core LABELS core)
+
+tankside_add_test(core_params_test
+  SOURCES core/params/parameter_spec_test.cpp core/params/parameter_registry_test.cpp
+          core/params/preset_file_test.cpp
+  LIBS tankside::core LABELS core)
+
+tankside_add_test(core_logging_test
+  SOURCES core/logging/logger_test.cpp
+  LIBS tankside::core LABELS core)
+
+tankside_add_test(cli_test
+  SOURCES cli/cli_test.cpp
+  LIBS tankside_cli_app LABELS cli)
+
+tankside_add_test(net_test
+  SOURCES net/endpoint_test.cpp
+  LIBS tankside::net LABELS net)
+
+tankside_add_test(layering_test
+  SOURCES layering_test.cpp
+  LABELS build)
+
+# The built tankside-cli itself, as outside tools call it.
+add_test(NAME cli_binary_version COMMAND tankside-cli --version)
+set_tests_properties(cli_binary_version PROPERTIES PASS_REGULAR_EXPRESSION "^tankside-cli [0-9]+\\.[0-9]+\\.[0-9]+")
+add_test(NAME cli_binary_unknown_command COMMAND tankside-cli no-such-command)
+set_tests_properties(cli_binary_unknown_command PROPERTIES WILL_FAIL TRUE)
+
+if(TANKSIDE_BUILD_GUI)
+  add_subdirectory(gui)
+endif()
+
+if(TANKSIDE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

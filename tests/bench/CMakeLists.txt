@@ -1,0 +1,10 @@
+# Google Benchmark programs. Run by hand, never by ctest (see README, "Benchmarks").
+find_package(benchmark REQUIRED)
+
+function(tankside_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark tankside_warnings)
+endfunction()
+
+tankside_add_benchmark(bench_pose2 SOURCES pose2_bench.cpp LIBS tankside::core)

@@ -1,0 +1,121 @@
+#include "tankside/core/params/preset_file.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+namespace tankside::core {
+namespace {
+
+class PresetFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    r_.define(ParameterSpec::real("laser.baseline_m", 0.10, "m", 0.01, 1.0, "laser plane spacing"));
+    r_.define(ParameterSpec::integer("laser.segments", 23, "", 1, 200, "image segments"));
+    r_.define(ParameterSpec::flag("vo.subpixel", true, "sub-pixel peak"));
+    r_.define(ParameterSpec::choice("slam.filter", "ekf", {"ekf", "fastslam"}, "filter"));
+    r_.define(ParameterSpec::text("station.title", "Tank \"A\"", "window title"));
+    r_.define(ParameterSpec::real("sim.camera.k1", -0.2, "", -1.0, 1.0, "radial distortion"));
+  }
+
+  std::string expectError(std::string_view text) {
+    try {
+      parsePreset(r_, text, "trial.yaml");
+    } catch (const PresetError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "preset was accepted:\n" << text;
+    return {};
+  }
+
+  ParameterRegistry r_;
+};
+
+TEST_F(PresetFile, NestedAndDottedKeysBothWork) {
+  const auto values = parsePreset(r_,
+                                  "laser:\n"
+                                  "  segments: 31\n"
+                                  "  baseline_m: 0.12\n"
+                                  "slam.filter: fastslam\n"
+                                  "sim:\n"
+                                  "  camera.k1: 0.05\n",
+                                  "p.yaml");
+  r_.setAll(values);
+  EXPECT_EQ(r_.integer("laser.segments"), 31);
+  EXPECT_DOUBLE_EQ(r_.real("laser.baseline_m"), 0.12);
+  EXPECT_EQ(r_.text("slam.filter"), "fastslam");
+  EXPECT_DOUBLE_EQ(r_.real("sim.camera.k1"), 0.05);
+}
+
+TEST_F(PresetFile, UnknownKeyIsNamedWithItsLine) {
+  const std::string message = expectError("laser:\n  segments: 31\n  treshold: 40\n");
+  EXPECT_NE(message.find("trial.yaml:3:"), std::string::npos) << message;
+  EXPECT_NE(message.find("laser.treshold"), std::string::npos) << message;
+}
+
+TEST_F(PresetFile, BadValuesAreNamedWithTheirLine) {
+  EXPECT_NE(expectError("laser.segments: 0\n").find("trial.yaml:1: laser.segments"),
+            std::string::npos);
+  EXPECT_NE(expectError("\n\nvo.subpixel: perhaps\n").find("trial.yaml:3:"), std::string::npos);
+  EXPECT_NE(expectError("laser.segments: [1, 2]\n").find("not a list"), std::string::npos);
+  EXPECT_NE(expectError("laser.segments:\n").find("no value"), std::string::npos);
+  EXPECT_NE(expectError("laser.segments: 5\nlaser:\n  segments: 6\n").find("trial.yaml:3:"),
+            std::string::npos);
+  EXPECT_NE(expectError("- a\n- b\n").find("mapping"), std::string::npos);
+}
+
+TEST_F(PresetFile, SyntaxErrorsCarryTheLine) {
+  const std::string message = expectError("laser:\n  segments: 31\n bad: [unclosed\n");
+  EXPECT_NE(message.find("trial.yaml:"), std::string::npos) << message;
+  EXPECT_NE(message.find("YAML"), std::string::npos) << message;
+}
+
+TEST_F(PresetFile, FailedLoadAppliesNothing) {
+  const auto path = std::filesystem::temp_directory_path() / "tankside_preset_partial.yaml";
+  std::ofstream(path) << "laser.segments: 40\nlaser.baseline_m: 7\n";
+  EXPECT_THROW(loadPresetFile(r_, path), PresetError);
+  EXPECT_EQ(r_.integer("laser.segments"), 23);
+  std::filesystem::remove(path);
+}
+
+TEST_F(PresetFile, MissingFileIsReportedByPath) {
+  try {
+    loadPresetFile(r_, "/nonexistent/dir/p.yaml");
+    FAIL();
+  } catch (const PresetError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/p.yaml"), std::string::npos);
+  }
+}
+
+TEST_F(PresetFile, SaveThenLoadRoundTripsEveryValue) {
+  r_.setAll({{"laser.segments", std::int64_t{17}},
+             {"laser.baseline_m", 0.30000000000000004},
+             {"vo.subpixel", false},
+             {"slam.filter", std::string("fastslam")},
+             {"station.title", std::string("Pool # 2 \"deep\" \\ end")},
+             {"sim.camera.k1", -0.125}});
+  const auto before = r_.values();
+  const auto path = std::filesystem::temp_directory_path() / "tankside_preset_roundtrip.yaml";
+  savePresetFile(r_, path);
+  r_.resetToDefaults();
+  ASSERT_NE(r_.values(), before);
+  EXPECT_EQ(loadPresetFile(r_, path), before.size());
+  EXPECT_EQ(r_.values(), before);
+  std::filesystem::remove(path);
+}
+
+TEST_F(PresetFile, ChangedOnlyLeavesDefaultsOut) {
+  r_.set("laser.segments", std::int64_t{40});
+  const std::string text = formatPreset(r_, true);
+  EXPECT_NE(text.find("segments: 40"), std::string::npos) << text;
+  EXPECT_EQ(text.find("baseline_m"), std::string::npos) << text;
+  EXPECT_EQ(text.find("slam"), std::string::npos) << text;
+}
+
+TEST_F(PresetFile, EmptyPresetSetsNothing) {
+  EXPECT_TRUE(parsePreset(r_, "# only a comment\n", "c.yaml").empty());
+}
+
+}  // namespace
+}  // namespace tankside::core
