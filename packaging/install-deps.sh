@@ -13,6 +13,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev
   libzstd-dev liblz4-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libxcb1-dev
   xvfb xauth libgl1-mesa-dri mesa-utils
   imagemagick
 )

@@ -1,0 +1,53 @@
+#include "camera_view.h"
+
+#include <QPainter>
+
+namespace tankside::gui {
+
+CameraView::CameraView(QString title, QWidget* parent) : QWidget(parent), title_(std::move(title)) {
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  setMinimumSize(160, 120);
+}
+
+void CameraView::setFrame(const QImage& image, core::Stamp capture) {
+  image_ = image;
+  capture_ = capture;
+  received_.start();
+  update();
+}
+
+void CameraView::clearFrame() {
+  image_ = QImage();
+  update();
+}
+
+bool CameraView::isStale() const {
+  return image_.isNull() || !received_.isValid() || received_.elapsed() > stale_after_ms_;
+}
+
+void CameraView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), QColor(18, 20, 24));
+  p.setRenderHint(QPainter::SmoothPixmapTransform);
+  if (image_.isNull()) {
+    p.setPen(QColor(150, 155, 165));
+    p.drawText(rect(), Qt::AlignCenter, title_ + "\nno signal");
+    return;
+  }
+  const QSize fitted = image_.size().scaled(size(), Qt::KeepAspectRatio);
+  const QRect target(QPoint((width() - fitted.width()) / 2, (height() - fitted.height()) / 2),
+                     fitted);
+  p.drawImage(target, image_);
+  const bool stale = isStale();
+  const QString caption =
+      title_ + "  t=" + QString::fromStdString(capture_.toString()).left(12) +
+      (stale ? QStringLiteral("  STALE") : QString());
+  p.setPen(stale ? QColor(255, 120, 90) : QColor(230, 235, 240));
+  p.drawText(target.adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop, caption);
+  if (stale) {
+    p.setPen(QPen(QColor(255, 120, 90), 3));
+    p.drawRect(target.adjusted(1, 1, -2, -2));
+  }
+}
+
+}  // namespace tankside::gui

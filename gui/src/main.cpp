@@ -1,0 +1,122 @@
+// The Tankside station.
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include "display_check.h"
+#include "main_window.h"
+#include "map_view.h"
+#include "station_parameters.h"
+#include "tankside/core/logging/log_parameters.h"
+#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/params/preset_file.h"
+#include "tankside/core/version.h"
+
+namespace {
+
+void describeOptions(QCommandLineParser& parser) {
+  parser.setApplicationDescription(
+      "Tankside operator station. With no vehicle given it opens the station on its own.");
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addOption({"params", "Load a parameter preset (YAML) before starting.", "file"});
+  parser.addOption({"set", "Set one parameter, e.g. --set display.grid_spacing_m=0.25.",
+                    "key=value"});
+  parser.addOption({"settings", "Keep the window layout in this INI file.", "file"});
+  parser.addOption({"screenshot", "Save a picture of the window to this PNG file and quit.",
+                    "file"});
+}
+
+// --help and --version answer without a display.
+bool answeredWithoutDisplay(int argc, char** argv, int& exit_code) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  for (const std::string& a : args) {
+    if (a == "--help" || a == "-h" || a == "--help-all") {
+      QCoreApplication app(argc, argv);
+      QCoreApplication::setApplicationVersion(tankside::core::kVersion);
+      QCommandLineParser parser;
+      describeOptions(parser);
+      std::cout << parser.helpText().toStdString();
+      exit_code = 0;
+      return true;
+    }
+    if (a == "--version" || a == "-v") {
+      std::cout << "tankside " << tankside::core::kVersion << "\n";
+      exit_code = 0;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int early_exit = 0;
+  if (answeredWithoutDisplay(argc, argv, early_exit)) return early_exit;
+
+  const tankside::gui::DisplayStatus display = tankside::gui::checkDisplay();
+  if (!display.available) {
+    std::cerr << "tankside: " << display.reason << ".\n" << tankside::gui::noDisplayAdvice() << "\n";
+    return 2;
+  }
+
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  QCoreApplication::setOrganizationName("Tankside");
+  QCoreApplication::setApplicationName("Tankside station");
+  QCoreApplication::setApplicationVersion(tankside::core::kVersion);
+
+  QCommandLineParser parser;
+  describeOptions(parser);
+  if (!parser.parse(QCoreApplication::arguments())) {
+    std::cerr << "tankside: " << parser.errorText().toStdString() << " (see tankside --help)\n";
+    return 2;
+  }
+  if (!parser.positionalArguments().isEmpty()) {
+    std::cerr << "tankside: unexpected argument '"
+              << parser.positionalArguments().front().toStdString() << "' (see tankside --help)\n";
+    return 2;
+  }
+
+  auto& logger = tankside::core::processLogger();
+  logger.addSink(std::make_shared<tankside::core::StreamLogSink>(std::cerr));
+
+  tankside::core::ParameterRegistry registry;
+  tankside::core::defineCoreParameters(registry);
+  tankside::gui::defineStationParameters(registry);
+  try {
+    for (const QString& path : parser.values("params")) {
+      tankside::core::loadPresetFile(registry, path.toStdString());
+    }
+    for (const QString& assignment : parser.values("set")) {
+      registry.applyAssignment(assignment.toStdString());
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "tankside: " << e.what() << "\n";
+    return 1;
+  }
+  logger.setMinimumLevel(tankside::core::logLevelFrom(registry));
+
+  tankside::gui::MainWindow window(registry, logger, parser.value("settings"));
+  window.show();
+
+  const QString screenshot = parser.value("screenshot");
+  if (!screenshot.isEmpty()) {
+    // Give the window time to lay out and the map one real render before grabbing it.
+    QTimer::singleShot(1500, &window, [&window, &screenshot] {
+      window.mapView()->grabRendered();
+      const bool saved = window.grab().save(screenshot);
+      if (!saved) std::cerr << "tankside: cannot write " << screenshot.toStdString() << "\n";
+      QCoreApplication::exit(saved ? 0 : 1);
+    });
+  }
+  return app.exec();
+}

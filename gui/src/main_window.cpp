@@ -1,0 +1,179 @@
+#include "main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSettings>
+#include <QStatusBar>
+
+#include "camera_view.h"
+#include "gui_thread_relay.h"
+#include "log_panel.h"
+#include "map_view.h"
+#include "parameter_panel.h"
+#include "station_parameters.h"
+#include "tankside/core/version.h"
+
+namespace tankside::gui {
+
+namespace {
+
+constexpr const char* kGeometryKey = "main_window/geometry";
+constexpr const char* kStateKey = "main_window/state";
+// Bumped whenever the set of docks changes, so an old saved state is not applied to a new
+// layout.
+constexpr int kLayoutVersion = 1;
+
+QDockWidget* makeDock(QMainWindow* window, const QString& title, const QString& object_name,
+                      QWidget* content) {
+  auto* dock = new QDockWidget(title, window);
+  dock->setObjectName(object_name);
+  dock->setWidget(content);
+  dock->setAllowedAreas(Qt::AllDockWidgetAreas);
+  return dock;
+}
+
+}  // namespace
+
+MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
+                       const QString& settings_path, QWidget* parent)
+    : QMainWindow(parent),
+      registry_(registry),
+      logger_(logger),
+      settings_(settings_path.isEmpty()
+                    ? std::make_unique<QSettings>()
+                    : std::make_unique<QSettings>(settings_path, QSettings::IniFormat)),
+      relay_(std::make_shared<GuiThreadRelay>(this)) {
+  setWindowTitle(QStringLiteral("Tankside %1").arg(QLatin1String(core::kVersion)));
+  setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks |
+                 QMainWindow::AllowTabbedDocks);
+
+  map_ = new MapView(this);
+  map_->setObjectName("map_view");
+  setCentralWidget(map_);
+
+  createDocks();
+  createMenus();
+  createStatusBar();
+  applyDisplayParameters();
+
+  std::weak_ptr<GuiThreadRelay> relay = relay_;
+  listener_ = registry_.addListener([this, relay](const std::string& name,
+                                                  const core::ParameterValue&) {
+    if (auto r = relay.lock()) {
+      r->post([this, name] {
+        revision_label_->setText(tr("parameters rev %1").arg(registry_.revision()));
+        if (name.rfind("display.", 0) == 0) applyDisplayParameters();
+      });
+    }
+  });
+
+  resize(1400, 900);
+  default_state_ = saveState(kLayoutVersion);
+  restoreLayout();
+  logger_.info("station", std::string("Tankside ") + core::kVersion + " started");
+}
+
+MainWindow::~MainWindow() {
+  registry_.removeListener(listener_);
+  relay_->detach();
+}
+
+void MainWindow::createDocks() {
+  forward_camera_ = new CameraView(tr("Forward camera"), this);
+  downward_camera_ = new CameraView(tr("Downward camera"), this);
+  parameters_ = new ParameterPanel(registry_, this);
+  log_ = new LogPanel(logger_, this);
+
+  auto* forward = makeDock(this, tr("Forward camera"), "dock_forward_camera", forward_camera_);
+  auto* downward = makeDock(this, tr("Downward camera"), "dock_downward_camera", downward_camera_);
+  auto* params = makeDock(this, tr("Parameters"), "dock_parameters", parameters_);
+  auto* log = makeDock(this, tr("Log"), "dock_log", log_);
+
+  addDockWidget(Qt::LeftDockWidgetArea, forward);
+  addDockWidget(Qt::LeftDockWidgetArea, downward);
+  addDockWidget(Qt::RightDockWidgetArea, params);
+  addDockWidget(Qt::BottomDockWidgetArea, log);
+  resizeDocks({forward, params}, {440, 360}, Qt::Horizontal);
+  resizeDocks({log}, {160}, Qt::Vertical);
+
+  connect(parameters_, &ParameterPanel::parameterRefused, this, [this](const QString& reason) {
+    logger_.warning("params", reason.toStdString());
+    showStatusProblem(reason);
+  });
+  connect(parameters_, &ParameterPanel::parameterApplied, this,
+          [this](const QString& name, const QString& value) {
+            logger_.info("params", (name + " = " + value).toStdString());
+          });
+  connect(log_, &LogPanel::problemLogged, this, &MainWindow::showStatusProblem);
+}
+
+void MainWindow::createMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+  quit->setShortcut(QKeySequence::Quit);
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) view->addAction(dock->toggleViewAction());
+  view->addSeparator();
+  QAction* fit = view->addAction(tr("&Fit map"), map_, &MapView::fitView);
+  fit->setShortcut(Qt::Key_F);
+  QAction* reset = view->addAction(tr("&Reset layout"), this, &MainWindow::resetLayout);
+  reset->setObjectName("action_reset_layout");
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&About Tankside"), this, [this] {
+    QMessageBox::about(this, tr("About Tankside"),
+                       tr("<b>Tankside %1</b><p>Operator station for small underwater vehicles "
+                          "that see with light: laser-line rangefinder, downward visual "
+                          "odometry and compass, with EKF SLAM and FastSLAM.</p>")
+                           .arg(QLatin1String(core::kVersion)));
+  });
+}
+
+void MainWindow::createStatusBar() {
+  source_label_ = new QLabel(tr("no vehicle connected"), this);
+  revision_label_ = new QLabel(tr("parameters rev %1").arg(registry_.revision()), this);
+  problem_label_ = new QLabel(this);
+  problem_label_->setStyleSheet("color: #e8b04a");
+  statusBar()->addWidget(source_label_);
+  statusBar()->addWidget(problem_label_, 1);
+  statusBar()->addPermanentWidget(revision_label_);
+}
+
+void MainWindow::showStatusProblem(const QString& text) { problem_label_->setText(text); }
+
+void MainWindow::applyDisplayParameters() { map_->setDisplayOptions(mapDisplayOptionsFrom(registry_)); }
+
+void MainWindow::resetLayout() {
+  restoreState(default_state_, kLayoutVersion);
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) dock->show();
+}
+
+void MainWindow::saveLayout() {
+  settings_->setValue(kGeometryKey, saveGeometry());
+  settings_->setValue(kStateKey, saveState(kLayoutVersion));
+  settings_->sync();
+}
+
+void MainWindow::restoreLayout() {
+  const QByteArray geometry = settings_->value(kGeometryKey).toByteArray();
+  const QByteArray state = settings_->value(kStateKey).toByteArray();
+  if (!geometry.isEmpty() && !restoreGeometry(geometry)) {
+    logger_.warning("station", "saved window geometry could not be used; using the default");
+  }
+  if (!state.isEmpty() && !restoreState(state, kLayoutVersion)) {
+    logger_.warning("station", "saved dock layout is from another version; using the default");
+  }
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  saveLayout();
+  event->accept();
+}
+
+}  // namespace tankside::gui

@@ -1,0 +1,72 @@
+#pragma once
+// The station's main window: the map in the centre; camera views, parameters and the log
+// in docks that the user arranges. The arrangement and window geometry persist across runs;
+// View > Reset layout brings back the original one.
+
+#include <memory>
+
+#include <QByteArray>
+#include <QMainWindow>
+#include <QString>
+
+#include "tankside/core/logging/logger.h"
+#include "tankside/core/params/parameter_registry.h"
+
+class QLabel;
+class QSettings;
+
+namespace tankside::gui {
+
+class CameraView;
+class GuiThreadRelay;
+class LogPanel;
+class MapView;
+class ParameterPanel;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  // settings_path: an INI file to keep the layout in; empty for the user's default settings.
+  MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
+             const QString& settings_path = {}, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  MapView* mapView() const { return map_; }
+  ParameterPanel* parameterPanel() const { return parameters_; }
+  LogPanel* logPanel() const { return log_; }
+  CameraView* forwardCamera() const { return forward_camera_; }
+  CameraView* downwardCamera() const { return downward_camera_; }
+
+  void resetLayout();
+  void saveLayout();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void createDocks();
+  void createMenus();
+  void createStatusBar();
+  void restoreLayout();
+  void applyDisplayParameters();
+  void showStatusProblem(const QString& text);
+
+  core::ParameterRegistry& registry_;
+  core::Logger& logger_;
+  std::unique_ptr<QSettings> settings_;
+  std::shared_ptr<GuiThreadRelay> relay_;
+  int listener_ = 0;
+  QByteArray default_state_;
+
+  MapView* map_ = nullptr;
+  ParameterPanel* parameters_ = nullptr;
+  LogPanel* log_ = nullptr;
+  CameraView* forward_camera_ = nullptr;
+  CameraView* downward_camera_ = nullptr;
+  QLabel* source_label_ = nullptr;
+  QLabel* revision_label_ = nullptr;
+  QLabel* problem_label_ = nullptr;
+};
+
+}  // namespace tankside::gui

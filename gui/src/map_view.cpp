@@ -1,0 +1,215 @@
+#include "map_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+#include <cstdio>
+
+#include <QVBoxLayout>
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkInteractorStyleRubberBand2D.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkProperty2D.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+
+namespace tankside::gui {
+
+namespace {
+
+// Colours of the map (RGB in 0..1): a dark water-blue background so that the lines drawn
+// later (trajectory, ellipses, particles) stand out.
+constexpr double kBackground[3] = {0.07, 0.09, 0.13};
+constexpr double kMinorGrid[3] = {0.20, 0.24, 0.30};
+constexpr double kMajorGrid[3] = {0.34, 0.40, 0.48};
+constexpr double kAxisX[3] = {0.90, 0.30, 0.25};
+constexpr double kAxisY[3] = {0.35, 0.85, 0.40};
+
+vtkSmartPointer<vtkActor> makeLineActor(const double color[3], float width) {
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(color[0], color[1], color[2]);
+  actor->GetProperty()->SetLineWidth(width);
+  actor->GetProperty()->LightingOff();
+  return actor;
+}
+
+void addSegment(vtkPoints* points, vtkCellArray* lines, double x0, double y0, double x1,
+                double y1, double z) {
+  const vtkIdType a = points->InsertNextPoint(x0, y0, z);
+  const vtkIdType b = points->InsertNextPoint(x1, y1, z);
+  const vtkIdType ids[2] = {a, b};
+  lines->InsertNextCell(2, ids);
+}
+
+}  // namespace
+
+class MapView::Internals {
+ public:
+  QVTKOpenGLNativeWidget* widget = nullptr;
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  vtkSmartPointer<vtkActor> minor_grid = makeLineActor(kMinorGrid, 1.0f);
+  vtkSmartPointer<vtkActor> major_grid = makeLineActor(kMajorGrid, 1.5f);
+  vtkSmartPointer<vtkActor> axis_x = makeLineActor(kAxisX, 3.0f);
+  vtkSmartPointer<vtkActor> axis_y = makeLineActor(kAxisY, 3.0f);
+  std::vector<vtkSmartPointer<vtkTextActor>> labels;  // metre marks along the axes
+  vtkNew<vtkTextActor> grid_caption;
+  MapDisplayOptions options;
+
+  void rebuildGrid() {
+    vtkNew<vtkPoints> minor_points;
+    vtkNew<vtkCellArray> minor_lines;
+    vtkNew<vtkPoints> major_points;
+    vtkNew<vtkCellArray> major_lines;
+    const double extent = options.grid_extent_m;
+    const double spacing = options.grid_spacing_m;
+    const int half_count = static_cast<int>(std::floor(extent / spacing + 1e-9));
+    for (int i = -half_count; i <= half_count; ++i) {
+      const double c = i * spacing;
+      const bool major = i % options.major_every == 0;
+      vtkPoints* points = major ? major_points.Get() : minor_points.Get();
+      vtkCellArray* lines = major ? major_lines.Get() : minor_lines.Get();
+      addSegment(points, lines, c, -extent, c, extent, 0.0);
+      addSegment(points, lines, -extent, c, extent, c, 0.0);
+    }
+    setLines(minor_grid, minor_points, minor_lines);
+    setLines(major_grid, major_points, major_lines);
+
+    // World axes: 1 m arrows from the origin, drawn above the grid.
+    vtkNew<vtkPoints> xp;
+    vtkNew<vtkCellArray> xl;
+    addSegment(xp, xl, 0.0, 0.0, 1.0, 0.0, 0.01);
+    addSegment(xp, xl, 1.0, 0.0, 0.88, 0.06, 0.01);
+    addSegment(xp, xl, 1.0, 0.0, 0.88, -0.06, 0.01);
+    setLines(axis_x, xp, xl);
+    vtkNew<vtkPoints> yp;
+    vtkNew<vtkCellArray> yl;
+    addSegment(yp, yl, 0.0, 0.0, 0.0, 1.0, 0.01);
+    addSegment(yp, yl, 0.0, 1.0, 0.06, 0.88, 0.01);
+    addSegment(yp, yl, 0.0, 1.0, -0.06, 0.88, 0.01);
+    setLines(axis_y, yp, yl);
+
+    rebuildLabels();
+    grid_caption->SetVisibility(options.show_legend ? 1 : 0);
+    char caption[96];
+    std::snprintf(caption, sizeof caption, "grid %g m, bold every %g m", spacing,
+                  spacing * options.major_every);
+    grid_caption->SetInput(caption);
+  }
+
+  // Metre marks on the world axes at the bold grid lines, thinned so that they never
+  // crowd: they move with the map when it is panned or zoomed.
+  void rebuildLabels() {
+    for (const auto& label : labels) renderer->RemoveViewProp(label);
+    labels.clear();
+    if (!options.show_legend) return;
+    const double major = options.grid_spacing_m * options.major_every;
+    const int count = static_cast<int>(std::floor(options.grid_extent_m / major + 1e-9));
+    const int stride = std::max(1, count / 12);
+    for (int i = -count; i <= count; i += stride) {
+      if (i == 0) continue;
+      const double c = i * major;
+      char text[32];
+      std::snprintf(text, sizeof text, "%g", c);
+      addLabel(text, c, -0.04 * major, kAxisX, VTK_TEXT_CENTERED, VTK_TEXT_TOP);
+      addLabel(text, -0.04 * major, c, kAxisY, VTK_TEXT_RIGHT, VTK_TEXT_CENTERED);
+    }
+    addLabel("x [m]", count * major, 0.04 * major, kAxisX, VTK_TEXT_RIGHT, VTK_TEXT_BOTTOM);
+    addLabel("y [m]", 0.04 * major, count * major, kAxisY, VTK_TEXT_LEFT, VTK_TEXT_TOP);
+  }
+
+  void addLabel(const char* text, double x, double y, const double color[3], int horizontal,
+                int vertical) {
+    auto label = vtkSmartPointer<vtkTextActor>::New();
+    label->SetInput(text);
+    label->GetTextProperty()->SetFontSize(12);
+    label->GetTextProperty()->SetColor(color[0] * 0.5 + 0.4, color[1] * 0.5 + 0.4,
+                                       color[2] * 0.5 + 0.4);
+    label->GetTextProperty()->SetJustification(horizontal);
+    label->GetTextProperty()->SetVerticalJustification(vertical);
+    label->GetPositionCoordinate()->SetCoordinateSystemToWorld();
+    label->GetPositionCoordinate()->SetValue(x, y, 0.02);
+    renderer->AddViewProp(label);
+    labels.push_back(label);
+  }
+
+  static void setLines(vtkActor* actor, vtkPoints* points, vtkCellArray* lines) {
+    vtkNew<vtkPolyData> data;
+    data->SetPoints(points);
+    data->SetLines(lines);
+    vtkPolyDataMapper::SafeDownCast(actor->GetMapper())->SetInputData(data);
+  }
+
+  void fit(double half_width_m) {
+    vtkCamera* camera = renderer->GetActiveCamera();
+    camera->ParallelProjectionOn();
+    camera->SetFocalPoint(0.0, 0.0, 0.0);
+    camera->SetPosition(0.0, 0.0, 100.0);
+    camera->SetViewUp(0.0, 1.0, 0.0);
+    camera->SetParallelScale(half_width_m * 1.1);
+    renderer->ResetCameraClippingRange();
+  }
+};
+
+MapView::MapView(QWidget* parent) : QWidget(parent), internals_(std::make_unique<Internals>()) {
+  Internals& in = *internals_;
+  in.widget = new QVTKOpenGLNativeWidget(this);
+  in.widget->setRenderWindow(in.window);
+  in.window->AddRenderer(in.renderer);
+  in.renderer->SetBackground(kBackground[0], kBackground[1], kBackground[2]);
+  in.renderer->AddActor(in.minor_grid);
+  in.renderer->AddActor(in.major_grid);
+  in.renderer->AddActor(in.axis_x);
+  in.renderer->AddActor(in.axis_y);
+
+  in.grid_caption->GetTextProperty()->SetFontSize(14);
+  in.grid_caption->GetTextProperty()->SetColor(0.80, 0.84, 0.90);
+  in.grid_caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  in.grid_caption->GetPositionCoordinate()->SetValue(0.015, 0.015);
+  in.renderer->AddViewProp(in.grid_caption);
+
+  // Pan with the middle button, zoom with the wheel or a rubber band; never rotate a map.
+  vtkNew<vtkInteractorStyleRubberBand2D> style;
+  in.window->GetInteractor()->SetInteractorStyle(style);
+
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(in.widget);
+  setMinimumSize(320, 240);
+
+  in.rebuildGrid();
+  in.fit(4.0);
+}
+
+MapView::~MapView() = default;
+
+void MapView::setDisplayOptions(const MapDisplayOptions& options) {
+  internals_->options = options;
+  internals_->rebuildGrid();
+  internals_->widget->renderWindow()->Render();
+  internals_->widget->update();
+}
+
+const MapDisplayOptions& MapView::displayOptions() const { return internals_->options; }
+
+void MapView::fitView() {
+  internals_->fit(internals_->options.grid_extent_m);
+  internals_->widget->update();
+}
+
+QImage MapView::grabRendered() { return internals_->widget->grabFramebuffer(); }
+
+}  // namespace tankside::gui

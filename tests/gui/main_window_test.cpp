@@ -1,0 +1,145 @@
+#include "main_window.h"
+
+#include <map>
+
+#include <QDockWidget>
+#include <QLineEdit>
+#include <QSettings>
+#include <QTemporaryDir>
+#include <gtest/gtest.h>
+
+#include "gui_test_support.h"
+#include "map_view.h"
+#include "parameter_panel.h"
+#include "station_parameters.h"
+#include "tankside/core/params/core_parameters.h"
+
+namespace tankside::gui {
+namespace {
+
+using testing::waitFor;
+
+QRgb mostCommonColour(const QImage& image) {
+  std::map<QRgb, int> counts;
+  const QImage rgb = image.convertToFormat(QImage::Format_RGB32);
+  for (int y = 0; y < rgb.height(); y += 2) {
+    for (int x = 0; x < rgb.width(); x += 2) ++counts[rgb.pixel(x, y)];
+  }
+  QRgb best = 0;
+  int best_count = -1;
+  for (const auto& [colour, count] : counts) {
+    if (count > best_count) {
+      best = colour;
+      best_count = count;
+    }
+  }
+  return best;
+}
+
+// Grid lines crossed by the middle row of the image: runs of non-background pixels.
+int linesCrossedByMiddleRow(const QImage& image, QRgb background) {
+  const QImage rgb = image.convertToFormat(QImage::Format_RGB32);
+  const int y = rgb.height() / 2 + 7;  // off the x axis
+  int runs = 0;
+  bool inside = false;
+  for (int x = 0; x < rgb.width(); ++x) {
+    const QRgb p = rgb.pixel(x, y);
+    const bool line = std::abs(qRed(p) - qRed(background)) + std::abs(qGreen(p) - qGreen(background)) +
+                          std::abs(qBlue(p) - qBlue(background)) > 30;
+    if (line && !inside) ++runs;
+    inside = line;
+  }
+  return runs;
+}
+
+class MainWindowTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(dir_.isValid());
+    core::defineCoreParameters(registry_);
+    defineStationParameters(registry_);
+  }
+  QString settingsPath() const { return dir_.filePath("layout.ini"); }
+
+  QTemporaryDir dir_;
+  core::ParameterRegistry registry_;
+  core::Logger logger_;
+};
+
+TEST_F(MainWindowTest, MapViewRendersAMetricGrid) {
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  QTest::qWait(200);
+  const QImage map = window.mapView()->grabRendered();
+  ASSERT_FALSE(map.isNull());
+  ASSERT_GT(map.width(), 200);
+  window.grab().save(QStringLiteral(TANKSIDE_BINARY_DIR "/gui_test_main_window.png"));
+
+  const QRgb background = mostCommonColour(map);
+  const double drawn = testing::fractionUnlike(map, QColor(background));
+  EXPECT_GT(drawn, 0.01) << "the map shows only its background";
+  EXPECT_LT(drawn, 0.6) << "the map is not mostly background: nothing sensible was drawn";
+  // Default view: about 8.8 m across at 0.5 m spacing.
+  const int coarse = linesCrossedByMiddleRow(map, background);
+  EXPECT_GE(coarse, 12);
+  EXPECT_LE(coarse, 24);
+
+  // Halving the spacing through the registry doubles the lines on screen.
+  registry_.set("display.grid_spacing_m", 0.25);
+  ASSERT_TRUE(waitFor([&] { return window.mapView()->displayOptions().grid_spacing_m == 0.25; }));
+  const QImage fine = window.mapView()->grabRendered();
+  const int fine_lines = linesCrossedByMiddleRow(fine, mostCommonColour(fine));
+  EXPECT_GE(fine_lines, coarse * 17 / 10) << "coarse " << coarse << ", fine " << fine_lines;
+}
+
+TEST_F(MainWindowTest, EditingThePanelChangesTheRegistryAndTheMap) {
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  auto* editor = qobject_cast<QLineEdit*>(window.parameterPanel()->editorFor("display.grid_spacing_m"));
+  ASSERT_NE(editor, nullptr);
+  editor->setText("1.5");
+  emit editor->editingFinished();
+  EXPECT_DOUBLE_EQ(registry_.real("display.grid_spacing_m"), 1.5);
+  ASSERT_TRUE(waitFor([&] { return window.mapView()->displayOptions().grid_spacing_m == 1.5; }));
+}
+
+TEST_F(MainWindowTest, LayoutPersistsAndResets) {
+  {
+    MainWindow window(registry_, logger_, settingsPath());
+    window.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+    auto* log_dock = window.findChild<QDockWidget*>("dock_log");
+    ASSERT_NE(log_dock, nullptr);
+    log_dock->hide();
+    window.close();  // saves the layout
+  }
+  MainWindow restored(registry_, logger_, settingsPath());
+  restored.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&restored));
+  auto* log_dock = restored.findChild<QDockWidget*>("dock_log");
+  ASSERT_NE(log_dock, nullptr);
+  EXPECT_FALSE(log_dock->isVisible()) << "the hidden dock came back after a restart";
+  restored.resetLayout();
+  EXPECT_TRUE(log_dock->isVisible());
+}
+
+TEST_F(MainWindowTest, CorruptSavedLayoutFallsBackToTheDefault) {
+  {
+    QSettings settings(settingsPath(), QSettings::IniFormat);
+    settings.setValue("main_window/state", QByteArray("not a saved state"));
+    settings.setValue("main_window/geometry", QByteArray("\x01\x02garbage"));
+  }
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  for (const char* name : {"dock_forward_camera", "dock_downward_camera", "dock_parameters", "dock_log"}) {
+    auto* dock = window.findChild<QDockWidget*>(name);
+    ASSERT_NE(dock, nullptr) << name;
+    EXPECT_TRUE(dock->isVisible()) << name;
+  }
+}
+
+}  // namespace
+}  // namespace tankside::gui
