@@ -13,6 +13,8 @@ add_library(tankside_core
   src/params/preset_file.cpp
   src/logging/log_parameters.cpp
   src/logging/logger.cpp
+  src/log/rblog_reader.cpp
+  src/log/rblog_writer.cpp
 )
 add_library(tankside::core ALIAS tankside_core)
 target_include_directories(tankside_core PUBLIC

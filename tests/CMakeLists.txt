@@ -29,6 +29,10 @@ tankside_add_test(core_logging_test
   SOURCES core/logging/logger_test.cpp
   LIBS tankside::core LABELS core)
 
+tankside_add_test(core_rblog_test
+  SOURCES core/log/rblog_reader_test.cpp core/log/rblog_writer_test.cpp
+  LIBS tankside::core LABELS core)
+
 tankside_add_test(cli_test
   SOURCES cli/cli_test.cpp
   LIBS tankside_cli_app LABELS cli)

@@ -29,39 +29,39 @@ struct EventHeader {
 
 // Forward camera frame with the two laser lines in view. 8-bit BGR.
 struct ForwardFrame {
-  EventHeader header;
-  cv::Mat image_bgr;
+  EventHeader header{};
+  cv::Mat image_bgr{};
 };
 
 // Downward camera frame looking at the floor. 8-bit BGR or 8-bit grey.
 struct DownwardFrame {
-  EventHeader header;
-  cv::Mat image;
+  EventHeader header{};
+  cv::Mat image{};
 };
 
 // Absolute heading from the compass, world frame.
 struct HeadingMeasurement {
-  EventHeader header;
+  EventHeader header{};
   double heading_rad = 0.0;
   double sigma_rad = 0.0;  // 0: use the configured compass noise
 };
 
 // Velocity odometry, held from its capture time until the next one (rblog `odom_vw`).
 struct VelocityOdometry {
-  EventHeader header;
+  EventHeader header{};
   double forward_mps = 0.0;
   double yaw_rate_radps = 0.0;
 };
 
 // Body-frame pose increment since the previous one (rblog `odom_delta`).
 struct PoseDeltaOdometry {
-  EventHeader header;
+  EventHeader header{};
   Pose2 previous_from_current{};
 };
 
 // Body-frame translation since the previous one, from visual odometry (rblog `vo`).
 struct TranslationOdometry {
-  EventHeader header;
+  EventHeader header{};
   Eigen::Vector2d delta_m = Eigen::Vector2d::Zero();
   // Covariance of delta_m; zero when the source gives none.
   Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Zero();
@@ -76,18 +76,18 @@ struct LandmarkSighting {
 
 // Sightings taken at the same instant form one observation set.
 struct LandmarkSightings {
-  EventHeader header;
-  std::vector<LandmarkSighting> sightings;
+  EventHeader header{};
+  std::vector<LandmarkSighting> sightings{};
 };
 
 struct RangeScanEvent {
-  EventHeader header;
-  RangeScan scan;
+  EventHeader header{};
+  RangeScan scan{};
 };
 
 // Pilot's command to the vehicle, each axis normalised to [-1, 1].
 struct PilotCommand {
-  EventHeader header;
+  EventHeader header{};
   double surge = 0.0;     // forward thrust
   double sway = 0.0;      // lateral thrust, + to the left
   double yaw_rate = 0.0;  // + counter-clockwise
@@ -95,13 +95,13 @@ struct PilotCommand {
 
 // Ground-truth vehicle pose (simulation, motion capture). Evaluation only.
 struct GroundTruthPose {
-  EventHeader header;
+  EventHeader header{};
   Pose2 world_from_body{};
 };
 
 // Ground-truth landmark position. Evaluation only.
 struct GroundTruthLandmark {
-  EventHeader header;
+  EventHeader header{};
   int id = 0;
   Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
 };
