@@ -23,6 +23,7 @@ else()
 endif()
 option(TANKSIDE_WERROR "Treat compiler warnings as errors" ${_tankside_werror_default})
 option(TANKSIDE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(TANKSIDE_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 
 # Compiler flags shared by every Tankside target (not by third-party code).
 add_library(tankside_warnings INTERFACE)
@@ -42,6 +43,11 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(cppzmq REQUIRED)
 find_package(Threads REQUIRED)
+# Mission logs: protobuf messages in MCAP chunks compressed with zstd or lz4.
+find_package(Protobuf 3.21 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 
 configure_file(core/include/tankside/core/version.h.in
                ${CMAKE_BINARY_DIR}/generated/tankside/core/version.h @ONLY)

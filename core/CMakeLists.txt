@@ -1,6 +1,9 @@
 # tankside_core: the algorithms and data model. std + Eigen + OpenCV (+ YAML for presets) only;
 # no Qt, VTK or ZeroMQ (tests/layering_test.cpp enforces it).
 
+# Mission-log message schemas: the tankside_proto library.
+add_subdirectory(proto)
+
 add_library(tankside_core
   src/model/angle.cpp
   src/model/pose2.cpp
@@ -15,14 +18,26 @@ add_library(tankside_core
   src/logging/logger.cpp
   src/log/rblog_reader.cpp
   src/log/rblog_writer.cpp
+  src/log/byte_source.cpp
+  src/log/crc32.cpp
+  src/log/event_codec.cpp
+  src/log/mcap_compression.cpp
+  src/log/mcap_file_index.cpp
+  src/log/mcap_reader.cpp
+  src/log/mcap_record_decoder.cpp
+  src/log/mcap_record_encoder.cpp
+  src/log/mcap_writer.cpp
+  src/log/mission_reader.cpp
+  src/log/mission_recorder.cpp
+  src/log/proto_schema.cpp
 )
 add_library(tankside::core ALIAS tankside_core)
 target_include_directories(tankside_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(tankside_core
-  PUBLIC Eigen3::Eigen opencv_core Threads::Threads
-  PRIVATE tankside_warnings yaml-cpp opencv_imgproc opencv_imgcodecs)
+  PUBLIC Eigen3::Eigen opencv_core Threads::Threads tankside::proto
+  PRIVATE tankside_warnings yaml-cpp opencv_imgproc opencv_imgcodecs PkgConfig::ZSTD PkgConfig::LZ4)
 
 # tankside-cli: the headless command line; links neither Qt nor VTK.
 add_library(tankside_cli_app STATIC

@@ -33,6 +33,11 @@ tankside_add_test(core_rblog_test
   SOURCES core/log/rblog_reader_test.cpp core/log/rblog_writer_test.cpp
   LIBS tankside::core LABELS core)
 
+tankside_add_test(core_mcap_test
+  SOURCES core/log/mcap_round_trip_test.cpp core/log/mcap_damage_test.cpp
+          core/log/mission_log_test.cpp
+  LIBS tankside::core LABELS core)
+
 tankside_add_test(cli_test
   SOURCES cli/cli_test.cpp
   LIBS tankside_cli_app LABELS cli)
