@@ -18,6 +18,11 @@ add_library(tankside_core
   src/logging/logger.cpp
   src/log/rblog_reader.cpp
   src/log/rblog_writer.cpp
+  src/features/corner_detector.cpp
+  src/features/feature_extractor.cpp
+  src/features/feature_parameters.cpp
+  src/features/line_extractor.cpp
+  src/features/line_fit.cpp
   src/log/byte_source.cpp
   src/log/crc32.cpp
   src/log/event_codec.cpp

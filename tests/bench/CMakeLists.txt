@@ -8,3 +8,4 @@ function(tankside_add_benchmark name)
 endfunction()
 
 tankside_add_benchmark(bench_pose2 SOURCES pose2_bench.cpp LIBS tankside::core)
+tankside_add_benchmark(bench_features SOURCES features_bench.cpp LIBS tankside::core)
