@@ -18,11 +18,15 @@ add_library(tankside_core
   src/logging/logger.cpp
   src/log/rblog_reader.cpp
   src/log/rblog_writer.cpp
-  src/features/corner_detector.cpp
-  src/features/feature_extractor.cpp
-  src/features/feature_parameters.cpp
-  src/features/line_extractor.cpp
-  src/features/line_fit.cpp
+  src/eval/trajectory_metrics.cpp
+  src/slam/data_association.cpp
+  src/slam/dead_reckoning.cpp
+  src/slam/ekf_slam.cpp
+  src/slam/landmark_lifecycle.cpp
+  src/slam/motion_model.cpp
+  src/slam/range_bearing_model.cpp
+  src/slam/slam_parameters.cpp
+  src/slam/slam_runner.cpp
   src/log/byte_source.cpp
   src/log/crc32.cpp
   src/log/event_codec.cpp
@@ -50,6 +54,7 @@ add_library(tankside_cli_app STATIC
   cli/command_line.cpp
   cli/parameter_arguments.cpp
   cli/params_command.cpp
+  cli/slam_command.cpp
 )
 target_include_directories(tankside_cli_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(tankside_cli_app

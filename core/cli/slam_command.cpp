@@ -1,0 +1,158 @@
+#include <chrono>
+#include <fstream>
+#include <ostream>
+
+#include <nlohmann/json.hpp>
+
+#include "command_line.h"
+#include "parameter_arguments.h"
+#include "subcommands.h"
+#include "tankside/core/eval/trajectory_metrics.h"
+#include "tankside/core/log/rblog_reader.h"
+#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/slam/slam_runner.h"
+
+namespace tankside::cli {
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: tankside-cli slam INPUT --filter ekf|fastslam|deadreckon [--params P.yaml]...\n"
+    "                    [--set key=value]... [--known-ids] [--init-from-truth] [--seed N]\n"
+    "                    [--trajectory OUT.csv] [--map OUT.csv]\n\n"
+    "Runs localisation and mapping over INPUT (a .rblog text log) and prints one JSON object:\n"
+    "{\"filter\",\"steps\",\"landmarks\",\"runtime_s\",\"ate_rmse_m\",\"rmse_unaligned_m\",\n"
+    " \"max_error_m\",\"final_error_m\",\"nees_mean\", ...}; a metric that cannot be computed\n"
+    "(no truth in the log) is null. --known-ids uses the log's landmark ids (still gated\n"
+    "against outliers); --init-from-truth starts at the log's first truth pose.\n"
+    "--trajectory writes t,x,y,theta per filter step; --map writes id,x,y,sxx,sxy,syy.\n";
+
+nlohmann::json optionalJson(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void writeTrajectory(const std::string& path, const std::vector<core::TrajectoryRow>& rows) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out.precision(10);
+  out << "t,x,y,theta\n";
+  for (const auto& r : rows) {
+    out << r.t_s << "," << r.world_from_body.x() << "," << r.world_from_body.y() << ","
+        << r.world_from_body.theta() << "\n";
+  }
+  if (!out) throw std::runtime_error("error writing " + path);
+}
+
+void writeMap(const std::string& path, const core::Snapshot& snapshot) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out.precision(10);
+  out << "id,x,y,sxx,sxy,syy\n";
+  for (const auto& l : snapshot.landmarks) {
+    out << l.id << "," << l.position_m.x() << "," << l.position_m.y() << "," << l.covariance_m2(0, 0)
+        << "," << l.covariance_m2(0, 1) << "," << l.covariance_m2(1, 1) << "\n";
+  }
+  if (!out) throw std::runtime_error("error writing " + path);
+}
+
+}  // namespace
+
+int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::vector<OptionSpec> options = parameterOptions();
+  options.push_back({"--filter", true, false});
+  options.push_back({"--known-ids", false, false});
+  options.push_back({"--init-from-truth", false, false});
+  options.push_back({"--seed", true, false});
+  options.push_back({"--trajectory", true, false});
+  options.push_back({"--map", true, false});
+  CommandLine command_line("slam", options);
+  command_line.parse(args);
+  if (command_line.helpRequested()) {
+    out << kUsage;
+    return kExitOk;
+  }
+  command_line.requirePositionals(1, 1, "one INPUT file");
+  const std::string input = command_line.positionals().front();
+  if (!command_line.has("--filter")) throw UsageError("slam: --filter ekf|fastslam|deadreckon is required");
+  if (const auto seed = command_line.value("--seed")) {
+    try {
+      static_cast<void>(std::stoull(*seed));
+    } catch (const std::exception&) {
+      throw UsageError("slam: --seed '" + *seed + "' is not a whole number >= 0");
+    }
+  }
+
+  core::ParameterRegistry registry;
+  core::defineCoreParameters(registry);
+  applyParameterArguments(command_line, registry);
+  registry.setFromText("slam.filter", *command_line.value("--filter"));
+  const core::SlamRunOptions run_options = core::slamRunOptionsFrom(registry);
+  if (run_options.filter == "fastslam") {
+    err << "tankside-cli slam: the fastslam filter is not built into this version\n";
+    return kExitBadInput;
+  }
+
+  if (!endsWith(input, ".rblog")) {
+    err << "tankside-cli slam: " << input << ": only .rblog input is read by this version\n";
+    return kExitBadInput;
+  }
+  const std::vector<core::SensorEvent> events = core::readRblogFile(input);
+
+  nlohmann::json notes = nlohmann::json::array();
+  core::Pose2 start;
+  if (command_line.has("--init-from-truth")) {
+    bool found = false;
+    for (const auto& e : events) {
+      if (const auto* truth = std::get_if<core::GroundTruthPose>(&e)) {
+        start = truth->world_from_body;
+        found = true;
+        break;
+      }
+    }
+    if (!found) notes.push_back("--init-from-truth: the log has no truth; started at the origin");
+  }
+
+  core::SlamRunner runner(run_options, start, command_line.has("--known-ids"));
+  const auto wall_start = std::chrono::steady_clock::now();
+  for (const auto& e : events) runner.process(e);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  const auto& counts = runner.counts();
+  if (counts.predictions == 0) notes.push_back("the log has no odometry: the pose never moved");
+  if (counts.observation_sets == 0 && counts.scans == 0) notes.push_back("the log has no landmark sightings or scans");
+  if (counts.scans_unused > 0) {
+    notes.push_back(std::to_string(counts.scans_unused) + " scans were not used: no feature extractor is configured");
+  }
+  if (runner.truth().empty()) notes.push_back("the log has no truth: accuracy metrics are null");
+
+  const core::TrajectoryMetrics metrics = core::evaluateTrajectory(runner.trajectory(), runner.truth());
+  core::Snapshot snapshot;
+  runner.filter().fillSnapshot(snapshot);
+
+  if (const auto path = command_line.value("--trajectory")) writeTrajectory(*path, runner.trajectory());
+  if (const auto path = command_line.value("--map")) writeMap(*path, snapshot);
+
+  nlohmann::json result;
+  result["filter"] = run_options.filter;
+  result["steps"] = runner.trajectory().size();
+  result["landmarks"] = snapshot.landmarks.size();
+  result["runtime_s"] = runner.filterSeconds();
+  result["ate_rmse_m"] = optionalJson(metrics.ate_rmse_m);
+  result["rmse_unaligned_m"] = optionalJson(metrics.rmse_unaligned_m);
+  result["max_error_m"] = optionalJson(metrics.max_error_m);
+  result["final_error_m"] = optionalJson(metrics.final_error_m);
+  result["nees_mean"] = optionalJson(metrics.nees_mean);
+  result["wall_time_s"] = wall_s;
+  result["observations_used"] = counts.observations_used;
+  result["observations_rejected"] = counts.observations_rejected;
+  result["notes"] = notes;
+  out << result.dump() << "\n";
+  for (const auto& n : notes) err << "tankside-cli slam: " << n.get<std::string>() << "\n";
+  return kExitOk;
+}
+
+}  // namespace tankside::cli

@@ -1,0 +1,88 @@
+#pragma once
+// EKF SLAM with point landmarks (seed paper section 5, eqs. 18-34).
+//
+// State: [x, y, theta, m1x, m1y, ...] in the world frame. Done the way that scales:
+//  - prediction touches only the pose rows and columns (O(n));
+//  - each observation is applied on its own with the two non-zero blocks of H, in Joseph
+//    form as one rank-4 pass over the covariance (O(n^2), no n x n temporaries);
+//  - augmentation fills the new rows from the pose rows (eqs. 32-34);
+//  - headings and bearings are wrapped; the covariance is kept symmetric.
+// The covariance lives in a buffer with spare capacity, so adding a landmark does not copy it.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tankside/core/model/pose2.h"
+#include "tankside/core/model/snapshot.h"
+#include "tankside/core/model/stamp.h"
+#include "tankside/core/slam/data_association.h"
+#include "tankside/core/slam/landmark_lifecycle.h"
+#include "tankside/core/slam/motion_model.h"
+#include "tankside/core/slam/observation.h"
+#include "tankside/core/slam/slam_filter.h"
+
+namespace tankside::core {
+
+struct EkfSlamOptions {
+  AssociationOptions association;
+  LandmarkLifecycleOptions lifecycle;
+  void check() const;
+};
+
+class EkfSlam : public SlamFilter, private AssociationModel {
+ public:
+  EkfSlam(const EkfSlamOptions& options, const Pose2& initial_pose,
+          const Eigen::Matrix3d& initial_covariance);
+
+  const char* name() const override { return "ekf"; }
+  void predict(const PoseIncrement& increment) override;
+  void predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,
+                                  const Eigen::Matrix2d& translation_covariance_m2,
+                                  double heading_rad, double heading_sigma_rad) override;
+  void correctHeading(double heading_rad, double sigma_rad) override;
+  // Associates the set, applies matched observations, adds new landmarks, and ages the rest.
+  CorrectionReport correct(const std::vector<Observation>& observations, Stamp stamp) override;
+
+  // Lower-level steps (tests, benchmarks): apply one observation to landmark `slot`, or add it.
+  void update(int slot, const Observation& observation);
+  int augment(const Observation& observation, int id);
+
+  Pose2 pose() const override;
+  Eigen::Matrix3d poseCovariance() const override;
+  int landmarkCount() const override { return static_cast<int>(landmarks_.size()); }
+  Eigen::Vector2d landmarkPosition(int slot) const override;
+  Eigen::Matrix2d landmarkCovariance(int slot) const;
+  const LandmarkRecord& landmarkRecord(int slot) const { return landmarks_[static_cast<std::size_t>(slot)]; }
+  Eigen::Index dimension() const { return dim_; }
+  // The active covariance block (dimension() x dimension()).
+  Eigen::Block<const Eigen::MatrixXd> covariance() const { return P_.topLeftCorner(dim_, dim_); }
+
+  void fillSnapshot(Snapshot& snapshot) const override;
+
+ private:
+  // AssociationModel
+  int slotOfId(int id) const override;
+  void innovation(const Observation& obs, int slot, Eigen::Vector2d* nu,
+                  Eigen::Matrix2d* S) const override;
+  Eigen::Vector2d observedPosition(const Observation& obs) const override;
+  Eigen::MatrixXd jointInnovationCovariance(const std::vector<Observation>& observations,
+                                            const std::vector<std::pair<int, int>>& pairs) const override;
+
+  void reserve(Eigen::Index dimension);
+  void removeLandmark(int slot);
+  void symmetrise();
+  void applyUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& S, const Eigen::VectorXd& nu);
+
+  EkfSlamOptions options_;
+  Eigen::VectorXd x_;  // capacity-sized; first dim_ entries active
+  Eigen::MatrixXd P_;  // capacity-sized; top-left dim_ x dim_ active
+  Eigen::Index dim_ = 3;
+  std::vector<LandmarkRecord> landmarks_;
+  std::uint64_t updates_since_symmetrise_ = 0;
+  int next_id_ = 0;
+};
+
+}  // namespace tankside::core

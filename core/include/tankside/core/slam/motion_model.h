@@ -1,0 +1,64 @@
+#pragma once
+// The motion model shared by both filters.
+//
+// Every kind of control the logs carry becomes a body-frame pose increment with a covariance
+// in (dx, dy, dtheta): wheel odometry (`odom_delta`), commanded or measured velocities held
+// over an interval (`odom_vw`), and visual-odometry translations (`vo`). The pose moves as
+// world_from_body' = world_from_body * increment; G and V are the Jacobians of that
+// composition and R = V M V^T (seed paper eqs. 25-27).
+//
+// The seed's own suite sets the heading from the compass instead (eqs. 15-17):
+// predictWithAbsoluteHeading() moves by R(heading) * translation and takes the heading as is.
+
+#include <Eigen/Core>
+
+#include "tankside/core/model/pose2.h"
+
+namespace tankside::core {
+
+// Odometry noise as random walks: the error variance grows linearly with the distance
+// travelled, the angle turned and the time elapsed, so that the same motion gets the same
+// uncertainty whether odometry reports it in one increment or in a hundred. (A standard
+// deviation proportional to each increment would shrink with the reporting rate.)
+struct OdometryNoise {
+  double translation_per_sqrt_m = 0.10;    // m after 1 m travelled (grows with sqrt of distance)
+  double translation_per_sqrt_rad = 0.02;  // m after 1 rad turned
+  double rotation_per_sqrt_rad = 0.10;     // rad after 1 rad turned
+  double rotation_per_sqrt_m = 0.05;       // rad after 1 m travelled
+  double translation_per_sqrt_s = 0.01;    // m after 1 s (slip, actuator lag)
+  double rotation_per_sqrt_s = 0.01;       // rad after 1 s
+
+  void check() const;  // throws std::invalid_argument naming a negative or non-finite value
+};
+
+struct PoseIncrement {
+  Pose2 delta;  // previous_from_current, body frame
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+
+// A body-frame increment measured by odometry over `dt_s` seconds.
+PoseIncrement incrementFromDelta(const Pose2& delta, double dt_s, const OdometryNoise& noise);
+
+// Forward speed and yaw rate held for dt_s (arc motion, exact for constant v and w).
+PoseIncrement incrementFromVelocity(double forward_mps, double yaw_rate_radps, double dt_s,
+                                    const OdometryNoise& noise);
+
+// A body-frame translation (visual odometry) with its own covariance; the rotation is left to
+// the heading sensor, so only the per-second rotation walk is added.
+PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,
+                                       const Eigen::Matrix2d& covariance_m2, double dt_s,
+                                       const OdometryNoise& noise);
+
+// world_from_body * increment. G = d(result)/d(pose), R = V * increment.covariance * V^T.
+Pose2 predictPose(const Pose2& world_from_body, const PoseIncrement& increment,
+                  Eigen::Matrix3d* G = nullptr, Eigen::Matrix3d* R = nullptr);
+
+// Seed eqs. 15-17: position += R(heading) * translation, heading = the compass heading.
+// G = d(result)/d(pose) (the old heading drops out), R from the translation covariance and
+// heading_sigma_rad.
+Pose2 predictWithAbsoluteHeading(const Pose2& world_from_body, const Eigen::Vector2d& translation_m,
+                                 const Eigen::Matrix2d& translation_covariance_m2,
+                                 double heading_rad, double heading_sigma_rad,
+                                 Eigen::Matrix3d* G = nullptr, Eigen::Matrix3d* R = nullptr);
+
+}  // namespace tankside::core

@@ -1,0 +1,45 @@
+#pragma once
+// What every localisation filter offers the pipeline: EKF SLAM, FastSLAM and plain dead
+// reckoning take the same controls and observations and publish the same snapshot.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tankside/core/model/pose2.h"
+#include "tankside/core/model/snapshot.h"
+#include "tankside/core/model/stamp.h"
+#include "tankside/core/slam/motion_model.h"
+#include "tankside/core/slam/observation.h"
+
+namespace tankside::core {
+
+// Outcome of one observation set.
+struct CorrectionReport {
+  int updated = 0;   // observations applied to existing landmarks
+  int added = 0;     // new landmarks
+  int rejected = 0;  // gated out or ambiguous
+  std::vector<int> landmark_ids;  // per observation: the landmark id used, or -1
+};
+
+class SlamFilter {
+ public:
+  virtual ~SlamFilter() = default;
+
+  virtual const char* name() const = 0;
+  virtual void predict(const PoseIncrement& increment) = 0;
+  // Seed eqs. 15-17: the compass heading as the control's rotation.
+  virtual void predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,
+                                          const Eigen::Matrix2d& translation_covariance_m2,
+                                          double heading_rad, double heading_sigma_rad) = 0;
+  // The compass as a measurement of the heading.
+  virtual void correctHeading(double heading_rad, double sigma_rad) = 0;
+  virtual CorrectionReport correct(const std::vector<Observation>& observations, Stamp stamp) = 0;
+
+  virtual Pose2 pose() const = 0;
+  virtual Eigen::Matrix3d poseCovariance() const = 0;
+  virtual int landmarkCount() const = 0;
+  virtual void fillSnapshot(Snapshot& snapshot) const = 0;
+};
+
+}  // namespace tankside::core

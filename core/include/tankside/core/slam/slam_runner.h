@@ -1,0 +1,68 @@
+#pragma once
+// Runs a localisation filter over a stream of sensor events, the same way for a text log, a
+// mission log or the live pipeline: controls become predictions, compass readings heading
+// updates or controls, landmark sightings and scan corners observation sets. Ground truth is
+// kept aside for evaluation and never reaches the filter.
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "tankside/core/eval/trajectory_metrics.h"
+#include "tankside/core/model/sensor_event.h"
+#include "tankside/core/slam/slam_filter.h"
+#include "tankside/core/slam/slam_parameters.h"
+
+namespace tankside::core {
+
+struct SlamRunCounts {
+  std::size_t predictions = 0;
+  std::size_t headings = 0;
+  std::size_t observation_sets = 0;
+  std::size_t observations_used = 0;
+  std::size_t observations_rejected = 0;
+  std::size_t landmarks_added = 0;
+  std::size_t scans = 0;
+  std::size_t scans_unused = 0;  // scans for which no feature extractor is configured
+  std::size_t truth_samples = 0;
+};
+
+class SlamRunner {
+ public:
+  // known_ids: use the sightings' ids for association (gated against outliers).
+  SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose, bool known_ids);
+
+  void process(const SensorEvent& event);
+
+  const SlamFilter& filter() const { return *filter_; }
+  const std::vector<TrajectoryRow>& trajectory() const { return trajectory_; }
+  const std::vector<TruthSample>& truth() const { return truth_; }
+  const SlamRunCounts& counts() const { return counts_; }
+  // Wall time spent inside the filter's predict and correct calls.
+  double filterSeconds() const { return filter_seconds_; }
+
+ private:
+  void advanceTo(double t_s);
+  void record(double t_s);
+  Observation toObservation(const LandmarkSighting& sighting) const;
+
+  SlamRunOptions options_;
+  bool known_ids_;
+  std::unique_ptr<SlamFilter> filter_;
+  std::vector<TrajectoryRow> trajectory_;
+  std::vector<TruthSample> truth_;
+  SlamRunCounts counts_;
+  double filter_seconds_ = 0.0;
+
+  std::optional<double> last_t_s_;
+  struct HeldVelocity {
+    double forward_mps = 0.0;
+    double yaw_rate_radps = 0.0;
+  };
+  std::optional<HeldVelocity> velocity_;
+  std::optional<double> last_delta_t_s_;
+  std::optional<double> last_vo_t_s_;
+  std::optional<double> heading_rad_;
+};
+
+}  // namespace tankside::core

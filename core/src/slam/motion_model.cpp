@@ -1,0 +1,116 @@
+#include "tankside/core/slam/motion_model.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tankside::core {
+
+namespace {
+
+void requireNonNegative(double v, const char* name) {
+  if (!std::isfinite(v) || v < 0.0) {
+    throw std::invalid_argument(std::string("odometry noise ") + name + " = " + std::to_string(v) +
+                                " must be finite and >= 0");
+  }
+}
+
+// Covariance of an increment from the motion it describes.
+Eigen::Matrix3d incrementCovariance(double translation_m, double rotation_rad, double dt_s,
+                                    const OdometryNoise& n) {
+  const auto sq = [](double v) { return v * v; };
+  const double dt = std::max(dt_s, 0.0);
+  const double var_t = sq(n.translation_per_sqrt_m) * translation_m +
+                       sq(n.translation_per_sqrt_rad) * rotation_rad + sq(n.translation_per_sqrt_s) * dt;
+  const double var_r = sq(n.rotation_per_sqrt_rad) * rotation_rad + sq(n.rotation_per_sqrt_m) * translation_m +
+                       sq(n.rotation_per_sqrt_s) * dt;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  cov(0, 0) = var_t;
+  cov(1, 1) = var_t;
+  cov(2, 2) = var_r;
+  return cov;
+}
+
+}  // namespace
+
+void OdometryNoise::check() const {
+  requireNonNegative(translation_per_sqrt_m, "translation_per_sqrt_m");
+  requireNonNegative(translation_per_sqrt_rad, "translation_per_sqrt_rad");
+  requireNonNegative(rotation_per_sqrt_rad, "rotation_per_sqrt_rad");
+  requireNonNegative(rotation_per_sqrt_m, "rotation_per_sqrt_m");
+  requireNonNegative(translation_per_sqrt_s, "translation_per_sqrt_s");
+  requireNonNegative(rotation_per_sqrt_s, "rotation_per_sqrt_s");
+}
+
+PoseIncrement incrementFromDelta(const Pose2& delta, double dt_s, const OdometryNoise& noise) {
+  return {delta, incrementCovariance(delta.translation().norm(), std::abs(delta.theta()), dt_s, noise)};
+}
+
+PoseIncrement incrementFromVelocity(double forward_mps, double yaw_rate_radps, double dt_s,
+                                    const OdometryNoise& noise) {
+  const double d = forward_mps * dt_s;
+  const double phi = yaw_rate_radps * dt_s;
+  // Chord of the arc: d * sin(phi)/phi forward, d * (1 - cos(phi))/phi to the side; the series
+  // keeps it exact to double precision near phi = 0.
+  double forward_factor = 0.0;
+  double side_factor = 0.0;
+  if (std::abs(phi) < 1e-4) {
+    forward_factor = 1.0 - phi * phi / 6.0;
+    side_factor = phi / 2.0 - phi * phi * phi / 24.0;
+  } else {
+    forward_factor = std::sin(phi) / phi;
+    side_factor = (1.0 - std::cos(phi)) / phi;
+  }
+  const Pose2 delta(d * forward_factor, d * side_factor, phi);
+  return {delta, incrementCovariance(std::abs(d), std::abs(phi), dt_s, noise)};
+}
+
+PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,
+                                       const Eigen::Matrix2d& covariance_m2, double dt_s,
+                                       const OdometryNoise& noise) {
+  PoseIncrement inc;
+  inc.delta = Pose2(delta_m.x(), delta_m.y(), 0.0);
+  const double travelled = delta_m.norm();
+  inc.covariance = incrementCovariance(travelled, 0.0, dt_s, noise);
+  if (!covariance_m2.isZero()) {
+    // The source measured its own uncertainty: use it for the translation.
+    inc.covariance.topLeftCorner<2, 2>() = covariance_m2;
+  }
+  return inc;
+}
+
+Pose2 predictPose(const Pose2& world_from_body, const PoseIncrement& increment, Eigen::Matrix3d* G,
+                  Eigen::Matrix3d* R) {
+  Eigen::Matrix3d V;
+  const Pose2 result = world_from_body.compose(increment.delta, G, &V);
+  if (R != nullptr) *R = V * increment.covariance * V.transpose();
+  return result;
+}
+
+Pose2 predictWithAbsoluteHeading(const Pose2& world_from_body, const Eigen::Vector2d& translation_m,
+                                 const Eigen::Matrix2d& translation_covariance_m2,
+                                 double heading_rad, double heading_sigma_rad, Eigen::Matrix3d* G,
+                                 Eigen::Matrix3d* R) {
+  const double c = std::cos(heading_rad);
+  const double s = std::sin(heading_rad);
+  const Eigen::Vector2d moved(c * translation_m.x() - s * translation_m.y(),
+                              s * translation_m.x() + c * translation_m.y());
+  if (G != nullptr) {
+    *G << 1.0, 0.0, 0.0,  //
+        0.0, 1.0, 0.0,    //
+        0.0, 0.0, 0.0;
+  }
+  if (R != nullptr) {
+    Eigen::Matrix3d V;
+    V << c, -s, -s * translation_m.x() - c * translation_m.y(),  //
+        s, c, c * translation_m.x() - s * translation_m.y(),     //
+        0.0, 0.0, 1.0;
+    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    M.topLeftCorner<2, 2>() = translation_covariance_m2;
+    M(2, 2) = heading_sigma_rad * heading_sigma_rad;
+    *R = V * M * V.transpose();
+  }
+  return Pose2(world_from_body.x() + moved.x(), world_from_body.y() + moved.y(), heading_rad);
+}
+
+}  // namespace tankside::core

@@ -1,0 +1,120 @@
+#include "tankside/core/slam/slam_parameters.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace tankside::core {
+
+void SlamRunOptions::check() const {
+  if (filter != "ekf" && filter != "fastslam" && filter != "deadreckon") {
+    throw std::invalid_argument("filter '" + filter + "' is not one of ekf, fastslam, deadreckon");
+  }
+  for (const auto& [value, name] : {std::pair{compass_sigma_rad, "compass_sigma_rad"},
+                                    std::pair{range_sigma_m, "range_sigma_m"},
+                                    std::pair{bearing_sigma_rad, "bearing_sigma_rad"},
+                                    std::pair{initial_position_sigma_m, "initial_position_sigma_m"},
+                                    std::pair{initial_heading_sigma_rad, "initial_heading_sigma_rad"}}) {
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      throw std::invalid_argument(std::string("slam ") + name + " = " + std::to_string(value) + " must be > 0");
+    }
+  }
+  if (!(range_sigma_per_m >= 0.0)) throw std::invalid_argument("slam range_sigma_per_m must be >= 0");
+  odometry.check();
+  ekf.check();
+}
+
+void defineAssociationParameters(ParameterRegistry& r, const std::string& prefix) {
+  const AssociationOptions d;
+  r.define(ParameterSpec::choice(prefix + ".association", associationMethodName(d.method),
+                                 {"nearest", "mahalanobis", "joint"},
+                                 "data association: the seed's nearest-in-distance rule, "
+                                 "per-observation chi-square gate, or joint compatibility"));
+  r.define(ParameterSpec::real(prefix + ".gate_m", d.gate_m, "m", 0.01, 100.0,
+                               "nearest association: largest distance between a sighting and its landmark"));
+  r.define(ParameterSpec::real(prefix + ".gate_probability", d.gate_probability, "", 0.5, 0.999999,
+                               "chi-square gate of a match (probability mass inside it)"));
+  r.define(ParameterSpec::real(prefix + ".new_landmark_probability", d.new_landmark_probability, "",
+                               0.5, 0.99999999,
+                               "a sighting farther than this gate from every landmark starts a new one"));
+  r.define(ParameterSpec::real(prefix + ".known_id_gate_probability", d.known_id_gate_probability, "",
+                               0.5, 0.99999999,
+                               "with known ids, a sighting outside this gate is an outlier"));
+}
+
+AssociationOptions associationOptionsFrom(const ParameterRegistry& r, const std::string& prefix) {
+  AssociationOptions o;
+  o.method = associationMethodFromName(r.text(prefix + ".association"));
+  o.gate_m = r.real(prefix + ".gate_m");
+  o.gate_probability = r.real(prefix + ".gate_probability");
+  o.new_landmark_probability = r.real(prefix + ".new_landmark_probability");
+  o.known_id_gate_probability = r.real(prefix + ".known_id_gate_probability");
+  o.check();
+  return o;
+}
+
+void defineSlamParameters(ParameterRegistry& r) {
+  const SlamRunOptions d;
+  r.define(ParameterSpec::choice("slam.filter", d.filter, {"ekf", "fastslam", "deadreckon"},
+                                 "localisation filter"));
+  r.define(ParameterSpec::choice("slam.compass_use", "measurement", {"measurement", "control"},
+                                 "compass as a heading measurement, or as the control's heading "
+                                 "(the seed's odometry model)"));
+  r.define(ParameterSpec::real("slam.compass_sigma_rad", d.compass_sigma_rad, "rad", 1e-5, 1.0,
+                               "compass noise (one sigma)"));
+  r.define(ParameterSpec::real("slam.range_sigma_m", d.range_sigma_m, "m", 1e-4, 10.0,
+                               "sighting range noise where the source gives none (one sigma)"));
+  r.define(ParameterSpec::real("slam.range_sigma_per_m", d.range_sigma_per_m, "", 0.0, 1.0,
+                               "sighting range noise added per metre of range"));
+  r.define(ParameterSpec::real("slam.bearing_sigma_rad", d.bearing_sigma_rad, "rad", 1e-5, 1.0,
+                               "sighting bearing noise where the source gives none (one sigma)"));
+  r.define(ParameterSpec::real("slam.initial_position_sigma_m", d.initial_position_sigma_m, "m",
+                               1e-6, 100.0, "uncertainty of the start position"));
+  r.define(ParameterSpec::real("slam.initial_heading_sigma_rad", d.initial_heading_sigma_rad, "rad",
+                               1e-6, 3.2, "uncertainty of the start heading"));
+
+  const OdometryNoise n;
+  r.define(ParameterSpec::real("motion.translation_per_sqrt_m", n.translation_per_sqrt_m, "m/sqrt(m)",
+                               0.0, 10.0, "odometry translation error after 1 m travelled (random walk)"));
+  r.define(ParameterSpec::real("motion.translation_per_sqrt_rad", n.translation_per_sqrt_rad,
+                               "m/sqrt(rad)", 0.0, 10.0, "odometry translation error after 1 rad turned"));
+  r.define(ParameterSpec::real("motion.rotation_per_sqrt_rad", n.rotation_per_sqrt_rad, "rad/sqrt(rad)",
+                               0.0, 10.0, "odometry rotation error after 1 rad turned (random walk)"));
+  r.define(ParameterSpec::real("motion.rotation_per_sqrt_m", n.rotation_per_sqrt_m, "rad/sqrt(m)", 0.0,
+                               10.0, "odometry rotation error after 1 m travelled"));
+  r.define(ParameterSpec::real("motion.translation_per_sqrt_s", n.translation_per_sqrt_s, "m/sqrt(s)",
+                               0.0, 10.0, "translation random walk (slip, lag) per square-root second"));
+  r.define(ParameterSpec::real("motion.rotation_per_sqrt_s", n.rotation_per_sqrt_s, "rad/sqrt(s)", 0.0,
+                               10.0, "rotation random walk per square-root second"));
+
+  defineAssociationParameters(r, "ekf");
+  const LandmarkLifecycleOptions l;
+  r.define(ParameterSpec::integer("ekf.confirm_sightings", l.confirm_sightings, "", 1, 100,
+                                  "sightings that make a new landmark permanent"));
+  r.define(ParameterSpec::real("ekf.tentative_timeout_s", l.tentative_timeout_s, "s", 0.1, 3600.0,
+                               "a tentative landmark not seen again for this long is dropped"));
+}
+
+SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
+  SlamRunOptions o;
+  o.filter = r.text("slam.filter");
+  o.compass_use = r.text("slam.compass_use") == "control" ? CompassUse::kControl : CompassUse::kMeasurement;
+  o.compass_sigma_rad = r.real("slam.compass_sigma_rad");
+  o.range_sigma_m = r.real("slam.range_sigma_m");
+  o.range_sigma_per_m = r.real("slam.range_sigma_per_m");
+  o.bearing_sigma_rad = r.real("slam.bearing_sigma_rad");
+  o.initial_position_sigma_m = r.real("slam.initial_position_sigma_m");
+  o.initial_heading_sigma_rad = r.real("slam.initial_heading_sigma_rad");
+  o.odometry.translation_per_sqrt_m = r.real("motion.translation_per_sqrt_m");
+  o.odometry.translation_per_sqrt_rad = r.real("motion.translation_per_sqrt_rad");
+  o.odometry.rotation_per_sqrt_rad = r.real("motion.rotation_per_sqrt_rad");
+  o.odometry.rotation_per_sqrt_m = r.real("motion.rotation_per_sqrt_m");
+  o.odometry.translation_per_sqrt_s = r.real("motion.translation_per_sqrt_s");
+  o.odometry.rotation_per_sqrt_s = r.real("motion.rotation_per_sqrt_s");
+  o.ekf.association = associationOptionsFrom(r, "ekf");
+  o.ekf.lifecycle.confirm_sightings = static_cast<int>(r.integer("ekf.confirm_sightings"));
+  o.ekf.lifecycle.tentative_timeout_s = r.real("ekf.tentative_timeout_s");
+  o.check();
+  return o;
+}
+
+}  // namespace tankside::core

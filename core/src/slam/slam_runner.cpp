@@ -1,0 +1,145 @@
+#include "tankside/core/slam/slam_runner.h"
+
+#include <chrono>
+
+#include "tankside/core/slam/dead_reckoning.h"
+#include "tankside/core/slam/ekf_slam.h"
+
+namespace tankside::core {
+
+namespace {
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~Stopwatch() {
+    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+SlamRunner::SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose, bool known_ids)
+    : options_(options), known_ids_(known_ids) {
+  options_.check();
+  Eigen::Matrix3d initial = Eigen::Matrix3d::Zero();
+  initial(0, 0) = initial(1, 1) = options_.initial_position_sigma_m * options_.initial_position_sigma_m;
+  initial(2, 2) = options_.initial_heading_sigma_rad * options_.initial_heading_sigma_rad;
+  if (options_.filter == "deadreckon") {
+    filter_ = std::make_unique<DeadReckoning>(initial_pose, initial);
+  } else if (options_.filter == "ekf") {
+    EkfSlamOptions ekf = options_.ekf;
+    if (known_ids_) ekf.association.method = AssociationMethod::kKnownIds;
+    filter_ = std::make_unique<EkfSlam>(ekf, initial_pose, initial);
+  } else {
+    throw std::invalid_argument("filter '" + options_.filter + "' is not available");
+  }
+}
+
+void SlamRunner::advanceTo(double t_s) {
+  if (last_t_s_ && velocity_ && t_s > *last_t_s_) {
+    const Stopwatch watch(filter_seconds_);
+    filter_->predict(incrementFromVelocity(velocity_->forward_mps, velocity_->yaw_rate_radps,
+                                           t_s - *last_t_s_, options_.odometry));
+    ++counts_.predictions;
+  }
+  if (!last_t_s_ || t_s > *last_t_s_) last_t_s_ = t_s;
+}
+
+void SlamRunner::record(double t_s) {
+  trajectory_.push_back({t_s, filter_->pose(), filter_->poseCovariance()});
+}
+
+Observation SlamRunner::toObservation(const LandmarkSighting& sighting) const {
+  Observation o;
+  o.range_bearing = {sighting.range_m, sighting.bearing_rad};
+  const double range_sigma = options_.range_sigma_m + options_.range_sigma_per_m * sighting.range_m;
+  o.covariance << range_sigma * range_sigma, 0.0, 0.0, options_.bearing_sigma_rad * options_.bearing_sigma_rad;
+  if (known_ids_) o.known_id = sighting.id;
+  return o;
+}
+
+void SlamRunner::process(const SensorEvent& event) {
+  if (isTruth(event)) {
+    if (const auto* truth = std::get_if<GroundTruthPose>(&event)) {
+      truth_.push_back({truth->header.capture.seconds(), truth->world_from_body});
+      ++counts_.truth_samples;
+    }
+    return;
+  }
+  const double t = headerOf(event).capture.seconds();
+  advanceTo(t);
+
+  if (const auto* vw = std::get_if<VelocityOdometry>(&event)) {
+    velocity_ = HeldVelocity{vw->forward_mps, vw->yaw_rate_radps};  // applies from now on
+    record(t);
+    return;
+  }
+  if (const auto* delta = std::get_if<PoseDeltaOdometry>(&event)) {
+    const double dt = last_delta_t_s_ ? t - *last_delta_t_s_ : 0.0;
+    last_delta_t_s_ = t;
+    {
+      const Stopwatch watch(filter_seconds_);
+      filter_->predict(incrementFromDelta(delta->previous_from_current, dt, options_.odometry));
+    }
+    ++counts_.predictions;
+    record(t);
+    return;
+  }
+  if (const auto* vo = std::get_if<TranslationOdometry>(&event)) {
+    const double dt = last_vo_t_s_ ? t - *last_vo_t_s_ : 0.0;
+    last_vo_t_s_ = t;
+    {
+      const Stopwatch watch(filter_seconds_);
+      const PoseIncrement inc = incrementFromTranslation(vo->delta_m, vo->covariance_m2, dt, options_.odometry);
+      if (options_.compass_use == CompassUse::kControl && heading_rad_) {
+        filter_->predictWithAbsoluteHeading(vo->delta_m, inc.covariance.topLeftCorner<2, 2>(), *heading_rad_,
+                                            options_.compass_sigma_rad);
+      } else {
+        filter_->predict(inc);
+      }
+    }
+    ++counts_.predictions;
+    record(t);
+    return;
+  }
+  if (const auto* heading = std::get_if<HeadingMeasurement>(&event)) {
+    heading_rad_ = heading->heading_rad;
+    ++counts_.headings;
+    if (options_.compass_use == CompassUse::kMeasurement) {
+      const double sigma = heading->sigma_rad > 0.0 ? heading->sigma_rad : options_.compass_sigma_rad;
+      const Stopwatch watch(filter_seconds_);
+      filter_->correctHeading(heading->heading_rad, sigma);
+    }
+    record(t);
+    return;
+  }
+  if (const auto* sightings = std::get_if<LandmarkSightings>(&event)) {
+    std::vector<Observation> observations;
+    observations.reserve(sightings->sightings.size());
+    for (const auto& s : sightings->sightings) observations.push_back(toObservation(s));
+    CorrectionReport report;
+    {
+      const Stopwatch watch(filter_seconds_);
+      report = filter_->correct(observations, sightings->header.capture);
+    }
+    ++counts_.observation_sets;
+    counts_.observations_used += static_cast<std::size_t>(report.updated + report.added);
+    counts_.observations_rejected += static_cast<std::size_t>(report.rejected);
+    counts_.landmarks_added += static_cast<std::size_t>(report.added);
+    record(t);
+    return;
+  }
+  if (std::holds_alternative<RangeScanEvent>(event)) {
+    ++counts_.scans;
+    ++counts_.scans_unused;
+    return;
+  }
+  // Camera frames and pilot commands carry nothing for the filter itself.
+}
+
+}  // namespace tankside::core

@@ -1,0 +1,118 @@
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "jacobian_check.h"
+#include "tankside/core/slam/motion_model.h"
+#include "tankside/core/slam/range_bearing_model.h"
+
+namespace tankside::core {
+namespace {
+
+using testing::numericJacobian;
+
+TEST(RangeBearingModel, MatchesGeometry) {
+  const Pose2 pose(1.0, 2.0, kPi / 2);
+  const Eigen::Vector2d z = predictRangeBearing(pose, {1.0, 5.0});
+  EXPECT_NEAR(z.x(), 3.0, 1e-12);
+  EXPECT_NEAR(z.y(), 0.0, 1e-12);  // straight ahead
+  const Eigen::Vector2d left = predictRangeBearing(pose, {-1.0, 2.0});
+  EXPECT_NEAR(left.y(), kPi / 2, 1e-12);
+  EXPECT_TRUE(landmarkFromRangeBearing(pose, z).isApprox(Eigen::Vector2d(1.0, 5.0), 1e-12));
+}
+
+TEST(RangeBearingModel, JacobiansMatchFiniteDifferences) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  for (int i = 0; i < 100; ++i) {
+    const Pose2 pose(u(rng), u(rng), u(rng));
+    const Eigen::Vector2d m(u(rng) + 5.0, u(rng));
+    Eigen::Matrix<double, 2, 3> Hp;
+    Eigen::Matrix2d Hl;
+    const Eigen::Vector2d z = predictRangeBearing(pose, m, &Hp, &Hl);
+    const auto num_p = numericJacobian<2, 3>(
+        [&](const Eigen::Vector3d& v) { return predictRangeBearing(Pose2::fromVector(v), m); }, pose.vector(), {1});
+    const auto num_l = numericJacobian<2, 2>(
+        [&](const Eigen::Vector2d& v) { return predictRangeBearing(pose, v); }, m, {1});
+    EXPECT_TRUE(Hp.isApprox(num_p, 1e-5)) << Hp << "\nvs\n" << num_p;
+    EXPECT_TRUE(Hl.isApprox(num_l, 1e-5)) << Hl << "\nvs\n" << num_l;
+
+    Eigen::Matrix<double, 2, 3> Fp;
+    Eigen::Matrix2d Fz;
+    landmarkFromRangeBearing(pose, z, &Fp, &Fz);
+    const auto num_fp = numericJacobian<2, 3>(
+        [&](const Eigen::Vector3d& v) { return landmarkFromRangeBearing(Pose2::fromVector(v), z); }, pose.vector());
+    const auto num_fz = numericJacobian<2, 2>(
+        [&](const Eigen::Vector2d& v) { return landmarkFromRangeBearing(pose, v); }, z);
+    EXPECT_TRUE(Fp.isApprox(num_fp, 1e-5));
+    EXPECT_TRUE(Fz.isApprox(num_fz, 1e-5));
+  }
+}
+
+TEST(MotionModel, VelocityArcIsExact) {
+  const OdometryNoise noise;
+  // A quarter circle of radius 2 m at 0.5 m/s.
+  const double w = 0.25;
+  const double dt = (kPi / 2) / w;
+  const PoseIncrement inc = incrementFromVelocity(0.5, w, dt, noise);
+  EXPECT_NEAR(inc.delta.x(), 2.0, 1e-9);
+  EXPECT_NEAR(inc.delta.y(), 2.0, 1e-9);
+  EXPECT_NEAR(inc.delta.theta(), kPi / 2, 1e-12);
+  const PoseIncrement straight = incrementFromVelocity(0.5, 0.0, 2.0, noise);
+  EXPECT_NEAR(straight.delta.x(), 1.0, 1e-12);
+  EXPECT_NEAR(straight.delta.y(), 0.0, 1e-12);
+}
+
+TEST(MotionModel, SplittingTheMotionKeepsItsUncertainty) {
+  // The same 2 m drive reported as 1 increment or 200 must end with the same covariance.
+  const OdometryNoise noise;
+  Eigen::Matrix3d one_R;
+  predictPose(Pose2(), incrementFromVelocity(0.5, 0.0, 4.0, noise), nullptr, &one_R);
+  Pose2 pose;
+  Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 200; ++i) {
+    Eigen::Matrix3d G;
+    Eigen::Matrix3d R;
+    pose = predictPose(pose, incrementFromVelocity(0.5, 0.0, 0.02, noise), &G, &R);
+    P = G * P * G.transpose() + R;
+  }
+  EXPECT_NEAR(pose.x(), 2.0, 1e-9);
+  EXPECT_NEAR(P(0, 0), one_R(0, 0), 0.02 * one_R(0, 0));
+  EXPECT_NEAR(P(2, 2), one_R(2, 2), 0.02 * one_R(2, 2));
+  EXPECT_GT(P(1, 1), one_R(1, 1)) << "heading noise integrated along the path widens the track";
+}
+
+TEST(MotionModel, PredictJacobiansMatchFiniteDifferences) {
+  const OdometryNoise noise;
+  const PoseIncrement inc = incrementFromDelta(Pose2(0.3, -0.1, 0.2), 0.5, noise);
+  const Pose2 pose(1.0, -2.0, 2.9);
+  Eigen::Matrix3d G;
+  predictPose(pose, inc, &G);
+  const auto num = numericJacobian<3, 3>(
+      [&](const Eigen::Vector3d& v) { return predictPose(Pose2::fromVector(v), inc).vector(); }, pose.vector(), {2});
+  EXPECT_TRUE(G.isApprox(num, 1e-6)) << G << "\nvs\n" << num;
+}
+
+TEST(MotionModel, AbsoluteHeadingFollowsTheSeedsOdometryEquations) {
+  const Pose2 pose(1.0, 1.0, 0.3);
+  Eigen::Matrix3d G;
+  Eigen::Matrix3d R;
+  const Pose2 moved = predictWithAbsoluteHeading(pose, {0.1, 0.0}, Eigen::Matrix2d::Identity() * 1e-4,
+                                                 kPi / 2, 0.01, &G, &R);
+  EXPECT_NEAR(moved.x(), 1.0, 1e-12);
+  EXPECT_NEAR(moved.y(), 1.1, 1e-12);
+  EXPECT_NEAR(moved.theta(), kPi / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(G(2, 2), 0.0) << "the previous heading does not carry over";
+  EXPECT_NEAR(R(2, 2), 1e-4, 1e-12);
+  // The position uncertainty includes the heading's lever arm on the translation.
+  EXPECT_GT(R(0, 0), 1e-4);
+}
+
+TEST(MotionModel, RefusesNegativeNoise) {
+  OdometryNoise noise;
+  noise.rotation_per_sqrt_s = -0.1;
+  EXPECT_THROW(noise.check(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tankside::core
