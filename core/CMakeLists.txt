@@ -27,6 +27,11 @@ add_library(tankside_core
   src/slam/range_bearing_model.cpp
   src/slam/slam_parameters.cpp
   src/slam/slam_runner.cpp
+  src/features/corner_detector.cpp
+  src/features/feature_extractor.cpp
+  src/features/feature_parameters.cpp
+  src/features/line_extractor.cpp
+  src/features/line_fit.cpp
   src/log/byte_source.cpp
   src/log/crc32.cpp
   src/log/event_codec.cpp

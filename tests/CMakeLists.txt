@@ -33,6 +33,12 @@ tankside_add_test(core_rblog_test
   SOURCES core/log/rblog_reader_test.cpp core/log/rblog_writer_test.cpp
   LIBS tankside::core LABELS core)
 
+tankside_add_test(core_features_test
+  SOURCES core/features/line_fit_test.cpp core/features/line_extractor_test.cpp
+          core/features/corner_detector_test.cpp core/features/feature_parameters_test.cpp
+          core/features/carmen_features_test.cpp
+  LIBS tankside::core LABELS core)
+
 tankside_add_test(core_mcap_test
   SOURCES core/log/mcap_round_trip_test.cpp core/log/mcap_damage_test.cpp
           core/log/mission_log_test.cpp

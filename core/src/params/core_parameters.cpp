@@ -1,12 +1,15 @@
 #include "tankside/core/params/core_parameters.h"
 
+#include "tankside/core/features/feature_parameters.h"
 #include "tankside/core/logging/log_parameters.h"
 #include "tankside/core/slam/slam_parameters.h"
 
 namespace tankside::core {
 
-void defineCoreParameters(ParameterRegistry& registry) { defineLogParameters(registry);
+void defineCoreParameters(ParameterRegistry& registry) {
+  defineLogParameters(registry);
   defineSlamParameters(registry);
+  defineFeatureParameters(registry);
 }
 
 }  // namespace tankside::core
