@@ -44,6 +44,24 @@ add_library(tankside_core
   src/log/mission_reader.cpp
   src/log/mission_recorder.cpp
   src/log/proto_schema.cpp
+  src/camera/camera_model.cpp
+  src/camera/normalised_coordinate_map.cpp
+  src/sim/compass_model.cpp
+  src/sim/downward_camera_renderer.cpp
+  src/sim/floor_texture.cpp
+  src/sim/forward_camera_renderer.cpp
+  src/sim/polygon_geometry.cpp
+  src/sim/procedural_texture.cpp
+  src/sim/route_follower.cpp
+  src/sim/scenario.cpp
+  src/sim/scenario_loader.cpp
+  src/sim/sensor_noise.cpp
+  src/sim/sim_options.cpp
+  src/sim/sim_parameters.cpp
+  src/sim/sim_random.cpp
+  src/sim/simulated_trial.cpp
+  src/sim/tank_geometry.cpp
+  src/sim/vehicle_model.cpp
 )
 add_library(tankside::core ALIAS tankside_core)
 target_include_directories(tankside_core PUBLIC
@@ -60,15 +78,24 @@ add_library(tankside_cli_app STATIC
   cli/parameter_arguments.cpp
   cli/params_command.cpp
   cli/slam_command.cpp
+  cli/sim_command.cpp
 )
 target_include_directories(tankside_cli_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(tankside_cli_app
   PUBLIC tankside::core
   PRIVATE tankside_warnings nlohmann_json::nlohmann_json)
 
+# The sim command dumps frames as PNG and finds the bundled scenarios in the source tree
+# when it is run from a build directory.
+target_link_libraries(tankside_cli_app PRIVATE opencv_imgcodecs)
+target_compile_definitions(tankside_cli_app PRIVATE
+  TANKSIDE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/scenarios DESTINATION share/tankside)
+
 add_executable(tankside-cli cli/main.cpp)
 target_link_libraries(tankside-cli PRIVATE tankside_cli_app tankside_warnings)
 install(TARGETS tankside-cli RUNTIME DESTINATION bin)
 
 # GCC 12 reports a false dangling-pointer warning inside yaml-cpp's inline node code.
-set_source_files_properties(src/params/preset_file.cpp PROPERTIES COMPILE_OPTIONS -Wno-dangling-pointer)
+set_source_files_properties(src/params/preset_file.cpp src/sim/scenario_loader.cpp
+                            PROPERTIES COMPILE_OPTIONS -Wno-dangling-pointer)

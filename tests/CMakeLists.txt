@@ -49,6 +49,21 @@ tankside_add_test(core_slam_test
           core/slam/slam_cli_test.cpp core/eval/trajectory_metrics_test.cpp
   LIBS tankside::core tankside_cli_app nlohmann_json::nlohmann_json LABELS core)
 
+tankside_add_test(core_camera_test
+  SOURCES core/camera/camera_model_test.cpp
+  LIBS tankside::core opencv_calib3d LABELS core)
+
+tankside_add_test(core_sim_test
+  SOURCES core/sim/scenario_loader_test.cpp core/sim/tank_geometry_test.cpp
+          core/sim/vehicle_model_test.cpp core/sim/compass_model_test.cpp
+          core/sim/forward_camera_renderer_test.cpp core/sim/downward_camera_renderer_test.cpp
+          core/sim/simulated_trial_test.cpp core/sim/sim_parameters_test.cpp
+  LIBS tankside::core opencv_imgproc LABELS core)
+
+tankside_add_test(core_sim_cli_test
+  SOURCES core/sim/sim_cli_test.cpp
+  LIBS tankside_cli_app LABELS cli)
+
 tankside_add_test(cli_test
   SOURCES cli/cli_test.cpp
   LIBS tankside_cli_app LABELS cli)

@@ -32,6 +32,7 @@ void printHelp(std::ostream& out) {
 const std::vector<Subcommand>& subcommands() {
   static const std::vector<Subcommand> kCommands = {
       {"params", "list, check and save parameter presets", &runParamsCommand},
+      {"sim", "run a simulated tank trial (events, frames, ground truth)", &runSimCommand},
       {"slam", "localisation and mapping over a log, with accuracy metrics", &runSlamCommand},
   };
   return kCommands;

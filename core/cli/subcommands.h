@@ -18,6 +18,7 @@ struct Subcommand {
 };
 
 int runParamsCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 // Every subcommand, in the order `tankside-cli --help` lists them.

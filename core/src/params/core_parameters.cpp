@@ -2,12 +2,14 @@
 
 #include "tankside/core/features/feature_parameters.h"
 #include "tankside/core/logging/log_parameters.h"
+#include "tankside/core/sim/sim_parameters.h"
 #include "tankside/core/slam/slam_parameters.h"
 
 namespace tankside::core {
 
 void defineCoreParameters(ParameterRegistry& registry) {
   defineLogParameters(registry);
+  defineSimParameters(registry);
   defineSlamParameters(registry);
   defineFeatureParameters(registry);
 }

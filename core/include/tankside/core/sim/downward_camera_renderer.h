@@ -1,0 +1,76 @@
+#pragma once
+// Renders the downward camera: the floor texture seen from above at the vehicle's pose, with
+// vignetting, sensor noise and optional motion blur.
+//
+// Axes (the seed paper's eq. 14 with a positive scale): the image's up direction (-v) is the
+// body's forward (+x) and its right (+u) is the body's right (-y). A floor point at body
+// (x, y) below a camera mounted at (offset_x_m, offset_y_m) appears at
+//   u = cx - (y - offset_y_m) / m_per_px,   v = cy - (x - offset_x_m) / m_per_px,
+// with m_per_px = height_above_floor_m / focal_px and (cx, cy) the image centre. So when the
+// vehicle moves forward by dx, the floor moves down the image by dv = dx / m_per_px.
+
+#include <cstdint>
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include "tankside/core/model/pose2.h"
+#include "tankside/core/sim/floor_texture.h"
+#include "tankside/core/sim/sensor_noise.h"
+#include "tankside/core/sim/sim_random.h"
+
+namespace tankside::core {
+
+struct DownwardCameraOptions {
+  int width_px = 640;
+  int height_px = 480;
+  double focal_px = 400.0;
+  double rate_hz = 30.0;
+  double height_above_floor_m = 0.4;  // with focal_px: 1 mm per pixel
+  double offset_x_m = 0.0;
+  double offset_y_m = 0.0;
+  double brightness = 1.0;            // gain of the vehicle's floor light
+  double vignetting = 0.35;           // relative darkening in the image corners
+  double noise_sigma_dn = 2.0;
+  bool motion_blur = false;
+  double exposure_s = 0.008;          // blur length = image speed * exposure
+
+  void check() const;
+  double metresPerPixel() const { return height_above_floor_m / focal_px; }
+};
+
+// Where the floor moved between two frames, at the image centre: a floor point seen at
+// (cx, cy) in the previous frame is seen at (cx + du, cy + dv) in the current one; the floor
+// turned by -dtheta in the image as the vehicle turned by dtheta.
+struct DownwardShift {
+  double du_px = 0.0;
+  double dv_px = 0.0;
+  double dtheta_rad = 0.0;
+};
+
+class DownwardCameraRenderer {
+ public:
+  // `floor` must outlive the renderer.
+  DownwardCameraRenderer(const DownwardCameraOptions& options, const FloorTexture& floor,
+                         std::uint64_t seed);
+
+  // One 8-bit BGR frame. body_velocity_mps feeds the motion blur only (rotation blur is left
+  // out: at a small vehicle's yaw rates it stays under a pixel).
+  cv::Mat render(const Pose2& world_from_body,
+                 const Eigen::Vector2d& body_velocity_mps = Eigen::Vector2d::Zero());
+
+  // The image position of a world floor point seen from `world_from_body`.
+  Eigen::Vector2d pixelOf(const Pose2& world_from_body, const Eigen::Vector2d& world_m) const;
+  DownwardShift trueShift(const Pose2& previous, const Pose2& current) const;
+
+  const DownwardCameraOptions& options() const { return options_; }
+
+ private:
+  DownwardCameraOptions options_;
+  const FloorTexture& floor_;
+  SimRandom random_;
+  SensorNoise noise_;
+  cv::Mat vignette_;  // CV_32FC1 gain per pixel
+};
+
+}  // namespace tankside::core

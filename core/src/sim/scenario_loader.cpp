@@ -1,0 +1,197 @@
+#include "tankside/core/sim/scenario_loader.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include <yaml-cpp/yaml.h>
+
+namespace tankside::core {
+
+namespace {
+
+class ScenarioParser {
+ public:
+  explicit ScenarioParser(std::string_view source) : source_(source) {}
+
+  [[noreturn]] void fail(int line, const std::string& reason) const {
+    throw ScenarioError(std::string(source_) + ":" + std::to_string(line) + ": " + reason);
+  }
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& reason) const {
+    fail(node.Mark().line + 1, reason);
+  }
+
+  // Refuses any key of `map` outside `allowed`, and any key given twice.
+  void requireKeys(const YAML::Node& map, const std::set<std::string>& allowed,
+                   const std::string& where) const {
+    std::set<std::string> seen;
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+      if (allowed.count(key) == 0) {
+        std::string known;
+        for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
+        fail(it->first, "unknown key '" + key + "' in " + where + " (known: " + known + ")");
+      }
+      if (!seen.insert(key).second) fail(it->first, "'" + key + "' given twice");
+    }
+  }
+
+  double number(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsScalar()) fail(node, what + ": expected a number");
+    const std::string& text = node.Scalar();
+    double value = 0.0;
+    std::size_t used = 0;
+    try {
+      value = std::stod(text, &used);
+    } catch (const std::exception&) {
+      fail(node, what + ": '" + text + "' is not a number");
+    }
+    if (used != text.size()) fail(node, what + ": '" + text + "' is not a number");
+    if (!std::isfinite(value)) fail(node, what + ": must be finite");
+    return value;
+  }
+
+  Eigen::Vector2d point(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsSequence() || node.size() != 2) fail(node, what + ": expected [x, y]");
+    return {number(node[0], what + " x"), number(node[1], what + " y")};
+  }
+
+  // A closed ring: at least 3 distinct vertices, the last repeating the first, not crossing
+  // itself. Returns it without the repeated vertex.
+  Polygon2 ring(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsSequence()) fail(node, what + ": expected a list of [x, y] vertices");
+    Polygon2 vertices;
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      vertices.push_back(point(node[i], what + " vertex " + std::to_string(i + 1)));
+    }
+    if (vertices.size() < 2 || (vertices.front() - vertices.back()).norm() > 1e-9) {
+      fail(node, what + ": the polygon is open (its last vertex must repeat the first to close it)");
+    }
+    vertices.pop_back();
+    if (vertices.size() < 3) {
+      fail(node, what + ": " + std::to_string(vertices.size()) +
+                     " vertices; a closed wall needs at least 3");
+    }
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+      if ((vertices[i] - vertices[(i + 1) % vertices.size()]).norm() < 1e-9) {
+        fail(node[i + 1], what + ": vertex " + std::to_string(i + 2) + " repeats the one before");
+      }
+    }
+    if (const auto crossing = firstSelfIntersection(vertices)) {
+      fail(node[crossing->second], what + ": the polygon intersects itself (edge " +
+                                       std::to_string(crossing->first + 1) + " crosses edge " +
+                                       std::to_string(crossing->second + 1) + ")");
+    }
+    if (std::abs(signedArea(vertices)) < 1e-6) fail(node, what + ": the polygon encloses no area");
+    return vertices;
+  }
+
+  Scenario parse(const YAML::Node& root, const std::string& default_name) const {
+    if (!root.IsMap()) fail(root, "a scenario is a mapping (name, walls, start, route, ...)");
+    requireKeys(root, {"name", "description", "walls", "pillars", "start", "route", "duration_s"},
+                "the scenario");
+    Scenario s;
+    s.name = default_name;
+    if (root["name"]) {
+      if (!root["name"].IsScalar() || root["name"].Scalar().empty()) fail(root["name"], "name: expected text");
+      s.name = root["name"].Scalar();
+    }
+    if (root["description"]) {
+      if (!root["description"].IsScalar()) fail(root["description"], "description: expected text");
+      s.description = root["description"].Scalar();
+    }
+    if (!root["walls"]) fail(root, "walls: missing (a closed polygon of [x, y] vertices)");
+    s.walls_m = ring(root["walls"], "walls");
+    if (const YAML::Node pillars = root["pillars"]) {
+      if (!pillars.IsSequence()) fail(pillars, "pillars: expected a list of polygons");
+      for (std::size_t i = 0; i < pillars.size(); ++i) {
+        s.pillars_m.push_back(ring(pillars[i], "pillar " + std::to_string(i + 1)));
+      }
+    }
+    const YAML::Node start = root["start"];
+    if (!start) fail(root, "start: missing ({x_m, y_m, theta_rad})");
+    if (!start.IsMap()) fail(start, "start: expected {x_m, y_m, theta_rad}");
+    requireKeys(start, {"x_m", "y_m", "theta_rad"}, "start");
+    if (!start["x_m"] || !start["y_m"]) fail(start, "start: x_m and y_m are required");
+    const double theta = start["theta_rad"] ? number(start["theta_rad"], "start theta_rad") : 0.0;
+    s.start = Pose2(number(start["x_m"], "start x_m"), number(start["y_m"], "start y_m"), theta);
+    if (const YAML::Node route = root["route"]) {
+      if (!route.IsMap()) fail(route, "route: expected {cruise_speed_mps, waypoints}");
+      requireKeys(route, {"cruise_speed_mps", "waypoints"}, "route");
+      if (route["cruise_speed_mps"]) {
+        s.cruise_speed_mps = number(route["cruise_speed_mps"], "route cruise_speed_mps");
+        if (s.cruise_speed_mps <= 0.0) fail(route["cruise_speed_mps"], "route cruise_speed_mps must be positive");
+      }
+      if (const YAML::Node waypoints = route["waypoints"]) {
+        if (!waypoints.IsSequence()) fail(waypoints, "route waypoints: expected a list of [x, y]");
+        for (std::size_t i = 0; i < waypoints.size(); ++i) {
+          const std::string what = "waypoint " + std::to_string(i + 1);
+          s.waypoints_m.push_back(point(waypoints[i], what));
+          if (!isInOpenWater(s, s.waypoints_m.back())) fail(waypoints[i], what + " is not in open water");
+        }
+      }
+    }
+    if (root["duration_s"]) {
+      s.duration_s = number(root["duration_s"], "duration_s");
+      if (s.duration_s <= 0.0) fail(root["duration_s"], "duration_s must be positive");
+    }
+    if (!isInOpenWater(s, s.start.translation())) fail(start, "start is not in open water");
+    try {
+      s.check();  // what remains: pillars against the wall and each other
+    } catch (const std::invalid_argument& e) {
+      fail(root["pillars"] ? root["pillars"] : root, e.what());
+    }
+    return s;
+  }
+
+ private:
+  std::string_view source_;
+};
+
+}  // namespace
+
+Scenario parseScenario(std::string_view text, std::string_view source_name) {
+  const ScenarioParser parser(source_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    parser.fail(e.mark.line + 1, "YAML syntax: " + e.msg);
+  }
+  const std::string default_name = std::filesystem::path(source_name).stem().string();
+  try {
+    return parser.parse(root, default_name);
+  } catch (const YAML::Exception& e) {
+    parser.fail(e.mark.line + 1, "YAML: " + e.msg);
+  }
+}
+
+Scenario loadScenarioFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const std::error_code ec(errno, std::generic_category());
+    throw ScenarioError(path.string() + ":0: cannot open: " + ec.message());
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseScenario(text.str(), path.string());
+}
+
+std::filesystem::path resolveScenario(std::string_view name_or_path,
+                                      const std::vector<std::filesystem::path>& directories) {
+  const std::filesystem::path given(name_or_path);
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(given, ec)) return given;
+  std::string looked;
+  for (const auto& dir : directories) {
+    const std::filesystem::path candidate = dir / (std::string(name_or_path) + ".yaml");
+    if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
+    looked += (looked.empty() ? "" : ", ") + candidate.string();
+  }
+  throw ScenarioError("scenario '" + std::string(name_or_path) + "' not found (looked at " +
+                      (looked.empty() ? std::string("no directories") : looked) + ")");
+}
+
+}  // namespace tankside::core

@@ -1,0 +1,106 @@
+// Rendering cost of the simulator's two cameras at 640x480. The target: both cameras at 30 Hz
+// each, five times faster than real time on one core, i.e. a forward + downward frame pair
+// in at most 6.7 ms.
+#include <benchmark/benchmark.h>
+#include <opencv2/core/utility.hpp>
+
+#include "tankside/core/sim/downward_camera_renderer.h"
+#include "tankside/core/sim/floor_texture.h"
+#include "tankside/core/sim/forward_camera_renderer.h"
+#include "tankside/core/sim/scenario_loader.h"
+#include "tankside/core/sim/simulated_trial.h"
+#include "tankside/core/sim/tank_geometry.h"
+
+namespace {
+
+using namespace tankside::core;
+
+Scenario paperRoom() {
+  return loadScenarioFile(std::string(TANKSIDE_SOURCE_DIR) + "/resources/scenarios/paper-room.yaml");
+}
+
+// Poses along a slow turn through the room, so the walls and floor change between frames.
+Pose2 poseAt(std::int64_t i) {
+  const double t = static_cast<double>(i % 900) / 30.0;
+  return Pose2(1.75 + 0.6 * std::cos(0.2 * t), 1.5 + 0.6 * std::sin(0.2 * t), 0.2 * t + 1.6);
+}
+
+void BM_ForwardFrame(benchmark::State& state) {
+  const TankGeometry tank(paperRoom());
+  ForwardCameraRenderer renderer(ForwardCameraOptions{}, tank, 1);
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    cv::Mat frame = renderer.render(poseAt(i++));
+    benchmark::DoNotOptimize(frame.data);
+  }
+}
+BENCHMARK(BM_ForwardFrame)->Unit(benchmark::kMillisecond);
+
+void BM_DownwardFrame(benchmark::State& state) {
+  const TankGeometry tank(paperRoom());
+  const FloorTexture floor(FloorTextureOptions{}, tank.boundsMin(), tank.boundsMax(), 1);
+  DownwardCameraRenderer renderer(DownwardCameraOptions{}, floor, 1);
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    cv::Mat frame = renderer.render(poseAt(i++));
+    benchmark::DoNotOptimize(frame.data);
+  }
+}
+BENCHMARK(BM_DownwardFrame)->Unit(benchmark::kMillisecond);
+
+void BM_DownwardFrameMotionBlur(benchmark::State& state) {
+  const TankGeometry tank(paperRoom());
+  const FloorTexture floor(FloorTextureOptions{}, tank.boundsMin(), tank.boundsMax(), 1);
+  DownwardCameraOptions options;
+  options.motion_blur = true;
+  options.exposure_s = 0.02;
+  DownwardCameraRenderer renderer(options, floor, 1);
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    cv::Mat frame = renderer.render(poseAt(i++), Eigen::Vector2d(0.2, 0.0));
+    benchmark::DoNotOptimize(frame.data);
+  }
+}
+BENCHMARK(BM_DownwardFrameMotionBlur)->Unit(benchmark::kMillisecond);
+
+// One second of a whole trial: 30 + 30 frames, 20 headings, 100 truth poses, the vehicle.
+// Real time is 1000 ms; the target is at most 200 ms.
+void BM_TrialSecond(benchmark::State& state) {
+  const Scenario room = paperRoom();
+  SimOptions options;
+  SimulatedTrial trial(room, options);
+  double until_s = 0.0;
+  for (auto _ : state) {
+    until_s += 1.0;
+    if (until_s > room.duration_s) {
+      state.SkipWithError("trial ended");
+      break;
+    }
+    auto events = trial.runUntil(Stamp::fromSeconds(until_s));
+    benchmark::DoNotOptimize(events.data());
+  }
+}
+BENCHMARK(BM_TrialSecond)->Unit(benchmark::kMillisecond);
+
+// Generating the whole floor of the paper room once per trial (1 mm texels).
+void BM_FloorTexture(benchmark::State& state) {
+  const TankGeometry tank(paperRoom());
+  for (auto _ : state) {
+    const FloorTexture floor(FloorTextureOptions{}, tank.boundsMin(), tank.boundsMax(), 1);
+    benchmark::DoNotOptimize(floor.image().data);
+  }
+}
+BENCHMARK(BM_FloorTexture)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+// One core, as the target says: OpenCV would otherwise spread resize and warpAffine over
+// every core.
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
