@@ -1,6 +1,8 @@
 // Rendering cost of the simulator's two cameras at 640x480. The target: both cameras at 30 Hz
 // each, five times faster than real time on one core, i.e. a forward + downward frame pair
 // in at most 6.7 ms.
+#include <cmath>
+
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
 
@@ -8,6 +10,7 @@
 #include "tankside/core/sim/floor_texture.h"
 #include "tankside/core/sim/forward_camera_renderer.h"
 #include "tankside/core/sim/scenario_loader.h"
+#include "tankside/core/sim/sim_random.h"
 #include "tankside/core/sim/simulated_trial.h"
 #include "tankside/core/sim/tank_geometry.h"
 
@@ -91,6 +94,47 @@ void BM_FloorTexture(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FloorTexture)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The alternative to a stored floor texture: evaluating value noise per frame pixel (three
+// octaves, bilinear, hashed lattice, plus per-texel grain), with no stains or pits yet. It
+// is there to show why the simulator stores the floor and warps it instead.
+void BM_DownwardFrameProceduralPerPixel(benchmark::State& state) {
+  const std::uint64_t seed = 1;
+  auto octave = [seed](double x, double y, double cell, std::uint64_t salt) {
+    const double gx = x / cell;
+    const double gy = y / cell;
+    const auto ix = static_cast<std::int64_t>(std::floor(gx));
+    const auto iy = static_cast<std::int64_t>(std::floor(gy));
+    const double fx = gx - static_cast<double>(ix);
+    const double fy = gy - static_cast<double>(iy);
+    const double a = latticeUniform(seed + salt, ix, iy);
+    const double b = latticeUniform(seed + salt, ix + 1, iy);
+    const double c = latticeUniform(seed + salt, ix, iy + 1);
+    const double d = latticeUniform(seed + salt, ix + 1, iy + 1);
+    return (a * (1 - fx) + b * fx) * (1 - fy) + (c * (1 - fx) + d * fx) * fy;
+  };
+  cv::Mat frame(480, 640, CV_8UC1);
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    const Pose2 pose = poseAt(i++);
+    const double c = std::cos(pose.theta());
+    const double s = std::sin(pose.theta());
+    for (int v = 0; v < frame.rows; ++v) {
+      auto* row = frame.ptr<std::uint8_t>(v);
+      for (int u = 0; u < frame.cols; ++u) {
+        const double bx = -(v - 239.5) * 0.001;
+        const double by = -(u - 319.5) * 0.001;
+        const double x = pose.x() + c * bx - s * by;
+        const double y = pose.y() + s * bx + c * by;
+        const double value = 128.0 + 14.0 * octave(x, y, 0.35, 1) + 10.0 * octave(x, y, 0.04, 2) +
+                             12.0 * octave(x, y, 0.003, 3) + 20.0 * octave(x, y, 0.001, 4);
+        row[u] = static_cast<std::uint8_t>(value);
+      }
+    }
+    benchmark::DoNotOptimize(frame.data);
+  }
+}
+BENCHMARK(BM_DownwardFrameProceduralPerPixel)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
