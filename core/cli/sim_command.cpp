@@ -187,7 +187,8 @@ int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::
     }
   }
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  const double duration_s = trial.end().seconds();
+  // Dividing (rather than multiplying by 1e-9) prints whole seconds exactly.
+  const double duration_s = static_cast<double>(trial.end().nanoseconds()) / 1e9;
   nlohmann::json summary = {{"scenario", scenario.name},
                             {"seed", sim_options.seed},
                             {"duration_s", duration_s},
