@@ -77,6 +77,9 @@ add_library(tankside_cli_app STATIC
   cli/command_line.cpp
   cli/parameter_arguments.cpp
   cli/params_command.cpp
+  cli/info_command.cpp
+  cli/export_command.cpp
+  cli/recover_command.cpp
   cli/slam_command.cpp
   cli/sim_command.cpp
 )

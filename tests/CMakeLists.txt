@@ -41,7 +41,7 @@ tankside_add_test(core_features_test
 
 tankside_add_test(core_mcap_test
   SOURCES core/log/mcap_round_trip_test.cpp core/log/mcap_damage_test.cpp
-          core/log/mission_log_test.cpp
+          core/log/mission_log_test.cpp core/log/mcap_hostile_input_test.cpp
   LIBS tankside::core LABELS core)
 
 tankside_add_test(core_slam_test
@@ -64,6 +64,10 @@ tankside_add_test(core_sim_cli_test
   SOURCES core/sim/sim_cli_test.cpp
   LIBS tankside_cli_app LABELS cli)
 
+tankside_add_test(core_mcap_cli_test
+  SOURCES core/log/mcap_cli_test.cpp
+  LIBS tankside_cli_app LABELS cli)
+
 tankside_add_test(cli_test
   SOURCES cli/cli_test.cpp
   LIBS tankside_cli_app LABELS cli)
@@ -84,6 +88,11 @@ set_tests_properties(cli_binary_unknown_command PROPERTIES WILL_FAIL TRUE)
 
 if(TANKSIDE_BUILD_GUI)
   add_subdirectory(gui)
+endif()
+
+add_subdirectory(conformance)
+if(TANKSIDE_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_subdirectory(fuzz)
 endif()
 
 if(TANKSIDE_BUILD_BENCHMARKS)

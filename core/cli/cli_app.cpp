@@ -32,6 +32,9 @@ void printHelp(std::ostream& out) {
 const std::vector<Subcommand>& subcommands() {
   static const std::vector<Subcommand> kCommands = {
       {"params", "list, check and save parameter presets", &runParamsCommand},
+      {"info", "describe a mission log: channels, counts, rates, problems", &runInfoCommand},
+      {"export", "export a mission log's frames or its sensor data as rblog", &runExportCommand},
+      {"recover", "rewrite a mission log that was not closed properly", &runRecoverCommand},
       {"sim", "run a simulated tank trial (events, frames, ground truth)", &runSimCommand},
       {"slam", "localisation and mapping over a log, with accuracy metrics", &runSlamCommand},
   };

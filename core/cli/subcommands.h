@@ -18,6 +18,9 @@ struct Subcommand {
 };
 
 int runParamsCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runInfoCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runExportCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runRecoverCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 

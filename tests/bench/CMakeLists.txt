@@ -8,6 +8,7 @@ function(tankside_add_benchmark name)
 endfunction()
 
 tankside_add_benchmark(bench_pose2 SOURCES pose2_bench.cpp LIBS tankside::core)
+tankside_add_benchmark(bench_mcap SOURCES mcap_bench.cpp LIBS tankside::core tankside_cli_app opencv_imgproc opencv_imgcodecs)
 tankside_add_benchmark(bench_features SOURCES features_bench.cpp LIBS tankside::core)
 tankside_add_benchmark(bench_sim SOURCES sim_bench.cpp LIBS tankside::core)
 target_compile_definitions(bench_sim PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -116,7 +116,11 @@ McapReader::McapReader(std::unique_ptr<ByteSource> source, McapReaderOptions opt
       !std::equal(magic.begin(), magic.end(), kMcapMagic.begin())) {
     throw std::runtime_error("not an MCAP file (its first bytes are not the MCAP magic)");
   }
-  if (options_.force_scan || !loadIndexFromSummary(*source_, options_.limits, index_)) {
+  const bool summary_usable =
+      !options_.force_scan && loadIndexFromSummary(*source_, options_.limits, index_);
+  // Messages outside chunks cannot be indexed: a summary that counts messages but lists no
+  // chunk describes such a file, and only a scan finds them.
+  if (!summary_usable || (index_.chunks.empty() && index_.statistics.message_count > 0)) {
     scanIndex(*source_, options_.limits, index_);
   }
 }
