@@ -1,0 +1,28 @@
+# libFuzzer targets for the mission-log reader and the message decoder (clang only; every
+# target of this build is instrumented, see TANKSIDE_BUILD_FUZZERS in the top-level file).
+#
+# Run them for a bounded time (about five minutes in all) from the source tree:
+#
+#   CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+#       -DTANKSIDE_BUILD_GUI=OFF -DTANKSIDE_BUILD_BENCHMARKS=OFF -DTANKSIDE_BUILD_FUZZERS=ON
+#   ninja -C build/fuzz -j2 mcap_reader_fuzz event_decode_fuzz mcap_fuzz_seeds
+#   build/fuzz/tests/fuzz/mcap_fuzz_seeds build/fuzz/corpus/mcap
+#   build/fuzz/tests/fuzz/mcap_reader_fuzz -max_total_time=180 -rss_limit_mb=2048 \
+#       -timeout=10 build/fuzz/corpus/mcap
+#   build/fuzz/tests/fuzz/event_decode_fuzz -max_total_time=120 -rss_limit_mb=2048 \
+#       build/fuzz/corpus/event
+#
+# A crash leaves crash-<hash> in the working directory: add its bytes as a case of
+# tests/core/log/mcap_hostile_input_test.cpp so that the normal suite keeps checking it.
+
+function(tankside_add_fuzzer name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE tankside::core)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+tankside_add_fuzzer(mcap_reader_fuzz mcap_reader_fuzz.cpp)
+tankside_add_fuzzer(event_decode_fuzz event_decode_fuzz.cpp)
+
+add_executable(mcap_fuzz_seeds mcap_fuzz_seeds.cpp)
+target_link_libraries(mcap_fuzz_seeds PRIVATE tankside::core)
