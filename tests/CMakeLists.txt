@@ -46,7 +46,8 @@ tankside_add_test(core_mcap_test
 
 tankside_add_test(core_slam_test
   SOURCES core/slam/models_test.cpp core/slam/ekf_slam_test.cpp core/slam/data_association_test.cpp
-          core/slam/slam_cli_test.cpp core/eval/trajectory_metrics_test.cpp
+          core/slam/slam_cli_test.cpp core/slam/slam_runner_test.cpp
+          core/eval/trajectory_metrics_test.cpp
   LIBS tankside::core tankside_cli_app nlohmann_json::nlohmann_json LABELS core)
 
 tankside_add_test(core_camera_test
@@ -67,6 +68,10 @@ tankside_add_test(core_sim_cli_test
 tankside_add_test(core_mcap_cli_test
   SOURCES core/log/mcap_cli_test.cpp
   LIBS tankside_cli_app LABELS cli)
+
+# GCC 12 at -O3 reports moving a SensorEvent variant built from an aggregate as a use of
+# uninitialised members (a false positive of its variant analysis).
+set_source_files_properties(core/slam/slam_runner_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
 tankside_add_test(cli_test
   SOURCES cli/cli_test.cpp

@@ -124,9 +124,7 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   const auto& counts = runner.counts();
   if (counts.predictions == 0) notes.push_back("the log has no odometry: the pose never moved");
   if (counts.observation_sets == 0 && counts.scans == 0) notes.push_back("the log has no landmark sightings or scans");
-  if (counts.scans_unused > 0) {
-    notes.push_back(std::to_string(counts.scans_unused) + " scans were not used: no feature extractor is configured");
-  }
+  if (counts.scans > 0 && counts.corners == 0) notes.push_back("no corners were found in any scan");
   if (runner.truth().empty()) notes.push_back("the log has no truth: accuracy metrics are null");
 
   const core::TrajectoryMetrics metrics = core::evaluateTrajectory(runner.trajectory(), runner.truth());

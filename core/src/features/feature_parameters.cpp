@@ -118,8 +118,9 @@ CornerDetectorOptions CornerDetectorOptions::dense() {
 
 void defineFeatureParameters(ParameterRegistry& registry) {
   registry.define(ParameterSpec::choice(
-      "features.profile", "rangefinder", {"rangefinder", "dense"},
-      "which defaults set the lines and corners use: laser-line rangefinder or dense laser"));
+      "features.profile", "auto", {"auto", "rangefinder", "dense"},
+      "which set of values the lines and corners use: laser-line rangefinder, dense laser, or "
+      "auto (dense for scans of 60 readings or more)"));
   registry.define(ParameterSpec::integer(
       "features.random_seed", 1, "", 0.0, 2147483647.0,
       "seed of the line search's draws; the same seed gives the same lines on replay"));
@@ -139,10 +140,22 @@ void defineFeatureParameters(ParameterRegistry& registry) {
   }
 }
 
+std::optional<FeatureProfile> fixedFeatureProfile(const ParameterRegistry& registry) {
+  const std::string profile = registry.text("features.profile");
+  if (profile == "dense") return FeatureProfile::kDense;
+  if (profile == "rangefinder") return FeatureProfile::kRangefinder;
+  return std::nullopt;
+}
+
+FeatureProfile profileForScan(std::size_t readings) {
+  return readings >= kDenseScanMinReadings ? FeatureProfile::kDense : FeatureProfile::kRangefinder;
+}
+
 FeatureOptions featureOptionsFrom(const ParameterRegistry& registry) {
-  const FeatureProfile profile = registry.text("features.profile") == "dense"
-                                     ? FeatureProfile::kDense
-                                     : FeatureProfile::kRangefinder;
+  return featureOptionsFrom(registry, fixedFeatureProfile(registry).value_or(FeatureProfile::kRangefinder));
+}
+
+FeatureOptions featureOptionsFrom(const ParameterRegistry& registry, FeatureProfile profile) {
   FeatureOptions options;
   for (const Tunable& t : kTunables) {
     const std::string name = nameOf(profile, t);

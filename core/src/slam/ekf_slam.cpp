@@ -94,12 +94,10 @@ void EkfSlam::predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,
   }
 }
 
-void EkfSlam::applyUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& S, const Eigen::VectorXd& nu) {
+bool EkfSlam::applyUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& S, const Eigen::VectorXd& nu) {
   const Eigen::Index k = S.rows();
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
-    throw std::runtime_error("EKF update: innovation covariance is not positive definite");
-  }
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !nu.allFinite()) return false;
   const Eigen::MatrixXd K = ldlt.solve(PHt.transpose()).transpose();  // dim x k
   x_.head(dim_) += K * nu;
   x_(2) = wrapAngle(x_(2));
@@ -114,6 +112,7 @@ void EkfSlam::applyUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& S, 
   const Eigen::MatrixXd WUt = W * U.transpose();
   P_.topLeftCorner(dim_, dim_).noalias() += U * WUt;
   if (++updates_since_symmetrise_ >= kSymmetriseEvery) symmetrise();
+  return true;
 }
 
 void EkfSlam::symmetrise() {
@@ -135,10 +134,10 @@ void EkfSlam::correctHeading(double heading_rad, double sigma_rad) {
   S(0, 0) = P_(2, 2) + sigma_rad * sigma_rad;
   Eigen::VectorXd nu(1);
   nu(0) = wrapAngle(heading_rad - x_(2));
-  applyUpdate(PHt, S, nu);
+  applyUpdate(PHt, S, nu);  // S >= sigma^2 > 0: always applied
 }
 
-void EkfSlam::update(int slot, const Observation& observation) {
+bool EkfSlam::update(int slot, const Observation& observation) {
   requirePositive(observation.covariance);
   const Eigen::Index l = 3 + 2 * slot;
   Eigen::Matrix<double, 2, 3> Hp;
@@ -147,7 +146,7 @@ void EkfSlam::update(int slot, const Observation& observation) {
   const Eigen::MatrixXd PHt = P_.block(0, 0, dim_, 3) * Hp.transpose() + P_.block(0, l, dim_, 2) * Hl.transpose();
   const Eigen::Matrix2d S = Hp * PHt.topRows<3>() + Hl * PHt.middleRows<2>(l) + observation.covariance;
   const Eigen::VectorXd nu = rangeBearingInnovation(observation.range_bearing, predicted);
-  applyUpdate(PHt, S, nu);
+  return applyUpdate(PHt, S, nu);
 }
 
 int EkfSlam::augment(const Observation& observation, int id) {
@@ -247,9 +246,11 @@ CorrectionReport EkfSlam::correct(const std::vector<Observation>& observations, 
       slot = augment(observations[i], id);
       landmarks_[static_cast<std::size_t>(slot)].first_seen = stamp;
       ++report.added;
-    } else {
-      update(slot, observations[i]);
+    } else if (update(slot, observations[i])) {
       ++report.updated;
+    } else {
+      ++report.rejected;  // numerically unusable (degenerate innovation covariance)
+      continue;
     }
     recordSighting(landmarks_[static_cast<std::size_t>(slot)], stamp, options_.lifecycle);
     report.landmark_ids[i] = landmarks_[static_cast<std::size_t>(slot)].id;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+
 namespace tankside::core {
 
 void SlamRunOptions::check() const {
@@ -19,8 +20,11 @@ void SlamRunOptions::check() const {
     }
   }
   if (!(range_sigma_per_m >= 0.0)) throw std::invalid_argument("slam range_sigma_per_m must be >= 0");
+  if (!(corner_position_sigma_m >= 0.0)) throw std::invalid_argument("slam corner_position_sigma_m must be >= 0");
   odometry.check();
   ekf.check();
+  rangefinder_features.check();
+  dense_features.check();
 }
 
 void defineAssociationParameters(ParameterRegistry& r, const std::string& prefix) {
@@ -67,6 +71,9 @@ void defineSlamParameters(ParameterRegistry& r) {
                                "sighting range noise added per metre of range"));
   r.define(ParameterSpec::real("slam.bearing_sigma_rad", d.bearing_sigma_rad, "rad", 1e-5, 1.0,
                                "sighting bearing noise where the source gives none (one sigma)"));
+  r.define(ParameterSpec::real("slam.corner_position_sigma_m", d.corner_position_sigma_m, "m", 0.0, 5.0,
+                               "position noise added to a scan corner for how far a real corner is "
+                               "from an ideal point"));
   r.define(ParameterSpec::real("slam.initial_position_sigma_m", d.initial_position_sigma_m, "m",
                                1e-6, 100.0, "uncertainty of the start position"));
   r.define(ParameterSpec::real("slam.initial_heading_sigma_rad", d.initial_heading_sigma_rad, "rad",
@@ -102,6 +109,7 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.range_sigma_m = r.real("slam.range_sigma_m");
   o.range_sigma_per_m = r.real("slam.range_sigma_per_m");
   o.bearing_sigma_rad = r.real("slam.bearing_sigma_rad");
+  o.corner_position_sigma_m = r.real("slam.corner_position_sigma_m");
   o.initial_position_sigma_m = r.real("slam.initial_position_sigma_m");
   o.initial_heading_sigma_rad = r.real("slam.initial_heading_sigma_rad");
   o.odometry.translation_per_sqrt_m = r.real("motion.translation_per_sqrt_m");
@@ -113,6 +121,9 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.ekf.association = associationOptionsFrom(r, "ekf");
   o.ekf.lifecycle.confirm_sightings = static_cast<int>(r.integer("ekf.confirm_sightings"));
   o.ekf.lifecycle.tentative_timeout_s = r.real("ekf.tentative_timeout_s");
+  o.feature_profile = fixedFeatureProfile(r);
+  o.rangefinder_features = featureOptionsFrom(r, FeatureProfile::kRangefinder);
+  o.dense_features = featureOptionsFrom(r, FeatureProfile::kDense);
   o.check();
   return o;
 }

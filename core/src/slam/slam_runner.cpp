@@ -1,6 +1,9 @@
 #include "tankside/core/slam/slam_runner.h"
 
+#include <algorithm>
 #include <chrono>
+
+#include <Eigen/LU>
 
 #include "tankside/core/slam/dead_reckoning.h"
 #include "tankside/core/slam/ekf_slam.h"
@@ -24,7 +27,10 @@ class Stopwatch {
 }  // namespace
 
 SlamRunner::SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose, bool known_ids)
-    : options_(options), known_ids_(known_ids) {
+    : options_(options),
+      known_ids_(known_ids),
+      rangefinder_features_(options.rangefinder_features),
+      dense_features_(options.dense_features) {
   options_.check();
   Eigen::Matrix3d initial = Eigen::Matrix3d::Zero();
   initial(0, 0) = initial(1, 1) = options_.initial_position_sigma_m * options_.initial_position_sigma_m;
@@ -61,6 +67,18 @@ Observation SlamRunner::toObservation(const LandmarkSighting& sighting) const {
   o.covariance << range_sigma * range_sigma, 0.0, 0.0, options_.bearing_sigma_rad * options_.bearing_sigma_rad;
   if (known_ids_) o.known_id = sighting.id;
   return o;
+}
+
+void SlamRunner::correct(const std::vector<Observation>& observations, Stamp stamp) {
+  CorrectionReport report;
+  {
+    const Stopwatch watch(filter_seconds_);
+    report = filter_->correct(observations, stamp);
+  }
+  ++counts_.observation_sets;
+  counts_.observations_used += static_cast<std::size_t>(report.updated + report.added);
+  counts_.observations_rejected += static_cast<std::size_t>(report.rejected);
+  counts_.landmarks_added += static_cast<std::size_t>(report.added);
 }
 
 void SlamRunner::process(const SensorEvent& event) {
@@ -122,21 +140,32 @@ void SlamRunner::process(const SensorEvent& event) {
     std::vector<Observation> observations;
     observations.reserve(sightings->sightings.size());
     for (const auto& s : sightings->sightings) observations.push_back(toObservation(s));
-    CorrectionReport report;
-    {
-      const Stopwatch watch(filter_seconds_);
-      report = filter_->correct(observations, sightings->header.capture);
-    }
-    ++counts_.observation_sets;
-    counts_.observations_used += static_cast<std::size_t>(report.updated + report.added);
-    counts_.observations_rejected += static_cast<std::size_t>(report.rejected);
-    counts_.landmarks_added += static_cast<std::size_t>(report.added);
+    correct(observations, sightings->header.capture);
     record(t);
     return;
   }
-  if (std::holds_alternative<RangeScanEvent>(event)) {
+  if (const auto* scan = std::get_if<RangeScanEvent>(&event)) {
     ++counts_.scans;
-    ++counts_.scans_unused;
+    const FeatureProfile profile =
+        options_.feature_profile.value_or(profileForScan(scan->scan.readings.size()));
+    const FeatureExtractor& extractor =
+        profile == FeatureProfile::kDense ? dense_features_ : rangefinder_features_;
+    const ScanFeatures features = extractor.extract(scan->scan);
+    std::vector<Observation> observations;
+    const double sigma = options_.corner_position_sigma_m;
+    for (const CornerFeature& corner : features.cornerFeatures()) {
+      Observation o;
+      o.range_bearing = {corner.range_m, corner.bearing_rad};
+      // Isotropic position noise seen in range and bearing: sigma along, sigma / r across.
+      o.covariance = corner.covariance_range_bearing;
+      o.covariance(0, 0) += sigma * sigma;
+      o.covariance(1, 1) += sigma * sigma / std::max(corner.range_m * corner.range_m, 1e-6);
+      if (!o.covariance.allFinite() || o.covariance.determinant() <= 0.0) continue;
+      observations.push_back(o);
+    }
+    counts_.corners += observations.size();
+    if (!observations.empty()) correct(observations, scan->header.capture);
+    record(t);
     return;
   }
   // Camera frames and pilot commands carry nothing for the filter itself.

@@ -43,7 +43,10 @@ TEST(FeatureParameters, PresetsFitTheirSensors) {
 TEST(FeatureParameters, ProfilePicksTheDefaultsSet) {
   ParameterRegistry registry;
   defineFeatureParameters(registry);
-  EXPECT_EQ(registry.text("features.profile"), "rangefinder");
+  EXPECT_EQ(registry.text("features.profile"), "auto");
+  EXPECT_FALSE(fixedFeatureProfile(registry).has_value());
+  EXPECT_EQ(profileForScan(23), FeatureProfile::kRangefinder);
+  EXPECT_EQ(profileForScan(181), FeatureProfile::kDense);
   FeatureOptions options = featureOptionsFrom(registry);
   EXPECT_EQ(options.lines.min_inliers, LineExtractorOptions::rangefinder().min_inliers);
   EXPECT_EQ(options.lines.random_seed, 1u);

@@ -6,7 +6,11 @@
 // `features.dense.inlier_distance_m`, and `features.profile` picks the set in force. Keeping
 // both sets (rather than one set that a profile switch overwrites) means a preset file or
 // `--set` never loses a value because of the order in which it was applied.
-// `features.random_seed` is shared.
+// `features.random_seed` is shared. With `features.profile` = auto (the default) each scan
+// uses the set that fits its size.
+
+#include <cstddef>
+#include <optional>
 
 #include "tankside/core/features/feature_extractor.h"
 #include "tankside/core/params/parameter_registry.h"
@@ -18,6 +22,16 @@ void defineFeatureParameters(ParameterRegistry& registry);
 // The options of the profile named by `features.profile`. Throws std::invalid_argument when
 // the values, each valid alone, do not fit together (an inlier distance above the
 // neighbourhood).
+// With the profile auto, the rangefinder's.
 FeatureOptions featureOptionsFrom(const ParameterRegistry& registry);
+FeatureOptions featureOptionsFrom(const ParameterRegistry& registry, FeatureProfile profile);
+
+// The profile `features.profile` names, or nullopt for auto.
+std::optional<FeatureProfile> fixedFeatureProfile(const ParameterRegistry& registry);
+
+// Scans with at least this many readings come from a dense scanner (a rangefinder frame has
+// one reading per image segment, 23 by default and at most a few dozen).
+inline constexpr std::size_t kDenseScanMinReadings = 60;
+FeatureProfile profileForScan(std::size_t readings);
 
 }  // namespace tankside::core

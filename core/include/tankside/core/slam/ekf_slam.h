@@ -46,8 +46,9 @@ class EkfSlam : public SlamFilter, private AssociationModel {
   // Associates the set, applies matched observations, adds new landmarks, and ages the rest.
   CorrectionReport correct(const std::vector<Observation>& observations, Stamp stamp) override;
 
-  // Lower-level steps (tests, benchmarks): apply one observation to landmark `slot`, or add it.
-  void update(int slot, const Observation& observation);
+  // Lower-level steps (tests, benchmarks): apply one observation to landmark `slot` (false,
+  // changing nothing, when its innovation covariance is not positive definite), or add it.
+  bool update(int slot, const Observation& observation);
   int augment(const Observation& observation, int id);
 
   Pose2 pose() const override;
@@ -74,7 +75,7 @@ class EkfSlam : public SlamFilter, private AssociationModel {
   void reserve(Eigen::Index dimension);
   void removeLandmark(int slot);
   void symmetrise();
-  void applyUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& S, const Eigen::VectorXd& nu);
+  bool applyUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& S, const Eigen::VectorXd& nu);
 
   EkfSlamOptions options_;
   Eigen::VectorXd x_;  // capacity-sized; first dim_ entries active

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "tankside/core/features/feature_parameters.h"
 #include "tankside/core/params/parameter_registry.h"
 #include "tankside/core/slam/ekf_slam.h"
 #include "tankside/core/slam/motion_model.h"
@@ -20,10 +21,17 @@ struct SlamRunOptions {
   double range_sigma_m = 0.10;            // sighting noise where the source gives none
   double range_sigma_per_m = 0.02;        // ... growing with range
   double bearing_sigma_rad = 0.02618;     // 1.5 degrees
+  // A scan corner's covariance says how well its two lines meet, not how well a real corner
+  // (rounded, chipped, partly hidden) is a point: this much position noise is added to it.
+  double corner_position_sigma_m = 0.05;
   double initial_position_sigma_m = 1e-3; // of the start pose
   double initial_heading_sigma_rad = 1e-3;
   OdometryNoise odometry;
   EkfSlamOptions ekf;
+  // Corners from range scans: a fixed profile, or (nullopt) the one that fits each scan.
+  std::optional<FeatureProfile> feature_profile;
+  FeatureOptions rangefinder_features = FeatureOptions::forProfile(FeatureProfile::kRangefinder);
+  FeatureOptions dense_features = FeatureOptions::forProfile(FeatureProfile::kDense);
 
   void check() const;
 };

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tankside/core/eval/trajectory_metrics.h"
+#include "tankside/core/features/feature_extractor.h"
 #include "tankside/core/model/sensor_event.h"
 #include "tankside/core/slam/slam_filter.h"
 #include "tankside/core/slam/slam_parameters.h"
@@ -23,7 +24,7 @@ struct SlamRunCounts {
   std::size_t observations_rejected = 0;
   std::size_t landmarks_added = 0;
   std::size_t scans = 0;
-  std::size_t scans_unused = 0;  // scans for which no feature extractor is configured
+  std::size_t corners = 0;       // corners found in scans and offered to the filter
   std::size_t truth_samples = 0;
 };
 
@@ -45,10 +46,13 @@ class SlamRunner {
   void advanceTo(double t_s);
   void record(double t_s);
   Observation toObservation(const LandmarkSighting& sighting) const;
+  void correct(const std::vector<Observation>& observations, Stamp stamp);
 
   SlamRunOptions options_;
   bool known_ids_;
   std::unique_ptr<SlamFilter> filter_;
+  FeatureExtractor rangefinder_features_;
+  FeatureExtractor dense_features_;
   std::vector<TrajectoryRow> trajectory_;
   std::vector<TruthSample> truth_;
   SlamRunCounts counts_;

@@ -1,0 +1,104 @@
+// The runner over synthetic event streams: scans become corners become landmarks.
+#include "tankside/core/slam/slam_runner.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "../features/synthetic_scan.h"
+#include "tankside/core/params/core_parameters.h"
+
+namespace tankside::core {
+namespace {
+
+using testing::Wall;
+
+EventHeader at(double t) {
+  EventHeader h;
+  h.capture = Stamp::fromSeconds(t);
+  h.receive = h.capture;
+  return h;
+}
+
+// A 6 m x 4 m room with a pillar, driven around twice with dense scans and noisy odometry.
+std::vector<SensorEvent> roomTrial(unsigned seed) {
+  const std::vector<Wall> walls = {{{0, 0}, {6, 0}}, {{6, 0}, {6, 4}}, {{6, 4}, {0, 4}}, {{0, 4}, {0, 0}},
+                                   {{2.5, 1.6}, {3.5, 1.6}}, {{3.5, 1.6}, {3.5, 2.4}},
+                                   {{3.5, 2.4}, {2.5, 2.4}}, {{2.5, 2.4}, {2.5, 1.6}}};
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<SensorEvent> events;
+  Pose2 truth(1.0, 0.8, 0.0);
+  double t = 0.0;
+  const auto addStep = [&](const Pose2& delta) {
+    truth = truth * delta;
+    t += 0.5;
+    // Odometry with a 3% scale error and noise, as wheel odometry has.
+    const Pose2 reported(delta.x() * 1.03 + 0.01 * n(rng), delta.y() + 0.005 * n(rng),
+                         delta.theta() * 0.97 + 0.01 * n(rng));
+    events.push_back(PoseDeltaOdometry{at(t), reported});
+    events.push_back(RangeScanEvent{at(t), testing::castScan(walls, truth, testing::denseLayout(), 0.01, 0.0, rng, false)});
+    events.push_back(GroundTruthPose{at(t), truth});
+  };
+  events.push_back(GroundTruthPose{at(0.0), truth});
+  for (int lap = 0; lap < 2; ++lap) {
+    for (int side = 0; side < 4; ++side) {
+      const int steps = side % 2 == 0 ? 20 : 12;  // 4 m and 2.4 m sides at 0.2 m a step
+      for (int k = 0; k < steps; ++k) addStep(Pose2(0.2, 0.0, 0.0));
+      for (int k = 0; k < 6; ++k) addStep(Pose2(0.0, 0.0, kPi / 12));  // turn left on the spot
+    }
+  }
+  return events;
+}
+
+SlamRunOptions defaults() {
+  ParameterRegistry registry;
+  defineCoreParameters(registry);
+  return slamRunOptionsFrom(registry);
+}
+
+TEST(SlamRunner, CornersFromDenseScansBeatDeadReckoning) {
+  const auto events = roomTrial(3);
+  SlamRunOptions options = defaults();
+  SlamRunner ekf(options, Pose2(1.0, 0.8, 0.0), false);
+  options.filter = "deadreckon";
+  SlamRunner dr(options, Pose2(1.0, 0.8, 0.0), false);
+  for (const auto& e : events) {
+    ekf.process(e);
+    dr.process(e);
+  }
+  EXPECT_GT(ekf.counts().corners, 100u);
+  const TrajectoryMetrics m_ekf = evaluateTrajectory(ekf.trajectory(), ekf.truth());
+  const TrajectoryMetrics m_dr = evaluateTrajectory(dr.trajectory(), dr.truth());
+  ASSERT_TRUE(m_ekf.ate_rmse_m && m_dr.ate_rmse_m);
+  EXPECT_LT(*m_ekf.max_error_m, 0.25);
+  EXPECT_LT(*m_ekf.ate_rmse_m * 2.0, *m_dr.ate_rmse_m)
+      << "ekf " << *m_ekf.ate_rmse_m << " m vs dead reckoning " << *m_dr.ate_rmse_m << " m";
+  // Four room corners and four pillar corners: no more permanent landmarks than that.
+  Snapshot snapshot;
+  ekf.filter().fillSnapshot(snapshot);
+  int permanent = 0;
+  for (const auto& l : snapshot.landmarks) permanent += l.permanent ? 1 : 0;
+  EXPECT_GE(permanent, 6);
+  EXPECT_LE(permanent, 8);
+}
+
+TEST(SlamRunner, TruthNeverReachesTheFilter) {
+  SlamRunner runner(defaults(), Pose2(), false);
+  runner.process(GroundTruthPose{at(1.0), Pose2(5.0, 5.0, 1.0)});
+  EXPECT_TRUE(runner.filter().pose().isApprox(Pose2()));
+  EXPECT_EQ(runner.truth().size(), 1u);
+  EXPECT_TRUE(runner.trajectory().empty());
+}
+
+TEST(SlamRunner, HeldVelocityIsIntegratedUntilTheNextEvent) {
+  SlamRunOptions options = defaults();
+  options.filter = "deadreckon";
+  SlamRunner runner(options, Pose2(), false);
+  runner.process(VelocityOdometry{at(0.0), 0.5, 0.0});
+  runner.process(HeadingMeasurement{at(2.0), 0.0, 0.0});
+  EXPECT_NEAR(runner.filter().pose().x(), 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace tankside::core
