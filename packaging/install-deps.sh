@@ -24,6 +24,11 @@ for p in "${packages[@]}"; do
   status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
   [[ "$status" == "install ok installed" ]] || missing+=("$p")
 done
+# The MCAP conformance test needs npm. Debian ships it as its own package; some Node.js
+# builds bundle it (and conflict with Debian's), so ask for it only when the command is absent.
+if ! command -v npm >/dev/null 2>&1; then
+  missing+=(npm)
+fi
 
 if ((${#missing[@]} == 0)); then
   exit 0
