@@ -22,9 +22,17 @@ add_library(tankside_core
   src/slam/data_association.cpp
   src/slam/dead_reckoning.cpp
   src/slam/ekf_slam.cpp
+  src/slam/fast_slam.cpp
+  src/slam/fast_slam_parameters.cpp
   src/slam/landmark_lifecycle.cpp
   src/slam/motion_model.cpp
+  src/slam/particle_association.cpp
+  src/slam/particle_landmark.cpp
+  src/slam/particle_landmark_index.cpp
+  src/slam/particle_loop.cpp
+  src/slam/particle_random.cpp
   src/slam/range_bearing_model.cpp
+  src/slam/resampling.cpp
   src/slam/slam_parameters.cpp
   src/slam/slam_runner.cpp
   src/features/corner_detector.cpp

@@ -73,6 +73,11 @@ tankside_add_test(core_mcap_cli_test
 # uninitialised members (a false positive of its variant analysis).
 set_source_files_properties(core/slam/slam_runner_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
+tankside_add_test(core_fastslam_test
+  SOURCES core/slam/fast_slam_test.cpp core/slam/persistent_landmark_map_test.cpp
+          core/slam/resampling_test.cpp
+  LIBS tankside::core LABELS core)
+
 tankside_add_test(cli_test
   SOURCES cli/cli_test.cpp
   LIBS tankside_cli_app LABELS cli)

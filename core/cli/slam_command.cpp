@@ -90,11 +90,8 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   core::defineCoreParameters(registry);
   applyParameterArguments(command_line, registry);
   registry.setFromText("slam.filter", *command_line.value("--filter"));
+  if (const auto seed = command_line.value("--seed")) registry.setFromText("fastslam.seed", *seed);
   const core::SlamRunOptions run_options = core::slamRunOptionsFrom(registry);
-  if (run_options.filter == "fastslam") {
-    err << "tankside-cli slam: the fastslam filter is not built into this version\n";
-    return kExitBadInput;
-  }
 
   if (!endsWith(input, ".rblog")) {
     err << "tankside-cli slam: " << input << ": only .rblog input is read by this version\n";

@@ -12,3 +12,5 @@ tankside_add_benchmark(bench_mcap SOURCES mcap_bench.cpp LIBS tankside::core tan
 tankside_add_benchmark(bench_features SOURCES features_bench.cpp LIBS tankside::core)
 tankside_add_benchmark(bench_sim SOURCES sim_bench.cpp LIBS tankside::core)
 target_compile_definitions(bench_sim PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+tankside_add_benchmark(bench_fast_slam SOURCES fast_slam_bench.cpp LIBS tankside::core)
+tankside_add_benchmark(bench_ekf_slam SOURCES ekf_slam_bench.cpp LIBS tankside::core)

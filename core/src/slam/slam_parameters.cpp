@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tankside/core/slam/fast_slam_parameters.h"
 
 namespace tankside::core {
 
@@ -23,6 +24,7 @@ void SlamRunOptions::check() const {
   if (!(corner_position_sigma_m >= 0.0)) throw std::invalid_argument("slam corner_position_sigma_m must be >= 0");
   odometry.check();
   ekf.check();
+  fastslam.check();
   rangefinder_features.check();
   dense_features.check();
 }
@@ -99,6 +101,7 @@ void defineSlamParameters(ParameterRegistry& r) {
                                   "sightings that make a new landmark permanent"));
   r.define(ParameterSpec::real("ekf.tentative_timeout_s", l.tentative_timeout_s, "s", 0.1, 3600.0,
                                "a tentative landmark not seen again for this long is dropped"));
+  defineFastSlamParameters(r);
 }
 
 SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
@@ -121,6 +124,7 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.ekf.association = associationOptionsFrom(r, "ekf");
   o.ekf.lifecycle.confirm_sightings = static_cast<int>(r.integer("ekf.confirm_sightings"));
   o.ekf.lifecycle.tentative_timeout_s = r.real("ekf.tentative_timeout_s");
+  o.fastslam = fastSlamOptionsFrom(r);
   o.feature_profile = fixedFeatureProfile(r);
   o.rangefinder_features = featureOptionsFrom(r, FeatureProfile::kRangefinder);
   o.dense_features = featureOptionsFrom(r, FeatureProfile::kDense);

@@ -7,6 +7,7 @@
 
 #include "tankside/core/slam/dead_reckoning.h"
 #include "tankside/core/slam/ekf_slam.h"
+#include "tankside/core/slam/fast_slam.h"
 
 namespace tankside::core {
 
@@ -41,6 +42,10 @@ SlamRunner::SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose,
     EkfSlamOptions ekf = options_.ekf;
     if (known_ids_) ekf.association.method = AssociationMethod::kKnownIds;
     filter_ = std::make_unique<EkfSlam>(ekf, initial_pose, initial);
+  } else if (options_.filter == "fastslam") {
+    FastSlamOptions fastslam = options_.fastslam;
+    if (known_ids_) fastslam.association.method = AssociationMethod::kKnownIds;
+    filter_ = std::make_unique<FastSlam>(fastslam, initial_pose, initial);
   } else {
     throw std::invalid_argument("filter '" + options_.filter + "' is not available");
   }

@@ -8,6 +8,7 @@
 #include "tankside/core/features/feature_parameters.h"
 #include "tankside/core/params/parameter_registry.h"
 #include "tankside/core/slam/ekf_slam.h"
+#include "tankside/core/slam/fast_slam.h"
 #include "tankside/core/slam/motion_model.h"
 
 namespace tankside::core {
@@ -28,6 +29,7 @@ struct SlamRunOptions {
   double initial_heading_sigma_rad = 1e-3;
   OdometryNoise odometry;
   EkfSlamOptions ekf;
+  FastSlamOptions fastslam;
   // Corners from range scans: a fixed profile, or (nullopt) the one that fits each scan.
   std::optional<FeatureProfile> feature_profile;
   FeatureOptions rangefinder_features = FeatureOptions::forProfile(FeatureProfile::kRangefinder);

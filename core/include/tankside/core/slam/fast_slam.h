@@ -1,0 +1,112 @@
+#pragma once
+// FastSLAM 1.0 with point landmarks (seed paper section 6, eqs. 35-55).
+//
+// A Rao-Blackwellised particle filter: each particle samples its pose from the motion model
+// (eq. 39) and keeps one 2x2 EKF per landmark (eqs. 43-46, 54-55); the importance weight is
+// the likelihood of the observations under the particle's map (eqs. 52-53), kept in log space.
+// Done the way that scales and reproduces:
+//  - landmark maps are persistent trees shared between particles (log-N FastSLAM): resampling
+//    copies root pointers, an update copies one root-to-leaf path;
+//  - association runs per particle with the same associate() as the EKF, on the few landmarks
+//    that can be near an observation (ParticleLandmarkIndex);
+//  - an observation matched to no landmark (new or rejected) weighs as much as a match at NIS
+//    `new_landmark_nis` with the observation's own covariance, so calling a sighting new is
+//    neither free nor forbidden;
+//  - low-variance resampling, only when the effective sample size drops below
+//    `resample_threshold` * particles;
+//  - every random draw comes from a stream of (seed, step, particle), so a run is identical for
+//    a seed whatever the thread count.
+// World frame, metres and radians throughout.
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tankside/core/slam/data_association.h"
+#include "tankside/core/slam/landmark_lifecycle.h"
+#include "tankside/core/slam/particle.h"
+#include "tankside/core/slam/particle_landmark_index.h"
+#include "tankside/core/slam/slam_filter.h"
+
+namespace tankside::core {
+
+struct FastSlamOptions {
+  // 1000: the operating point for speed, and on the simulated loop 100 particles lose
+  // their diversity to resampling within one loop (mean pose NEES in the hundreds).
+  int particles = 1000;
+  double resample_threshold = 0.5;  // resample when ESS < this fraction of `particles`
+  std::uint64_t seed = 1;
+  int threads = 1;                  // per-particle loops; results do not depend on it
+  // NIS at which "no landmark" is as likely as a match; 18.42 is the 0.9999 chi-square
+  // quantile for 2 dof, the default new-landmark gate of the association.
+  double new_landmark_nis = 18.42;
+  AssociationOptions association;
+  LandmarkLifecycleOptions lifecycle;
+
+  void check() const;  // throws std::invalid_argument naming the refused value
+};
+
+class FastSlam : public SlamFilter {
+ public:
+  // The particles start spread as N(initial_pose, initial_covariance).
+  FastSlam(const FastSlamOptions& options, const Pose2& initial_pose, const Eigen::Matrix3d& initial_covariance);
+
+  const char* name() const override { return "fastslam"; }
+  void predict(const PoseIncrement& increment) override;
+  void predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,
+                                  const Eigen::Matrix2d& translation_covariance_m2,
+                                  double heading_rad, double heading_sigma_rad) override;
+  // Weights the particles by the heading likelihood; resampling is left to the ESS rule.
+  void correctHeading(double heading_rad, double sigma_rad) override;
+  // The report describes the particle of largest weight.
+  CorrectionReport correct(const std::vector<Observation>& observations, Stamp stamp) override;
+
+  // The weighted mean (circular for the heading) and covariance of the particles.
+  Pose2 pose() const override { return mean_; }
+  Eigen::Matrix3d poseCovariance() const override { return covariance_; }
+  int landmarkCount() const override;  // of the best particle
+  void fillSnapshot(Snapshot& snapshot) const override;
+
+  // Inspection and lower-level steps (tests, benchmarks).
+  const std::vector<Particle>& particles() const { return particles_; }
+  int bestParticle() const { return best_; }
+  // ESS of the weights at the last weighting, before any resampling it caused.
+  double effectiveSampleSize() const { return ess_; }
+  std::uint64_t resamplings() const { return resamplings_; }
+  // Unconditionally, low-variance. The pose summary stays that of the weighted set before.
+  void resample();
+  // The landmark id behind a slot.
+  int slotId(int slot) const { return slot_ids_[static_cast<std::size_t>(slot)]; }
+
+ private:
+  std::vector<int> candidateSlots(const std::vector<Observation>& observations) const;
+  int slotForNewLandmark(const Observation& observation);
+  void applyObservations(Particle& particle, const std::vector<Observation>& observations, const int* decisions,
+                         const std::vector<int>& new_slots, Stamp stamp, std::vector<int>& dropped) const;
+  void ageLandmarks(Particle& particle, Stamp stamp, std::vector<int>& dropped) const;
+  double unmatchedLogLikelihood(const Observation& observation) const;
+  void normaliseWeights();      // log-sum-exp, ESS, best particle
+  void resampleIfDegenerate();  // the ESS rule, then the pose summary
+  void updateSummary();
+  std::vector<double> logWeights() const;
+
+  FastSlamOptions options_;
+  bool known_ids_ = false;
+  double candidate_scale_ = 0.0;  // radius of the candidate search in standard deviations
+  std::vector<Particle> particles_;
+  std::vector<int> slot_ids_;                  // filter slot -> landmark id
+  std::unordered_map<int, int> slot_of_id_;    // known ids -> filter slot
+  ParticleLandmarkIndex index_;
+  std::vector<int> decisions_;                 // particles x observations, scratch
+  std::uint64_t step_ = 0;                     // counts random-stream uses
+  std::uint64_t resamplings_ = 0;
+  int next_id_ = 0;
+  int best_ = 0;
+  double ess_ = 0.0;
+  Pose2 mean_;
+  Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
+};
+
+}  // namespace tankside::core
