@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <ostream>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include "command_line.h"
 #include "parameter_arguments.h"
 #include "subcommands.h"
+#include "tankside/core/log/mission_recorder.h"
 #include "tankside/core/params/core_parameters.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
@@ -25,7 +27,7 @@ namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
     "usage: tankside-cli sim --scenario NAME|FILE.yaml [--duration S] [--seed N]\n"
-    "                        [--frames DIR] [--frame-stride K]\n"
+    "                        [--out MISSION.mcap] [--frames DIR] [--frame-stride K]\n"
     "                        [--params P.yaml]... [--set key=value]...\n\n"
     "Runs a simulated tank trial: the vehicle drives the scenario's route while its forward\n"
     "laser camera, downward camera and compass produce the same events a real vehicle does.\n"
@@ -35,11 +37,12 @@ constexpr const char* kUsage =
     "frames and events, bit for bit.\n\n"
     "--frames DIR writes every K-th forward and downward frame as PNG, each with a JSON file\n"
     "of its ground truth beside it (pose; true depth per undistorted column; true floor shift).\n"
-    "Writing a mission log (--out MISSION.mcap) arrives with the mission-log issue; this\n"
-    "command does not accept it yet.\n\n"
+    "--out MISSION.mcap records every event as a mission log (truth on its own topics, which\n"
+    "no estimator reads), with both cameras' calibrations, the scenario and the parameter set\n"
+    "as metadata. The same seed gives the same log.\n\n"
     "Prints one JSON object: {\"scenario\",\"seed\",\"duration_s\",\"events\":{kind: count},\n"
-    "\"distance_m\",\"route_finished\",\"final_pose\",\"frames_written\",\"elapsed_s\",\n"
-    "\"real_time_factor\"}.\n";
+    "\"distance_m\",\"route_finished\",\"final_pose\",\"frames_written\",\"events_recorded\",\n"
+    "\"log_files\",\"elapsed_s\",\"real_time_factor\"}.\n";
 
 // Where bundled scenarios are found: beside an installed binary, then the source tree.
 std::vector<fs::path> scenarioDirectories() {
@@ -113,6 +116,39 @@ void dumpDownward(const fs::path& dir, const core::DownwardFrame& frame,
   writeJson(dir / (name + ".json"), json);
 }
 
+foxglove::CameraCalibration calibration(const std::string& frame_id, int width, int height, double fx,
+                                       double fy, double cx, double cy, const std::vector<double>& d) {
+  foxglove::CameraCalibration c;
+  c.set_frame_id(frame_id);
+  c.set_width(static_cast<std::uint32_t>(width));
+  c.set_height(static_cast<std::uint32_t>(height));
+  c.set_distortion_model("plumb_bob");
+  for (const double v : d) c.add_d(v);
+  for (const double v : {fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0}) c.add_k(v);
+  for (const double v : {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0}) c.add_r(v);
+  for (const double v : {fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0}) c.add_p(v);
+  return c;
+}
+
+core::log::MissionMetadata missionMetadata(const core::Scenario& scenario, const core::SimOptions& options,
+                                           const core::ParameterRegistry& registry) {
+  core::log::MissionMetadata m;
+  m.vehicle["name"] = "simulated vehicle";
+  m.vehicle["scenario"] = scenario.name;
+  m.vehicle["seed"] = std::to_string(options.seed);
+  m.vehicle["laser_baseline_m"] = std::to_string(options.forward.laser.baseline_m);
+  m.vehicle["downward_metres_per_pixel"] = std::to_string(options.downward.metresPerPixel());
+  const auto& k = options.forward.intrinsics;
+  const auto& d = options.forward.distortion;
+  m.calibrations.push_back(calibration("forward_camera", k.width_px, k.height_px, k.fx_px, k.fy_px, k.cx_px,
+                                       k.cy_px, {d.k1, d.k2, d.p1, d.p2, d.k3}));
+  const auto& w = options.downward;
+  m.calibrations.push_back(calibration("downward_camera", w.width_px, w.height_px, w.focal_px, w.focal_px,
+                                       (w.width_px - 1) / 2.0, (w.height_px - 1) / 2.0, {0.0, 0.0, 0.0, 0.0, 0.0}));
+  for (const auto& [name, value] : registry.values()) m.parameters[name] = core::formatParameterValue(value);
+  return m;
+}
+
 }  // namespace
 
 int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -121,6 +157,7 @@ int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::
   options.push_back({"--duration", true, false});
   options.push_back({"--seed", true, false});
   options.push_back({"--frames", true, false});
+  options.push_back({"--out", true, false});
   options.push_back({"--frame-stride", true, false});
   CommandLine command_line("sim", options);
   command_line.parse(args);
@@ -169,12 +206,31 @@ int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::
 
   const auto started = std::chrono::steady_clock::now();
   core::SimulatedTrial trial(scenario, sim_options);
+  std::unique_ptr<core::log::MissionRecorder> recorder;
+  if (const auto path = command_line.value("--out")) {
+    try {
+      recorder = std::make_unique<core::log::MissionRecorder>(*path, missionMetadata(scenario, sim_options, registry));
+    } catch (const std::exception& e) {
+      err << "tankside-cli sim: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  std::int64_t recorded = 0;
   std::map<std::string, std::int64_t> counts;
   std::int64_t frames_written = 0;
   core::Pose2 final_pose = scenario.start;
   while (auto event = trial.next()) {
     ++counts[core::eventKindName(event->event)];
     if (const auto* truth = std::get_if<core::GroundTruthPose>(&event->event)) final_pose = truth->world_from_body;
+    if (recorder) {
+      const core::log::RecordResult result = recorder->record(event->event);
+      if (!result.written) {
+        err << "tankside-cli sim: recording stopped: " << result.why << "\n";
+        recorder->close();
+        return kExitBadInput;
+      }
+      ++recorded;
+    }
     if (!frames_dir) continue;
     if (const auto* frame = std::get_if<core::ForwardFrame>(&event->event)) {
       if (frame->header.sequence % static_cast<std::uint64_t>(stride) != 0) continue;
@@ -185,6 +241,11 @@ int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::
       dumpDownward(*frames_dir, *down, *event->downward_truth);
       ++frames_written;
     }
+  }
+  std::vector<std::string> log_files;
+  if (recorder) {
+    recorder->close();
+    log_files = recorder->files();
   }
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   // Dividing (rather than multiplying by 1e-9) prints whole seconds exactly.
@@ -197,6 +258,8 @@ int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::
                             {"route_finished", trial.routeFinished()},
                             {"final_pose", poseJson(final_pose)},
                             {"frames_written", frames_written},
+                            {"events_recorded", recorded},
+                            {"log_files", log_files},
                             {"elapsed_s", elapsed_s},
                             {"real_time_factor", elapsed_s > 0.0 ? duration_s / elapsed_s : 0.0}};
   out << summary.dump() << "\n";

@@ -80,8 +80,7 @@ TEST(CliSim, SameSeedSameSummaryDifferentSeedDifferentFrames) {
 
 TEST(CliSim, RefusesBadScenariosAndUsage) {
   EXPECT_EQ(run({"sim"}).code, 2) << "--scenario is required";
-  const Result out_option = run({"sim", "--scenario", "pool", "--out", "trial.mcap"});
-  EXPECT_EQ(out_option.code, 2);
+  EXPECT_EQ(run({"sim", "--scenario", "pool", "--out"}).code, 2) << "--out needs a path";
   const Result unknown = run({"sim", "--scenario", "atlantis"});
   EXPECT_EQ(unknown.code, 1);
   EXPECT_NE(unknown.err.find("atlantis"), std::string::npos);
@@ -99,12 +98,56 @@ TEST(CliSim, RefusesBadScenariosAndUsage) {
   EXPECT_NE(bad_set.err.find("sim.laser.baseline_m"), std::string::npos);
 }
 
-TEST(CliSim, HelpSaysWhatItDoesAndThatOutIsNotThereYet) {
+TEST(CliSim, HelpSaysWhatItDoes) {
   const Result r = run({"sim", "--help"});
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("--scenario"), std::string::npos);
-  EXPECT_NE(r.out.find("--out MISSION.mcap"), std::string::npos);
-  EXPECT_NE(r.out.find("does not accept it yet"), std::string::npos);
+  EXPECT_NE(r.out.find("--out MISSION.mcap records every event"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tankside::cli
+
+namespace tankside::cli {
+namespace {
+
+TEST(CliSim, RecordsAMissionLogThatInfoReadsBack) {
+  const fs::path dir = freshDirectory("sim-mission");
+  const std::string path = (dir / "trial.mcap").string();
+  const std::vector<std::string> args = {"sim", "--scenario", "paper-room", "--duration", "0.5", "--seed", "3",
+                                         "--out", path, "--set", "sim.floor.texel_m=0.002"};
+  const Result first = run(args);
+  ASSERT_EQ(first.code, 0) << first.err;
+  const auto summary = nlohmann::json::parse(first.out);
+  const int recorded = summary.at("events_recorded");
+  EXPECT_GT(recorded, 30);
+  EXPECT_EQ(summary.at("log_files").size(), 1u);
+
+  const Result info = run({"info", path});
+  ASSERT_EQ(info.code, 0) << info.err;
+  const auto log = nlohmann::json::parse(info.out);
+  EXPECT_TRUE(log.at("summary_present").get<bool>());
+  EXPECT_TRUE(log.at("problems").empty());
+  // Every event, plus the two calibration messages each file starts with.
+  EXPECT_EQ(log.at("messages").get<int>(), recorded + 2);
+
+  // The same seed records the same bytes.
+  const std::string again = (dir / "again.mcap").string();
+  std::vector<std::string> args_again = args;
+  args_again[8] = again;
+  ASSERT_EQ(run(args_again).code, 0);
+  std::ifstream a(path, std::ios::binary);
+  std::ifstream b(again, std::ios::binary);
+  const std::string bytes_a((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  const std::string bytes_b((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_FALSE(bytes_a.empty());
+  EXPECT_TRUE(bytes_a == bytes_b);
+}
+
+TEST(CliSim, UnwritableMissionLogIsBadInput) {
+  const Result r = run({"sim", "--scenario", "paper-room", "--duration", "0.1", "--out", "/nonexistent-dir/x.mcap"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/nonexistent-dir/x.mcap"), std::string::npos) << r.err;
 }
 
 }  // namespace
