@@ -68,6 +68,7 @@ add_library(tankside_core
   src/sim/sim_parameters.cpp
   src/sim/sim_random.cpp
   src/sim/simulated_trial.cpp
+  src/sim/trial_player.cpp
   src/sim/tank_geometry.cpp
   src/sim/vehicle_model.cpp
 )

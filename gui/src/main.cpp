@@ -1,5 +1,7 @@
 // The Tankside station.
 
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -17,13 +19,16 @@
 #include "tankside/core/logging/log_parameters.h"
 #include "tankside/core/params/core_parameters.h"
 #include "tankside/core/params/preset_file.h"
+#include "tankside/core/sim/scenario_loader.h"
+#include "tankside/core/sim/sim_parameters.h"
+#include "tankside/core/sim/trial_player.h"
 #include "tankside/core/version.h"
 
 namespace {
 
 void describeOptions(QCommandLineParser& parser) {
   parser.setApplicationDescription(
-      "Tankside operator station. With no vehicle given it opens the station on its own.");
+      "Tankside operator station. With no vehicle given it shows a simulated tank trial.");
   parser.addHelpOption();
   parser.addVersionOption();
   parser.addOption({"params", "Load a parameter preset (YAML) before starting.", "file"});
@@ -32,6 +37,22 @@ void describeOptions(QCommandLineParser& parser) {
   parser.addOption({"settings", "Keep the window layout in this INI file.", "file"});
   parser.addOption({"screenshot", "Save a picture of the window to this PNG file and quit.",
                     "file"});
+  parser.addOption({"scenario", "The simulated trial to show when no vehicle is given "
+                                "(paper-room, l-tank, pool, cistern, or a scenario file).",
+                    "name"});
+  parser.addOption({"no-demo", "Start without the simulated trial."});
+  parser.addOption({"screenshot-delay", "Wait this long before --screenshot grabs the window.",
+                    "ms", "1500"});
+}
+
+// Where bundled scenarios are found: beside an installed binary, then the source tree.
+std::vector<std::filesystem::path> scenarioDirectories() {
+  std::vector<std::filesystem::path> dirs;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(exe.parent_path().parent_path() / "share" / "tankside" / "scenarios");
+  dirs.emplace_back(TANKSIDE_SCENARIO_DIR);
+  return dirs;
 }
 
 // --help and --version answer without a display.
@@ -108,10 +129,22 @@ int main(int argc, char** argv) {
   tankside::gui::MainWindow window(registry, logger, parser.value("settings"));
   window.show();
 
+  if (!parser.isSet("no-demo")) {
+    const QString name = parser.isSet("scenario") ? parser.value("scenario") : QStringLiteral("paper-room");
+    try {
+      const auto path = tankside::core::resolveScenario(name.toStdString(), scenarioDirectories());
+      window.startDemo(std::make_unique<tankside::core::TrialPlayer>(
+          tankside::core::loadScenarioFile(path), tankside::core::simOptionsFrom(registry)));
+    } catch (const std::exception& e) {
+      logger.error("sim", std::string("no simulated trial: ") + e.what());
+    }
+  }
+
   const QString screenshot = parser.value("screenshot");
   if (!screenshot.isEmpty()) {
     // Give the window time to lay out and the map one real render before grabbing it.
-    QTimer::singleShot(1500, &window, [&window, &screenshot] {
+    const int delay_ms = std::max(0, parser.value("screenshot-delay").toInt());
+    QTimer::singleShot(delay_ms, &window, [&window, &screenshot] {
       window.mapView()->grabRendered();
       const bool saved = window.grab().save(screenshot);
       if (!saved) std::cerr << "tankside: cannot write " << screenshot.toStdString() << "\n";

@@ -9,13 +9,16 @@
 #include <QMessageBox>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTimer>
 
 #include "camera_view.h"
+#include "image_conversion.h"
 #include "gui_thread_relay.h"
 #include "log_panel.h"
 #include "map_view.h"
 #include "parameter_panel.h"
 #include "station_parameters.h"
+#include "tankside/core/sim/trial_player.h"
 #include "tankside/core/version.h"
 
 namespace tankside::gui {
@@ -79,8 +82,56 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
 }
 
 MainWindow::~MainWindow() {
+  if (demo_) demo_->stop();
   registry_.removeListener(listener_);
   relay_->detach();
+}
+
+void MainWindow::startDemo(std::unique_ptr<core::TrialPlayer> player) {
+  if (demo_) demo_->stop();
+  demo_ = std::move(player);
+  const core::Scenario& scenario = demo_->scenario();
+  std::vector<std::vector<Eigen::Vector2d>> polygons = {scenario.walls_m};
+  polygons.insert(polygons.end(), scenario.pillars_m.begin(), scenario.pillars_m.end());
+  map_->setTank(polygons);
+  map_->clearTrack();
+  demo_lap_ = 0;
+  demo_error_shown_ = false;
+  if (demo_timer_ == nullptr) {
+    demo_timer_ = new QTimer(this);
+    demo_timer_->setInterval(33);  // about 30 Hz: the cameras' rate
+    connect(demo_timer_, &QTimer::timeout, this, &MainWindow::pollDemo);
+  }
+  demo_->start();
+  demo_timer_->start();
+  logger_.info("station", "simulated trial '" + scenario.name + "' started (no vehicle given)");
+}
+
+void MainWindow::pollDemo() {
+  if (!demo_) return;
+  core::TrialView view = demo_->take();
+  if (!view.error.empty()) {
+    if (!demo_error_shown_) {
+      logger_.error("sim", "simulated trial stopped: " + view.error);
+      demo_error_shown_ = true;
+    }
+    source_label_->setText(tr("simulated trial stopped"));
+    return;
+  }
+  if (view.lap != demo_lap_) {
+    demo_lap_ = view.lap;
+    map_->clearTrack();
+    logger_.info("sim", "trial finished; starting lap " + std::to_string(view.lap + 1));
+  }
+  if (view.forward) forward_camera_->setFrame(toQImage(view.forward->image_bgr), view.forward->header.capture);
+  if (view.downward) downward_camera_->setFrame(toQImage(view.downward->image), view.downward->header.capture);
+  if (view.truth) map_->setVehiclePose(*view.truth);
+  map_->appendTrack(view.new_track_m);
+  source_label_->setText(tr("simulated trial '%1', t = %2 s, lap %3, %4 frames dropped")
+                             .arg(QString::fromStdString(demo_->scenario().name))
+                             .arg(view.sim_time_s, 0, 'f', 1)
+                             .arg(view.lap + 1)
+                             .arg(view.dropped_frames));
 }
 
 void MainWindow::createDocks() {
@@ -172,6 +223,7 @@ void MainWindow::restoreLayout() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (demo_) demo_->stop();
   saveLayout();
   event->accept();
 }

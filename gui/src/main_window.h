@@ -14,6 +14,11 @@
 
 class QLabel;
 class QSettings;
+class QTimer;
+
+namespace tankside::core {
+class TrialPlayer;
+}
 
 namespace tankside::gui {
 
@@ -41,6 +46,10 @@ class MainWindow : public QMainWindow {
   void resetLayout();
   void saveLayout();
 
+  // Shows a simulated trial as the vehicle: its cameras, the tank and the true track. The
+  // window owns the player and stops it when it closes.
+  void startDemo(std::unique_ptr<core::TrialPlayer> player);
+
  protected:
   void closeEvent(QCloseEvent* event) override;
 
@@ -51,6 +60,7 @@ class MainWindow : public QMainWindow {
   void restoreLayout();
   void applyDisplayParameters();
   void showStatusProblem(const QString& text);
+  void pollDemo();
 
   core::ParameterRegistry& registry_;
   core::Logger& logger_;
@@ -58,6 +68,10 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<GuiThreadRelay> relay_;
   int listener_ = 0;
   QByteArray default_state_;
+  std::unique_ptr<core::TrialPlayer> demo_;
+  QTimer* demo_timer_ = nullptr;
+  int demo_lap_ = 0;
+  bool demo_error_shown_ = false;
 
   MapView* map_ = nullptr;
   ParameterPanel* parameters_ = nullptr;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 #include <cstdio>
+#include <optional>
+#include <utility>
 
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
@@ -35,6 +37,9 @@ constexpr double kMinorGrid[3] = {0.20, 0.24, 0.30};
 constexpr double kMajorGrid[3] = {0.34, 0.40, 0.48};
 constexpr double kAxisX[3] = {0.90, 0.30, 0.25};
 constexpr double kAxisY[3] = {0.35, 0.85, 0.40};
+constexpr double kTank[3] = {0.85, 0.88, 0.92};
+constexpr double kVehicle[3] = {0.30, 0.85, 0.95};
+constexpr double kTrack[3] = {0.95, 0.65, 0.25};
 
 vtkSmartPointer<vtkActor> makeLineActor(const double color[3], float width) {
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
@@ -58,6 +63,12 @@ void addSegment(vtkPoints* points, vtkCellArray* lines, double x0, double y0, do
 
 class MapView::Internals {
  public:
+  // The Qt widget repaints from VTK's last frame; the scene changed, so render a new one.
+  void render() {
+    window->Render();
+    widget->update();
+  }
+
   QVTKOpenGLNativeWidget* widget = nullptr;
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   vtkNew<vtkRenderer> renderer;
@@ -67,6 +78,11 @@ class MapView::Internals {
   vtkSmartPointer<vtkActor> axis_y = makeLineActor(kAxisY, 3.0f);
   std::vector<vtkSmartPointer<vtkTextActor>> labels;  // metre marks along the axes
   vtkNew<vtkTextActor> grid_caption;
+  vtkSmartPointer<vtkActor> tank = makeLineActor(kTank, 2.5f);
+  vtkSmartPointer<vtkActor> vehicle = makeLineActor(kVehicle, 2.5f);
+  vtkSmartPointer<vtkActor> track = makeLineActor(kTrack, 2.0f);
+  std::vector<Eigen::Vector2d> track_points;
+  std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> tank_bounds;  // min, max corners
   MapDisplayOptions options;
 
   void rebuildGrid() {
@@ -153,11 +169,11 @@ class MapView::Internals {
     vtkPolyDataMapper::SafeDownCast(actor->GetMapper())->SetInputData(data);
   }
 
-  void fit(double half_width_m) {
+  void fit(double half_width_m, const Eigen::Vector2d& centre = Eigen::Vector2d::Zero()) {
     vtkCamera* camera = renderer->GetActiveCamera();
     camera->ParallelProjectionOn();
-    camera->SetFocalPoint(0.0, 0.0, 0.0);
-    camera->SetPosition(0.0, 0.0, 100.0);
+    camera->SetFocalPoint(centre.x(), centre.y(), 0.0);
+    camera->SetPosition(centre.x(), centre.y(), 100.0);
     camera->SetViewUp(0.0, 1.0, 0.0);
     camera->SetParallelScale(half_width_m * 1.1);
     renderer->ResetCameraClippingRange();
@@ -174,6 +190,10 @@ MapView::MapView(QWidget* parent) : QWidget(parent), internals_(std::make_unique
   in.renderer->AddActor(in.major_grid);
   in.renderer->AddActor(in.axis_x);
   in.renderer->AddActor(in.axis_y);
+  in.renderer->AddActor(in.tank);
+  in.renderer->AddActor(in.track);
+  in.renderer->AddActor(in.vehicle);
+  in.vehicle->SetVisibility(0);
 
   in.grid_caption->GetTextProperty()->SetFontSize(14);
   in.grid_caption->GetTextProperty()->SetColor(0.80, 0.84, 0.90);
@@ -196,18 +216,82 @@ MapView::MapView(QWidget* parent) : QWidget(parent), internals_(std::make_unique
 
 MapView::~MapView() = default;
 
+void MapView::setTank(const std::vector<std::vector<Eigen::Vector2d>>& polygons_m) {
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  internals_->tank_bounds.reset();
+  for (const auto& polygon : polygons_m) {
+    for (const auto& p : polygon) {
+      auto& b = internals_->tank_bounds;
+      if (!b) b.emplace(p, p);
+      b->first = b->first.cwiseMin(p);
+      b->second = b->second.cwiseMax(p);
+    }
+    for (std::size_t i = 0; i < polygon.size(); ++i) {  // closed: the last vertex joins the first
+      const Eigen::Vector2d& a = polygon[i];
+      const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+      if ((a - b).norm() > 0.0) addSegment(points, lines, a.x(), a.y(), b.x(), b.y(), 0.02);
+    }
+  }
+  Internals::setLines(internals_->tank, points, lines);
+  fitView();
+}
+
+void MapView::setVehiclePose(const core::Pose2& world_from_body) {
+  // A 0.3 m arrowhead: the nose on +x, the tail corners behind it.
+  const Eigen::Vector2d nose = world_from_body.transformFrom({0.20, 0.0});
+  const Eigen::Vector2d left = world_from_body.transformFrom({-0.10, 0.10});
+  const Eigen::Vector2d right = world_from_body.transformFrom({-0.10, -0.10});
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  addSegment(points, lines, nose.x(), nose.y(), left.x(), left.y(), 0.04);
+  addSegment(points, lines, left.x(), left.y(), right.x(), right.y(), 0.04);
+  addSegment(points, lines, right.x(), right.y(), nose.x(), nose.y(), 0.04);
+  Internals::setLines(internals_->vehicle, points, lines);
+  internals_->vehicle->SetVisibility(1);
+  internals_->render();
+}
+
+void MapView::appendTrack(const std::vector<Eigen::Vector2d>& points_m) {
+  if (points_m.empty()) return;
+  auto& track = internals_->track_points;
+  track.insert(track.end(), points_m.begin(), points_m.end());
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  for (std::size_t i = 1; i < track.size(); ++i) {
+    addSegment(points, lines, track[i - 1].x(), track[i - 1].y(), track[i].x(), track[i].y(), 0.03);
+  }
+  Internals::setLines(internals_->track, points, lines);
+  internals_->render();
+}
+
+void MapView::clearTrack() {
+  internals_->track_points.clear();
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  Internals::setLines(internals_->track, points, lines);
+  internals_->render();
+}
+
+std::size_t MapView::trackLength() const { return internals_->track_points.size(); }
+
 void MapView::setDisplayOptions(const MapDisplayOptions& options) {
   internals_->options = options;
   internals_->rebuildGrid();
-  internals_->widget->renderWindow()->Render();
-  internals_->widget->update();
+  internals_->render();
 }
 
 const MapDisplayOptions& MapView::displayOptions() const { return internals_->options; }
 
 void MapView::fitView() {
-  internals_->fit(internals_->options.grid_extent_m);
-  internals_->widget->update();
+  if (const auto& b = internals_->tank_bounds) {
+    const Eigen::Vector2d size = b->second - b->first;
+    // Parallel scale is half the view's height; leave room for a wide window's aspect too.
+    internals_->fit(0.5 * std::max(size.x(), size.y()) + 0.3, 0.5 * (b->first + b->second));
+  } else {
+    internals_->fit(internals_->options.grid_extent_m);
+  }
+  internals_->render();
 }
 
 QImage MapView::grabRendered() { return internals_->widget->grabFramebuffer(); }

@@ -4,11 +4,14 @@
 // header reaches the rest of the station.
 
 #include <memory>
+#include <vector>
 
+#include <Eigen/Core>
 #include <QImage>
 #include <QWidget>
 
 #include "station_parameters.h"
+#include "tankside/core/model/pose2.h"
 
 namespace tankside::gui {
 
@@ -23,7 +26,15 @@ class MapView : public QWidget {
   void setDisplayOptions(const MapDisplayOptions& options);
   const MapDisplayOptions& displayOptions() const;
 
-  // Frames the whole grid (or the given half-width around the origin) in the view.
+  // The tank: closed outer wall and pillar polygons, world frame, metres.
+  void setTank(const std::vector<std::vector<Eigen::Vector2d>>& polygons_m);
+  // The vehicle marker (a triangle pointing along +x of the body) and its track.
+  void setVehiclePose(const core::Pose2& world_from_body);
+  void appendTrack(const std::vector<Eigen::Vector2d>& points_m);
+  void clearTrack();
+  std::size_t trackLength() const;
+
+  // Frames the tank when one is set, else the whole grid.
   void fitView();
 
   // Renders now and returns what the view shows, as the user sees it.

@@ -50,7 +50,10 @@ ParameterPanel::ParameterPanel(core::ParameterRegistry& registry, QWidget* paren
   tree_ = new QTreeWidget(this);
   tree_->setColumnCount(3);
   tree_->setHeaderLabels({tr("Parameter"), tr("Value"), tr("Unit")});
-  tree_->header()->setSectionResizeMode(kNameColumn, QHeaderView::ResizeToContents);
+  // Long names (sim.forward.laser...) must not push the values out of sight: the name column
+  // has a fixed, adjustable width and the full name is in its tooltip.
+  tree_->header()->setSectionResizeMode(kNameColumn, QHeaderView::Interactive);
+  tree_->setColumnWidth(kNameColumn, 190);
   tree_->header()->setSectionResizeMode(kValueColumn, QHeaderView::Stretch);
   tree_->header()->setSectionResizeMode(kUnitColumn, QHeaderView::ResizeToContents);
   tree_->setAlternatingRowColors(true);

@@ -8,7 +8,8 @@ add_executable(gui_test
 )
 target_link_libraries(gui_test PRIVATE tankside::gui Qt5::Test GTest::gtest tankside_warnings
                       ${VTK_LIBRARIES})
-target_compile_definitions(gui_test PRIVATE TANKSIDE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_compile_definitions(gui_test PRIVATE TANKSIDE_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                                           TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vtk_module_autoinit(TARGETS gui_test MODULES ${VTK_LIBRARIES})
 gtest_discover_tests(gui_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui RUN_SERIAL TRUE)
 # Discovery runs the binary with --gtest_list_tests, which must not need a display.

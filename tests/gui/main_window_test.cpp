@@ -12,7 +12,11 @@
 #include "map_view.h"
 #include "parameter_panel.h"
 #include "station_parameters.h"
+#include "camera_view.h"
 #include "tankside/core/params/core_parameters.h"
+#include "tankside/core/sim/scenario_loader.h"
+#include "tankside/core/sim/sim_parameters.h"
+#include "tankside/core/sim/trial_player.h"
 
 namespace tankside::gui {
 namespace {
@@ -139,6 +143,41 @@ TEST_F(MainWindowTest, CorruptSavedLayoutFallsBackToTheDefault) {
     ASSERT_NE(dock, nullptr) << name;
     EXPECT_TRUE(dock->isVisible()) << name;
   }
+}
+
+TEST_F(MainWindowTest, ShowsASimulatedTrialWhenNoVehicleIsGiven) {
+  registry_.set("sim.floor.texel_m", 0.002);  // a coarser floor keeps the set-up quick
+  auto player = std::make_unique<core::TrialPlayer>(
+      core::loadScenarioFile(TANKSIDE_SOURCE_DIR "/resources/scenarios/paper-room.yaml"),
+      core::simOptionsFrom(registry_));
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  const QImage empty_map = window.mapView()->grabRendered();
+  window.startDemo(std::move(player));
+  ASSERT_TRUE(waitFor([&] {
+    return window.forwardCamera()->hasFrame() && window.downwardCamera()->hasFrame() &&
+           window.mapView()->trackLength() >= 3;
+  }, 30000)) << "no frames or track from the simulated trial";
+  // The forward view shows the laser lines: bright, green-dominant pixels.
+  const QImage forward = window.forwardCamera()->grab().toImage().convertToFormat(QImage::Format_RGB32);
+  int green = 0;
+  for (int y = 0; y < forward.height(); ++y) {
+    for (int x = 0; x < forward.width(); ++x) {
+      const QRgb p = forward.pixel(x, y);
+      if (qGreen(p) > 120 && qGreen(p) > 2 * qRed(p) && qGreen(p) > qBlue(p) + 40) ++green;
+    }
+  }
+  EXPECT_GT(green, 100);
+  // The map now shows the tank and the vehicle: it differs from the empty grid.
+  const QImage map = window.mapView()->grabRendered();
+  ASSERT_EQ(map.size(), empty_map.size());
+  int changed = 0;
+  for (int y = 0; y < map.height(); y += 2) {
+    for (int x = 0; x < map.width(); x += 2) changed += map.pixel(x, y) != empty_map.pixel(x, y) ? 1 : 0;
+  }
+  EXPECT_GT(changed, 200);
+  window.grab().save(QStringLiteral(TANKSIDE_BINARY_DIR "/gui_test_demo.png"));
 }
 
 }  // namespace
