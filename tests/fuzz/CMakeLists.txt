@@ -11,9 +11,14 @@
 #       -timeout=10 build/fuzz/corpus/mcap
 #   build/fuzz/tests/fuzz/event_decode_fuzz -max_total_time=120 -rss_limit_mb=2048 \
 #       build/fuzz/corpus/event
+#   ninja -C build/fuzz -j2 rblog_reader_fuzz
+#   mkdir -p build/fuzz/corpus/rblog && cp tests/fuzz/rblog_seed.rblog build/fuzz/corpus/rblog/
+#   build/fuzz/tests/fuzz/rblog_reader_fuzz -max_total_time=120 -rss_limit_mb=2048 \
+#       -dict=tests/fuzz/rblog.dict build/fuzz/corpus/rblog
 #
 # A crash leaves crash-<hash> in the working directory: add its bytes as a case of
-# tests/core/log/mcap_hostile_input_test.cpp so that the normal suite keeps checking it.
+# tests/core/log/mcap_hostile_input_test.cpp (rblog: tests/core/log/rblog_reader_test.cpp) so
+# that the normal suite keeps checking it.
 
 function(tankside_add_fuzzer name)
   add_executable(${name} ${ARGN})
@@ -23,6 +28,7 @@ endfunction()
 
 tankside_add_fuzzer(mcap_reader_fuzz mcap_reader_fuzz.cpp)
 tankside_add_fuzzer(event_decode_fuzz event_decode_fuzz.cpp)
+tankside_add_fuzzer(rblog_reader_fuzz rblog_reader_fuzz.cpp)
 
 add_executable(mcap_fuzz_seeds mcap_fuzz_seeds.cpp)
 target_link_libraries(mcap_fuzz_seeds PRIVATE tankside::core)

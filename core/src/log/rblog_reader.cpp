@@ -82,6 +82,8 @@ std::optional<RblogReader::Line> RblogReader::readLine() {
     const auto t = parseNumber(fields[0]);
     if (!t) fail(line_number_, "time '" + fields[0] + "' is not a number");
     if (!std::isfinite(*t)) fail(line_number_, "time " + fields[0] + " is not finite");
+    // Stamps are 64-bit nanoseconds: about +-292 years.
+    if (std::abs(*t) > 9.0e9) fail(line_number_, "time " + fields[0] + " s is out of range (|t| <= 9e9 s)");
     if (*t < last_t_) {
       std::ostringstream why;
       why.precision(17);

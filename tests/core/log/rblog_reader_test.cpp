@@ -99,6 +99,8 @@ TEST(RblogReader, ErrorsNameFileLineAndReason) {
   EXPECT_NE(errorOf("# rblog 1\n1 scan 0 0.1 5 1 x\n").find("range 2 'x'"), std::string::npos);
   EXPECT_NE(errorOf("# rblog 1\nabc heading 0\n").find("mission.rblog:2: time 'abc'"), std::string::npos);
   EXPECT_NE(errorOf("# rblog 1\ninf heading 0\n").find("not finite"), std::string::npos);
+  EXPECT_NE(errorOf("# rblog 1\n1e12 heading 0\n").find("mission.rblog:2: time 1e12 s is out of range"),
+            std::string::npos);
   EXPECT_NE(errorOf("# rblog 1\n5\n").find("mission.rblog:2:"), std::string::npos);
 }
 
