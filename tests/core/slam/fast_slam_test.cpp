@@ -7,6 +7,8 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "simulated_sighting.h"
+
 #include "tankside/core/model/angle.h"
 #include "tankside/core/params/core_parameters.h"
 #include "tankside/core/params/parameter_registry.h"
@@ -18,17 +20,7 @@
 namespace tankside::core {
 namespace {
 
-Observation sighting(const Pose2& truth, const Eigen::Vector2d& landmark, double range_sigma,
-                     double bearing_sigma, std::mt19937& rng, std::optional<int> id = std::nullopt) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Observation o;
-  o.range_bearing = predictRangeBearing(truth, landmark);
-  o.range_bearing.x() += range_sigma * n(rng);
-  o.range_bearing.y() = wrapAngle(o.range_bearing.y() + bearing_sigma * n(rng));
-  o.covariance = Eigen::Vector2d(range_sigma * range_sigma, bearing_sigma * bearing_sigma).asDiagonal();
-  o.known_id = id;
-  return o;
-}
+using testing::sighting;
 
 Eigen::Matrix3d smallCovariance() { return Eigen::Vector3d(1e-6, 1e-6, 1e-6).asDiagonal(); }
 
