@@ -7,6 +7,7 @@
 #include <optional>
 #include <utility>
 
+#include <QTimer>
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkActor.h>
@@ -63,8 +64,14 @@ void addSegment(vtkPoints* points, vtkCellArray* lines, double x0, double y0, do
 
 class MapView::Internals {
  public:
-  // The Qt widget repaints from VTK's last frame; the scene changed, so render a new one.
+  // The Qt widget repaints from VTK's last frame, so a changed scene needs a new render.
+  // Changes made in one pass of the event loop (vehicle, track, tank) share one render.
+  QTimer* render_timer = nullptr;
   void render() {
+    if (!render_timer->isActive()) render_timer->start();
+  }
+  void renderNow() {
+    render_timer->stop();
     window->Render();
     widget->update();
   }
@@ -183,6 +190,10 @@ class MapView::Internals {
 MapView::MapView(QWidget* parent) : QWidget(parent), internals_(std::make_unique<Internals>()) {
   Internals& in = *internals_;
   in.widget = new QVTKOpenGLNativeWidget(this);
+  in.render_timer = new QTimer(this);
+  in.render_timer->setSingleShot(true);
+  in.render_timer->setInterval(0);
+  connect(in.render_timer, &QTimer::timeout, this, [this] { internals_->renderNow(); });
   in.widget->setRenderWindow(in.window);
   in.window->AddRenderer(in.renderer);
   in.renderer->SetBackground(kBackground[0], kBackground[1], kBackground[2]);
@@ -294,6 +305,9 @@ void MapView::fitView() {
   internals_->render();
 }
 
-QImage MapView::grabRendered() { return internals_->widget->grabFramebuffer(); }
+QImage MapView::grabRendered() {
+  internals_->renderNow();
+  return internals_->widget->grabFramebuffer();
+}
 
 }  // namespace tankside::gui
