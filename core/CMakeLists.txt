@@ -108,6 +108,3 @@ add_executable(tankside-cli cli/main.cpp)
 target_link_libraries(tankside-cli PRIVATE tankside_cli_app tankside_warnings)
 install(TARGETS tankside-cli RUNTIME DESTINATION bin)
 
-# GCC 12 reports a false dangling-pointer warning inside yaml-cpp's inline node code.
-set_source_files_properties(src/params/preset_file.cpp src/sim/scenario_loader.cpp
-                            PROPERTIES COMPILE_OPTIONS -Wno-dangling-pointer)

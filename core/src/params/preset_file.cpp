@@ -19,8 +19,8 @@ class PresetParser {
 
   void walk(const YAML::Node& node, const std::string& prefix) {
     for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node& key_node = it->first;
-      const YAML::Node& value_node = it->second;
+      const YAML::Node key_node = it->first;  // copies: the iterator hands out temporaries
+      const YAML::Node value_node = it->second;
       const int line = key_node.Mark().line + 1;
       if (!key_node.IsScalar() || key_node.Scalar().empty()) fail(line, "a key must be a name");
       const std::string key = prefix.empty() ? key_node.Scalar() : prefix + "." + key_node.Scalar();
