@@ -54,6 +54,14 @@ add_library(tankside_core
   src/log/proto_schema.cpp
   src/camera/camera_model.cpp
   src/camera/normalised_coordinate_map.cpp
+  src/camera/camera_calibration_file.cpp
+  src/laser/laser_options.cpp
+  src/laser/laser_parameters.cpp
+  src/laser/laser_rangefinder.cpp
+  src/laser/laser_scan.cpp
+  src/laser/rangefinder_accuracy_study.cpp
+  src/laser/two_group_partition.cpp
+  src/laser/undistorted_column_sampler.cpp
   src/sim/compass_model.cpp
   src/sim/downward_camera_renderer.cpp
   src/sim/floor_texture.cpp
@@ -90,6 +98,8 @@ add_library(tankside_cli_app STATIC
   cli/export_command.cpp
   cli/recover_command.cpp
   cli/slam_command.cpp
+  cli/laser_command.cpp
+  cli/laser_study_command.cpp
   cli/sim_command.cpp
 )
 target_include_directories(tankside_cli_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)

@@ -1,6 +1,7 @@
 #include "tankside/core/params/core_parameters.h"
 
 #include "tankside/core/features/feature_parameters.h"
+#include "tankside/core/laser/laser_parameters.h"
 #include "tankside/core/logging/log_parameters.h"
 #include "tankside/core/sim/sim_parameters.h"
 #include "tankside/core/slam/slam_parameters.h"
@@ -12,6 +13,7 @@ void defineCoreParameters(ParameterRegistry& registry) {
   defineSimParameters(registry);
   defineSlamParameters(registry);
   defineFeatureParameters(registry);
+  defineLaserParameters(registry);
 }
 
 }  // namespace tankside::core

@@ -28,6 +28,8 @@ constexpr float kFloorAlbedo = 150.0f;
 constexpr float kBackscatter[3] = {0.55f, 0.62f, 0.22f};
 constexpr float kWallTint[3] = {0.85f, 0.95f, 0.90f};
 constexpr float kSurfaceTint[3] = {1.05f, 1.15f, 0.80f};
+// Green paint or algae on a wall: bright in green, dark in blue and red, like the lasers.
+constexpr float kGreenPaintTint[3] = {0.30f, 1.45f, 0.20f};
 // How much green laser light the blue and red pixels pick up, and how much of the light
 // beyond a saturated green pixel bleeds into them (which makes the core of a close line white).
 constexpr float kLaserCrosstalk[3] = {0.25f, 1.0f, 0.08f};
@@ -45,6 +47,35 @@ inline std::uint8_t toByte(float v) {
   return static_cast<std::uint8_t>(std::clamp(v + 0.5f, 0.0f, 255.0f));
 }
 
+// Green marks on the walls, the kind a tank collects (tape, pipes, algae, painted markings):
+// blobs of 5-30 cm and thin stripes of 1-3 cm across, some of them horizontal like a laser
+// line. The same pattern for the same seed.
+cv::Mat greenPaint(cv::Size size, int count, std::uint64_t seed) {
+  cv::Mat paint = cv::Mat::zeros(size, CV_8UC1);
+  SimRandom random(seed);
+  const double texels_per_m = 1.0 / kWallTexelM;
+  for (int i = 0; i < count; ++i) {
+    const cv::Point centre(static_cast<int>(random.below(static_cast<std::uint64_t>(size.width))),
+                           static_cast<int>(random.below(static_cast<std::uint64_t>(size.height))));
+    if (random.bernoulli(0.5)) {
+      const double radius_m = random.uniform(0.025, 0.15);
+      const cv::Size axes(static_cast<int>(radius_m * texels_per_m),
+                          static_cast<int>(radius_m * random.uniform(0.4, 1.0) * texels_per_m));
+      cv::ellipse(paint, centre, axes, random.uniform(0.0, 180.0), 0.0, 360.0, cv::Scalar(255),
+                  cv::FILLED, cv::LINE_AA);
+    } else {
+      const double length_m = random.uniform(0.2, 1.2);
+      const double tilt_rad = random.bernoulli(0.5) ? 0.0 : random.uniform(-0.4, 0.4);
+      const cv::Point2d half(0.5 * length_m * texels_per_m * std::cos(tilt_rad),
+                             0.5 * length_m * texels_per_m * std::sin(tilt_rad));
+      const int thickness = std::max(1, static_cast<int>(random.uniform(0.01, 0.03) * texels_per_m));
+      cv::line(paint, cv::Point2d(centre) - half, cv::Point2d(centre) + half, cv::Scalar(255),
+               thickness, cv::LINE_AA);
+    }
+  }
+  return paint;
+}
+
 }  // namespace
 
 void LaserOptions::check() const {
@@ -55,6 +86,7 @@ void LaserOptions::check() const {
   requireRange(min_sigma_px, 0.2, 20.0, "laser min_sigma_px");
   requireRange(widening_px_per_m, 0.0, 20.0, "laser widening_px_per_m");
   requireRange(max_range_m, 0.05, 100.0, "laser max_range_m");
+  requireRange(lower_power_ratio, 0.0, 10.0, "laser lower_power_ratio");
 }
 
 void ForwardCameraOptions::check() const {
@@ -75,6 +107,14 @@ void ForwardCameraOptions::check() const {
   requireRange(noise_sigma_dn, 0.0, 50.0, "noise_sigma_dn");
   requireRange(glint_rate_hz, 0.0, 1000.0, "glint_rate_hz");
   requireRange(wall_contrast, 0.0, 2.0, "wall_contrast");
+  requireRange(backscatter, 0.0, 5.0, "backscatter");
+  requireRange(surface_brightness, 0.0, 20.0, "surface_brightness");
+  requireRange(caustics, 0.0, 5.0, "caustics");
+  requireRange(caustics_cell_m, 0.01, 5.0, "caustics_cell_m");
+  if (green_distractors < 0 || green_distractors > 1000) {
+    throw std::invalid_argument("forward camera: green_distractors " +
+                                std::to_string(green_distractors) + " is outside [0, 1000]");
+  }
 }
 
 ForwardCameraRenderer::ForwardCameraRenderer(const ForwardCameraOptions& options,
@@ -132,6 +172,7 @@ ForwardCameraRenderer::ForwardCameraRenderer(const ForwardCameraOptions& options
   // The laser's reflectance varies along the line but not within the few millimetres of its
   // own width; smoothing keeps each line profile a clean Gaussian across the rows.
   cv::GaussianBlur(wall_texture_, wall_reflectance_, cv::Size(0, 0), 3.0);
+  wall_paint_ = greenPaint(wall, options_.green_distractors, deriveSeed(seed, 6));
 
   // Per-channel transmission by distance: red is absorbed by the water itself, all channels
   // by the turbidity.
@@ -183,7 +224,8 @@ void ForwardCameraRenderer::castColumns(const Pose2& world_from_camera) {
       // Line irradiance falls as 1 / r (the fan spreads the power along a longer line), the
       // water takes its share twice (out and back), a wall seen obliquely returns less, and
       // a wider line spreads the same energy over more rows.
-      col.peak_dn[k] = static_cast<float>(laser.peak_dn_at_1m / r * std::exp(-2.0 * c * r) *
+      const double power = k == 0 ? 1.0 : laser.lower_power_ratio;
+      col.peak_dn[k] = static_cast<float>(power * laser.peak_dn_at_1m / r * std::exp(-2.0 * c * r) *
                                           (0.3 + 0.7 * hit->cos_incidence) * albedo *
                                           laser.min_sigma_px / sigma);
       col.inv_sigma[k] = static_cast<float>(1.0 / sigma);
@@ -199,7 +241,12 @@ void ForwardCameraRenderer::renderBackground(cv::Mat& half) const {
   const float inv_texel = static_cast<float>(1.0 / kWallTexelM);
   const float wrap = static_cast<float>(kWallTexelM * kWallTextureCols);
   float back[3];
-  for (int ch = 0; ch < 3; ++ch) back[ch] = kBackscatter[ch] * static_cast<float>(options_.ambient_dn);
+  for (int ch = 0; ch < 3; ++ch) {
+    back[ch] = kBackscatter[ch] * static_cast<float>(options_.ambient_dn * options_.backscatter);
+  }
+  const float surface = static_cast<float>(options_.surface_brightness);
+  const bool caustics = options_.caustics > 0.0;
+  const bool paint = options_.green_distractors > 0;
   std::size_t p = 0;
   for (int r = 0; r < half.rows; ++r) {
     auto* out = half.ptr<std::uint8_t>(r);
@@ -215,21 +262,27 @@ void ForwardCameraRenderer::renderBackground(cv::Mat& half) const {
       float lit[3];
       if (height < 0.0f) {
         // The ray meets the floor before the wall.
-        distance = cam_height / px.y * px.ray_scale;
-        const float light = ambient * kFloorAlbedo * 0.3f;
+        const float ahead_m = cam_height / px.y;
+        distance = ahead_m * px.ray_scale;
+        float light = ambient * kFloorAlbedo * 0.3f;
+        if (caustics) light *= causticGain(col.s_m + ahead_m, ahead_m * 0.7f);
         for (int ch = 0; ch < 3; ++ch) lit[ch] = light * kWallTint[ch];
       } else if (height > depth) {
         // The underside of the surface, brighter than any wall.
         distance = (depth - cam_height) / -px.y * px.ray_scale;
-        for (int ch = 0; ch < 3; ++ch) lit[ch] = 1.4f * ambient * kMeanAlbedo * kSurfaceTint[ch];
+        for (int ch = 0; ch < 3; ++ch) lit[ch] = surface * ambient * kMeanAlbedo * kSurfaceTint[ch];
       } else {
         float s = std::fmod(col.s_m, wrap);
         const int tc = std::min(static_cast<int>(s * inv_texel), kWallTextureCols - 1);
         const int tr = std::min(static_cast<int>(height * inv_texel), kWallTextureRows - 1);
         const float albedo = wall_texture_.ptr<std::uint8_t>(tr)[tc];
         // Daylight from above: walls are brighter towards the surface.
-        const float light = ambient * albedo * (0.3f + 0.7f * height / depth);
-        for (int ch = 0; ch < 3; ++ch) lit[ch] = light * kWallTint[ch];
+        float light = ambient * albedo * (0.3f + 0.7f * height / depth);
+        if (caustics) light *= causticGain(s, height);
+        const float green = paint ? wall_paint_.ptr<std::uint8_t>(tr)[tc] / 255.0f : 0.0f;
+        for (int ch = 0; ch < 3; ++ch) {
+          lit[ch] = light * (kWallTint[ch] + green * (kGreenPaintTint[ch] - kWallTint[ch]));
+        }
       }
       const int d_cm = std::min(static_cast<int>(distance * 100.0f), kTransmissionCm);
       for (int ch = 0; ch < 3; ++ch) {
@@ -238,6 +291,18 @@ void ForwardCameraRenderer::renderBackground(cv::Mat& half) const {
       }
     }
   }
+}
+
+float ForwardCameraRenderer::causticGain(float a_m, float b_m) const {
+  // Three wave trains crossing at 120 degrees, drifting with time: where their crests meet,
+  // the surface focuses daylight into the bright, sharp network that caustics are.
+  const float k = static_cast<float>(2.0 * kPi / options_.caustics_cell_m);
+  const float t = static_cast<float>(time_s_);
+  const float w1 = std::cos(k * a_m + 1.3f * t);
+  const float w2 = std::cos(k * (-0.5f * a_m + 0.866f * b_m) + 1.7f * t + 1.0f);
+  const float w3 = std::cos(k * (-0.5f * a_m - 0.866f * b_m) + 1.1f * t + 2.0f);
+  const float crest = std::max(0.0f, (w1 + w2 + w3 - 0.8f) / 2.2f);
+  return 1.0f + static_cast<float>(options_.caustics) * 3.0f * crest * crest;
 }
 
 void ForwardCameraRenderer::renderLasers(cv::Mat& image) {
@@ -313,6 +378,7 @@ void ForwardCameraRenderer::renderGlints(cv::Mat& image) {
 
 cv::Mat ForwardCameraRenderer::render(const Pose2& world_from_body) {
   castColumns(worldFromCamera(world_from_body));
+  time_s_ += 1.0 / options_.rate_hz;
   cv::Mat half(half_size_, CV_8UC3);
   renderBackground(half);
   cv::Mat image;

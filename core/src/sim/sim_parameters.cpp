@@ -104,6 +104,11 @@ const std::vector<SimParameter>& simParameters() {
     t.real("sim.forward.noise_sigma_dn", SIM_FIELD(forward.noise_sigma_dn), "DN", 0, 50, "sensor noise per pixel and channel");
     t.real("sim.forward.glint_rate_hz", SIM_FIELD(forward.glint_rate_hz), "Hz", 0, 1000, "specular glints on the laser lines per second");
     t.real("sim.forward.wall_contrast", SIM_FIELD(forward.wall_contrast), "", 0, 2, "texture contrast of the tank walls; 0 paints them plain");
+    t.real("sim.forward.surface_brightness", SIM_FIELD(forward.surface_brightness), "", 0, 20, "the water surface seen from below, relative to a wall near it");
+    t.real("sim.forward.caustics", SIM_FIELD(forward.caustics), "", 0, 5, "strength of the moving caustic light on walls and floor; 0 for none");
+    t.real("sim.forward.caustics_cell_m", SIM_FIELD(forward.caustics_cell_m), "m", 0.01, 5, "size of one cell of the caustic network");
+    t.integer("sim.forward.green_distractors", SIM_FIELD(forward.green_distractors), "", 0, 1000, "green patches and stripes painted on the walls");
+    t.real("sim.water.backscatter", SIM_FIELD(forward.backscatter), "", 0, 5, "veiling light: the water's own blue-green glow; 0 in air");
     t.real("sim.water.depth_m", SIM_FIELD(forward.water_depth_m), "m", 0.01, 20, "water depth: the walls end at the surface");
     t.real("sim.water.attenuation_per_m", SIM_FIELD(forward.attenuation_per_m), "1/m", 0, 20, "turbidity: beam attenuation of green light");
 
@@ -113,6 +118,7 @@ const std::vector<SimParameter>& simParameters() {
     t.real("sim.laser.peak_dn_at_1m", SIM_FIELD(forward.laser.peak_dn_at_1m), "DN", 0, 1e5, "line peak on a mid-grey wall 1 m away; above 255 saturates");
     t.real("sim.laser.min_sigma_px", SIM_FIELD(forward.laser.min_sigma_px), "px", 0.2, 20, "line profile sigma near the camera");
     t.real("sim.laser.widening_px_per_m", SIM_FIELD(forward.laser.widening_px_per_m), "px/m", 0, 20, "growth of the line sigma with distance (scattering)");
+    t.real("sim.laser.lower_power_ratio", SIM_FIELD(forward.laser.lower_power_ratio), "", 0, 10, "power of the lower laser relative to the upper one");
     t.real("sim.laser.max_range_m", SIM_FIELD(forward.laser.max_range_m), "m", 0.05, 100, "no line is seen beyond this distance");
 
     t.real("sim.downward.rate_hz", SIM_FIELD(downward.rate_hz), "Hz", 0.1, 1000, "downward camera frame rate");

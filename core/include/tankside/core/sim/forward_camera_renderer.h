@@ -31,6 +31,7 @@ struct LaserOptions {
   double min_sigma_px = 1.0;         // line profile sigma close to the camera
   double widening_px_per_m = 0.5;    // forward scattering widens the line with distance
   double max_range_m = 8.0;          // no line is seen beyond this
+  double lower_power_ratio = 1.0;    // the lower laser's power relative to the upper one's
 
   void check() const;
 };
@@ -49,6 +50,11 @@ struct ForwardCameraOptions {
   double noise_sigma_dn = 2.0;
   double glint_rate_hz = 0.5;        // specular glints on the lines, on average per second
   double wall_contrast = 1.0;        // 0: plain walls; 1: blotchy, grainy concrete
+  double backscatter = 1.0;          // veiling light: the water's own glow; 0 in air
+  double surface_brightness = 1.4;   // the surface seen from below, relative to a wall
+  double caustics = 0.0;             // strength of moving caustic light on walls and floor
+  double caustics_cell_m = 0.12;     // size of one cell of the caustic network
+  int green_distractors = 0;         // green patches and stripes painted on the walls
   LaserOptions laser;
 
   void check() const;
@@ -94,6 +100,8 @@ class ForwardCameraRenderer {
   void renderBackground(cv::Mat& half) const;
   void renderLasers(cv::Mat& image);
   void renderGlints(cv::Mat& image);
+  // Relative caustic light at wall arc length s and height h (or floor x, y) at time t.
+  float causticGain(float a_m, float b_m) const;
 
   ForwardCameraOptions options_;
   const TankGeometry& tank_;
@@ -106,6 +114,8 @@ class ForwardCameraRenderer {
   cv::Size half_size_;
   cv::Mat wall_texture_;        // CV_8UC1, rows: height above floor, cols: arc length (wraps)
   cv::Mat wall_reflectance_;    // the same, smoothed to the scale of a laser line's width
+  cv::Mat wall_paint_;          // CV_8UC1, same layout: 255 where green paint covers the wall
+  double time_s_ = 0.0;         // advances by one frame period per render
   std::vector<float> transmission_[3];  // per channel, by distance in centimetres
   double grid_x0_ = 0.0;
   double grid_dx_ = 0.0;

@@ -1,0 +1,259 @@
+#include "tankside/core/camera/camera_calibration_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <yaml-cpp/yaml.h>
+
+namespace tankside::core {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& where, const std::string& reason) {
+  throw CalibrationFileError(where + ": " + reason);
+}
+
+// The intrinsics and distortion checked the same way for both formats. `where(field)` says
+// where a field is, for messages.
+template <typename Where>
+CameraModel buildModel(double width, double height, const std::vector<double>& k,
+                       const std::vector<double>& d, Where where) {
+  if (!(width >= 1 && width <= 65535 && width == std::floor(width))) {
+    fail(where("image_width"), "image_width must be a whole number of pixels in [1, 65535]");
+  }
+  if (!(height >= 1 && height <= 65535 && height == std::floor(height))) {
+    fail(where("image_height"), "image_height must be a whole number of pixels in [1, 65535]");
+  }
+  if (k.size() != 9) {
+    fail(where("camera_matrix"), "camera_matrix: expected 9 numbers (3x3), got " + std::to_string(k.size()));
+  }
+  for (double v : k) {
+    if (!std::isfinite(v)) fail(where("camera_matrix"), "camera_matrix: a value is not finite");
+  }
+  if (k[1] != 0.0) fail(where("camera_matrix"), "camera_matrix: skew (row 1, column 2) must be 0");
+  if (k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0) {
+    fail(where("camera_matrix"), "camera_matrix: the last row must be [0, 0, 1] and element (2, 1) 0");
+  }
+  if (!(k[0] > 0.0) || !(k[4] > 0.0)) {
+    fail(where("camera_matrix"), "camera_matrix: focal lengths fx and fy must be positive");
+  }
+  if (d.size() != 4 && d.size() != 5) {
+    fail(where("distortion_coefficients"),
+         "distortion_coefficients: plumb_bob needs 4 or 5 numbers (k1 k2 p1 p2 [k3]), got " +
+             std::to_string(d.size()));
+  }
+  for (double v : d) {
+    if (!std::isfinite(v)) fail(where("distortion_coefficients"), "distortion_coefficients: a value is not finite");
+  }
+  CameraIntrinsics intrinsics;
+  intrinsics.width_px = static_cast<int>(width);
+  intrinsics.height_px = static_cast<int>(height);
+  intrinsics.fx_px = k[0];
+  intrinsics.cx_px = k[2];
+  intrinsics.fy_px = k[4];
+  intrinsics.cy_px = k[5];
+  PlumbBobDistortion distortion{d[0], d[1], d[2], d[3], d.size() == 5 ? d[4] : 0.0};
+  try {
+    return CameraModel(intrinsics, distortion);
+  } catch (const std::invalid_argument& e) {
+    fail(where("camera_matrix"), e.what());
+  }
+}
+
+// ---- ROS camera_info YAML --------------------------------------------------------------
+
+class RosReader {
+ public:
+  RosReader(const YAML::Node& root, std::string source) : root_(root), source_(std::move(source)) {}
+
+  std::string where(const YAML::Node& node) const {
+    return node.IsDefined() && node.Mark().line >= 0
+               ? source_ + ":" + std::to_string(node.Mark().line + 1)
+               : source_;
+  }
+  std::string whereField(const std::string& field) const {
+    const YAML::Node node = root_[field];
+    return node.IsDefined() ? where(node) : source_;
+  }
+
+  YAML::Node required(const std::string& field) const {
+    const YAML::Node node = root_[field];
+    if (!node.IsDefined() || node.IsNull()) fail(source_, field + ": missing");
+    return node;
+  }
+
+  double number(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(where(node), field + ": expected a number");
+    try {
+      return node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(where(node), field + ": '" + node.Scalar() + "' is not a number");
+    }
+  }
+
+  // A {rows, cols, data} matrix; rows x cols must match the data's length.
+  std::vector<double> matrix(const std::string& field) const {
+    const YAML::Node node = required(field);
+    if (!node.IsMap()) fail(where(node), field + ": expected a map with rows, cols and data");
+    const YAML::Node data = node["data"];
+    if (!data.IsDefined() || !data.IsSequence()) fail(where(node), field + ".data: expected a list of numbers");
+    std::vector<double> values;
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      values.push_back(number(data[i], field + ".data[" + std::to_string(i) + "]"));
+    }
+    const YAML::Node rows = node["rows"];
+    const YAML::Node cols = node["cols"];
+    if (rows.IsDefined() && cols.IsDefined()) {
+      const double r = number(rows, field + ".rows");
+      const double c = number(cols, field + ".cols");
+      if (r * c != static_cast<double>(values.size())) {
+        fail(where(data), field + ".data: rows x cols is " + std::to_string(static_cast<long>(r * c)) +
+                              " but " + std::to_string(values.size()) + " numbers are given");
+      }
+    }
+    return values;
+  }
+
+  CameraModel read() const {
+    if (!root_.IsMap()) fail(source_, "expected a ROS camera_info map (image_width, camera_matrix, ...)");
+    const double width = number(required("image_width"), "image_width");
+    const double height = number(required("image_height"), "image_height");
+    const std::vector<double> k = matrix("camera_matrix");
+    const YAML::Node model = root_["distortion_model"];
+    if (model.IsDefined() && !model.IsNull()) {
+      if (!model.IsScalar() || model.Scalar() != "plumb_bob") {
+        fail(where(model), "distortion_model: only plumb_bob is supported, not '" +
+                               (model.IsScalar() ? model.Scalar() : std::string("?")) + "'");
+      }
+    }
+    const std::vector<double> d = matrix("distortion_coefficients");
+    return buildModel(width, height, k, d, [this](const std::string& f) { return whereField(f); });
+  }
+
+ private:
+  YAML::Node root_;
+  std::string source_;
+};
+
+CameraModel parseRos(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail(source + ":" + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
+  }
+  return RosReader(root, source).read();
+}
+
+// ---- OpenCV FileStorage ---------------------------------------------------------------
+
+std::vector<double> storageMatrix(const cv::FileNode& node, const std::string& field,
+                                  const std::string& source) {
+  if (node.empty()) fail(source, field + ": missing");
+  cv::Mat m;
+  try {
+    if (node.isSeq()) {
+      std::vector<double> values;
+      node >> values;
+      return values;
+    }
+    node >> m;
+  } catch (const cv::Exception& e) {
+    fail(source, field + ": not a matrix (" + e.err + ")");
+  }
+  if (m.empty()) fail(source, field + ": expected an opencv-matrix with rows, cols, dt and data");
+  cv::Mat doubles;
+  m.convertTo(doubles, CV_64F);
+  doubles = doubles.reshape(1, 1);
+  return std::vector<double>(doubles.begin<double>(), doubles.end<double>());
+}
+
+double storageNumber(const cv::FileNode& node, const std::string& field, const std::string& source) {
+  if (node.empty()) fail(source, field + ": missing");
+  if (!node.isReal() && !node.isInt()) fail(source, field + ": expected a number");
+  return node.real();
+}
+
+CameraModel parseFileStorage(const std::string& text, const std::string& source) {
+  cv::FileStorage storage;
+  try {
+    storage.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+  } catch (const cv::Exception& e) {
+    fail(source, "not a valid OpenCV FileStorage file: " + e.err);
+  }
+  if (!storage.isOpened()) fail(source, "not a valid OpenCV FileStorage file");
+  const cv::FileNode root = storage.root();
+  const double width = storageNumber(root["image_width"], "image_width", source);
+  const double height = storageNumber(root["image_height"], "image_height", source);
+  const std::vector<double> k = storageMatrix(root["camera_matrix"], "camera_matrix", source);
+  const std::vector<double> d =
+      storageMatrix(root["distortion_coefficients"], "distortion_coefficients", source);
+  return buildModel(width, height, k, d, [&source](const std::string&) { return source; });
+}
+
+bool looksLikeFileStorage(const std::string& text) {
+  const std::size_t start = text.find_first_not_of(" \t\r\n");
+  if (start == std::string::npos) return false;
+  return text.compare(start, 6, "%YAML:") == 0 || text.compare(start, 5, "<?xml") == 0 ||
+         text.compare(start, 16, "<opencv_storage>") == 0;
+}
+
+}  // namespace
+
+CameraModel parseCameraCalibration(const std::string& text, const std::string& source) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) fail(source, "the file is empty");
+  return looksLikeFileStorage(text) ? parseFileStorage(text, source) : parseRos(text, source);
+}
+
+CameraModel readCameraCalibration(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open the calibration file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) fail(path, "cannot read the calibration file");
+  return parseCameraCalibration(text.str(), path);
+}
+
+std::string rosCameraInfoYaml(const CameraModel& camera, const std::string& camera_name) {
+  const CameraIntrinsics& k = camera.intrinsics();
+  const PlumbBobDistortion& d = camera.distortion();
+  std::ostringstream out;
+  out << std::setprecision(12);
+  auto list = [&out](std::initializer_list<double> values) {
+    out << "[";
+    bool first = true;
+    for (double v : values) {
+      out << (first ? "" : ", ") << v;
+      first = false;
+    }
+    out << "]\n";
+  };
+  out << "image_width: " << k.width_px << "\n";
+  out << "image_height: " << k.height_px << "\n";
+  out << "camera_name: " << camera_name << "\n";
+  out << "camera_matrix:\n  rows: 3\n  cols: 3\n  data: ";
+  list({k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0});
+  out << "distortion_model: plumb_bob\n";
+  out << "distortion_coefficients:\n  rows: 1\n  cols: 5\n  data: ";
+  list({d.k1, d.k2, d.p1, d.p2, d.k3});
+  out << "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: ";
+  list({1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0});
+  out << "projection_matrix:\n  rows: 3\n  cols: 4\n  data: ";
+  list({k.fx_px, 0.0, k.cx_px, 0.0, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 0.0, 1.0, 0.0});
+  return out.str();
+}
+
+void writeRosCameraInfo(const std::string& path, const CameraModel& camera,
+                        const std::string& camera_name) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) fail(path, "cannot create the calibration file");
+  out << rosCameraInfoYaml(camera, camera_name);
+  out.flush();
+  if (!out) fail(path, "cannot write the calibration file");
+}
+
+}  // namespace tankside::core
