@@ -5,6 +5,8 @@
 #include <numeric>
 #include <optional>
 
+#include <Eigen/Dense>
+
 #include "tankside/core/laser/two_group_partition.h"
 
 namespace tankside::core {
@@ -18,7 +20,9 @@ constexpr double kAmbiguityRatio = 0.8;   // a rival pair this strong makes a co
 constexpr double kRivalSeparationPx = 1.5;
 constexpr double kNoiseThresholdSigmas = 5.0;
 
-double median(std::vector<double> values) {
+// The median of `values`, reordering them.
+template <typename T>
+double medianInPlace(std::vector<T>& values) {
   const std::size_t mid = values.size() / 2;
   std::nth_element(values.begin(), values.begin() + static_cast<long>(mid), values.end());
   double m = values[mid];
@@ -28,11 +32,15 @@ double median(std::vector<double> values) {
   return m;
 }
 
+double median(std::vector<double> values) { return medianInPlace(values); }
+
 // One candidate line crossing in a column profile.
 struct Ridge {
   double row = 0.0;        // sub-pixel, index into the profile
   double contrast = 0.0;   // above the brighter side's background
   double row_sigma = 0.0;  // uncertainty of row from the profile's noise
+  int peak = 0;            // the strongest pixel, index into the profile
+  int far_row = -1;        // partners: the background row away from the known line
 };
 
 // What one column says about its segment.
@@ -101,7 +109,7 @@ LaserRangefinder::LaserRangefinder(const CameraModel& camera, const LaserRangefi
     row_end = std::min(k.height_px, static_cast<int>(std::ceil(k.cy_px + reach + margin)) + 1);
     if (row_end <= row_begin) row_end = std::min(k.height_px, row_begin + 1);
   }
-  sampler_ = UndistortedColumnSampler(camera_, std::move(columns), row_begin, row_end);
+  sampler_ = UndistortedColumnSampler(camera_, std::move(columns), row_begin, row_end, column_width_px_);
 }
 
 std::vector<double> LaserRangefinder::columnsOf(int segment) const {
@@ -217,6 +225,10 @@ struct PairGeometry {
 struct PairChoice {
   bool found = false;
   bool ambiguous = false;
+  double top_row = 0.0;     // profile indices of the two lines
+  double bottom_row = 0.0;
+  std::size_t ridge_a = 0;  // the pair's two ridges in the list searched
+  std::size_t ridge_b = 0;
   double separation_px = 0.0;
   double midpoint_px = 0.0;
   double separation_sigma_px = 0.0;  // from the two centres' noise
@@ -245,6 +257,10 @@ PairChoice pickPair(const std::vector<Ridge>& ridges, int row_offset, const Pair
         best_c = c;
         choice.separation_px = sep;
         choice.midpoint_px = mid;
+        choice.top_row = top - row_offset;
+        choice.bottom_row = bottom - row_offset;
+        choice.ridge_a = a;
+        choice.ridge_b = c;
       }
     }
   }
@@ -285,22 +301,43 @@ class ProfileSearch {
     if (hi_ - lo_ < 3) return {};
     prepare();
     const double threshold = std::max(min_contrast_dn, kNoiseThresholdSigmas * 0.85 * pixel_sigma_);
-    const std::vector<Ridge> ridges = findRidges(threshold);
+    std::vector<Ridge> ridges = findRidges(threshold);
+    // The colour test costs samples of all three channels, so it is put to the pair found
+    // rather than to every ridge; a ridge that fails it leaves and the pair is chosen again.
+    PairChoice pair;
+    while (true) {
+      pair = pickPair(ridges, sampler_.rowBegin(), geometry);
+      if (!pair.found) break;
+      const bool a_green = isGreen(ridges[pair.ridge_a]);
+      const bool b_green = isGreen(ridges[pair.ridge_b]);
+      if (a_green && b_green) break;
+      // Erase the later index first so that the earlier one stays valid.
+      const std::size_t later = std::max(pair.ridge_a, pair.ridge_b);
+      const std::size_t earlier = std::min(pair.ridge_a, pair.ridge_b);
+      const bool later_green = later == pair.ridge_a ? a_green : b_green;
+      const bool earlier_green = earlier == pair.ridge_a ? a_green : b_green;
+      if (!later_green) ridges.erase(ridges.begin() + static_cast<long>(later));
+      if (!earlier_green) ridges.erase(ridges.begin() + static_cast<long>(earlier));
+    }
+    if (!pair.found) {
+      ridges.erase(std::remove_if(ridges.begin(), ridges.end(), [&](const Ridge& r) { return !isGreen(r); }),
+                   ridges.end());
+    }
     *any_ridge = !ridges.empty();
-    PairChoice pair = pickPair(ridges, sampler_.rowBegin(), geometry);
     // One line is clear and the other is not (a dimmer laser, or one masked by the bright
     // one's flank): look for the partner just where the geometry puts it.
     for (std::size_t k = 0; !pair.found && k < std::min<std::size_t>(2, ridges.size()); ++k) {
       const std::optional<Ridge> partner = findPartner(ridges[k], geometry, threshold);
       if (partner) pair = pickPair({ridges[k], *partner}, sampler_.rowBegin(), geometry);
     }
+    if (pair.found) refineOverlappingPair(pair);
     return pair;
   }
 
  private:
   float mean(int a, int e) const {  // rows [a, e)
-    return static_cast<float>((scratch_.prefix[static_cast<std::size_t>(e)] - scratch_.prefix[static_cast<std::size_t>(a)]) /
-                              (e - a));
+    return (scratch_.prefix[static_cast<std::size_t>(e)] - scratch_.prefix[static_cast<std::size_t>(a)]) /
+           static_cast<float>(e - a);
   }
   float leftSide(int i) const { return mean(i - h_ - kSideWindowPx + 1, i - h_ + 1); }
   float rightSide(int i) const { return mean(i + h_, i + h_ + kSideWindowPx); }
@@ -310,7 +347,7 @@ class ProfileSearch {
     scratch_.smooth.resize(rows);
     scratch_.ridge.resize(rows);
     scratch_.prefix.resize(rows + 1);
-    scratch_.prefix[static_cast<std::size_t>(first_)] = 0.0;
+    scratch_.prefix[static_cast<std::size_t>(first_)] = 0.0f;
     for (int i = first_; i < last_; ++i) {
       scratch_.prefix[static_cast<std::size_t>(i) + 1] = scratch_.prefix[static_cast<std::size_t>(i)] + g_[i];
     }
@@ -321,11 +358,12 @@ class ProfileSearch {
       scratch_.smooth[static_cast<std::size_t>(i)] = 0.25f * (g_[i - 1] + 2.0f * g_[i] + g_[i + 1]);
       scratch_.ridge[static_cast<std::size_t>(i)] =
           scratch_.smooth[static_cast<std::size_t>(i)] - std::max(leftSide(i), rightSide(i));
-      scratch_.noise.push_back(std::abs(g_[i] - 0.5 * (g_[i - 1] + g_[i + 1])));
+      // Every other row is plenty for a robust noise level.
+      if ((i & 1) == 0) scratch_.noise.push_back(std::abs(g_[i] - 0.5f * (g_[i - 1] + g_[i + 1])));
     }
     // The profile's noise and clutter, robustly (lines cover only a few rows): the second
     // difference has 1.5 times the pixel variance, the ridge statistic about 0.7 of it.
-    pixel_sigma_ = 1.4826 * median(scratch_.noise) / std::sqrt(1.5);
+    pixel_sigma_ = scratch_.noise.empty() ? 0.0 : 1.4826 * medianInPlace(scratch_.noise) / std::sqrt(1.5);
   }
 
   // White light (caustics, the lit surface, glare, grey wall texture) brightens blue and red
@@ -347,9 +385,14 @@ class ProfileSearch {
     return !(green_excess > 0.0f && other_excess > options_.max_colour_ratio * green_excess);
   }
 
+  bool isGreen(const Ridge& r) const {
+    return r.far_row >= 0 ? looksGreen(r.peak, r.far_row, r.far_row) : looksGreen(r.peak, r.peak - h_ - 1, r.peak + h_ + 1);
+  }
+
   Ridge makeRidge(int i, float contrast, float background) const {
     const float* smooth = scratch_.smooth.data();
     Ridge r;
+    r.peak = i;
     r.row = ridgeCentre(g_, smooth, i, first_, last_, background);
     r.contrast = contrast;
     // A three-point peak fit moves by about 0.4 sigma / curvature for noise sigma per pixel.
@@ -363,7 +406,6 @@ class ProfileSearch {
     const float* ridge = scratch_.ridge.data();
     for (int i = lo_ + 1; i + 1 < hi_; ++i) {
       if (!(ridge[i] >= threshold && ridge[i] >= ridge[i - 1] && ridge[i] > ridge[i + 1])) continue;
-      if (!looksGreen(i, i - h_ - 1, i + h_ + 1)) continue;
       ridges.push_back(makeRidge(i, ridge[i], std::min(leftSide(i), rightSide(i))));
     }
     std::sort(ridges.begin(), ridges.end(), [](const Ridge& a, const Ridge& c) { return a.contrast > c.contrast; });
@@ -396,9 +438,86 @@ class ProfileSearch {
         const int far_row = partner_below ? i + h_ + 1 : i - h_ - 1;
         if (!looksGreen(i, far_row, far_row)) continue;
         best = makeRidge(i, contrast, far_side);
+        best->far_row = far_row;
       }
     }
     return best;
+  }
+
+  // Far away the two lines widen and their flanks overlap, which pulls each peak towards the
+  // other and makes the separation too small. There both are fitted at once: two Gaussians
+  // of one width on a linear background, by Gauss-Newton from the peak estimates.
+  void refineOverlappingPair(PairChoice& pair) const {
+    const int top = static_cast<int>(std::lround(pair.top_row));
+    const int bottom = static_cast<int>(std::lround(pair.bottom_row));
+    const float* smooth = scratch_.smooth.data();
+    auto widthAt = [&](int i) {
+      const double peak = smooth[i] - std::min(leftSide(i), rightSide(i));
+      const double curvature = 2.0 * smooth[i] - smooth[i - 1] - smooth[i + 1];
+      return curvature > 0.0 && peak > 0.0 ? std::sqrt(peak / curvature) : 1.0;
+    };
+    if (top <= lo_ || bottom >= hi_ - 1) return;
+    const double sigma0 = std::clamp(0.5 * (widthAt(top) + widthAt(bottom)), 0.7, 8.0);
+    const double sep = pair.bottom_row - pair.top_row;
+    if (sep > 7.0 * sigma0) return;  // the flanks do not reach each other
+    const int a = std::max(first_, static_cast<int>(std::floor(pair.top_row - 3.0 * sigma0 - 2.0)));
+    const int e = std::min(last_, static_cast<int>(std::ceil(pair.bottom_row + 3.0 * sigma0 + 2.0)) + 1);
+    for (int i = a; i < e; ++i) {
+      if (g_[i] >= kSaturatedDn) return;  // clipped peaks are not Gaussians
+    }
+    const int n = e - a;
+    if (n < 10) return;
+    const double mid = 0.5 * (pair.top_row + pair.bottom_row);
+    // p = [background, slope, amplitude 1, centre 1, amplitude 2, centre 2, sigma]
+    Eigen::Matrix<double, 7, 1> p;
+    const double base = std::min(g_[a], g_[e - 1]);
+    p << base, 0.0, std::max(1.0, g_[top] - base), pair.top_row,
+        std::max(1.0, g_[bottom] - base), pair.bottom_row, sigma0;
+    Eigen::Matrix<double, 7, 7> jtj;
+    double residual_sq = 0.0;
+    for (int iteration = 0; iteration < 8; ++iteration) {
+      jtj.setZero();
+      Eigen::Matrix<double, 7, 1> jtr = Eigen::Matrix<double, 7, 1>::Zero();
+      residual_sq = 0.0;
+      for (int i = a; i < e; ++i) {
+        const double v = i;
+        const double inv_s2 = 1.0 / (p[6] * p[6]);
+        const double d1 = v - p[3];
+        const double d2 = v - p[5];
+        const double g1 = std::exp(-0.5 * d1 * d1 * inv_s2);
+        const double g2 = std::exp(-0.5 * d2 * d2 * inv_s2);
+        const double model = p[0] + p[1] * (v - mid) + p[2] * g1 + p[4] * g2;
+        const double r = g_[i] - model;
+        Eigen::Matrix<double, 7, 1> j;
+        j << 1.0, v - mid, g1, p[2] * g1 * d1 * inv_s2, g2, p[4] * g2 * d2 * inv_s2,
+            (p[2] * g1 * d1 * d1 + p[4] * g2 * d2 * d2) * inv_s2 / p[6];
+        jtj += j * j.transpose();
+        jtr += j * r;
+        residual_sq += r * r;
+      }
+      Eigen::Matrix<double, 7, 7> damped = jtj;
+      damped.diagonal() *= 1.0 + 1e-3;
+      const Eigen::Matrix<double, 7, 1> step = damped.ldlt().solve(jtr);
+      if (!step.allFinite()) return;
+      p += step;
+      p[6] = std::clamp(p[6], 0.5, 12.0);
+      if (step.segment<2>(3).cwiseAbs().maxCoeff() < 1e-3 && std::abs(step[5]) < 1e-3) break;
+    }
+    // Keep the fit only when it stays a pair of bright lines near where they were found.
+    if (!(p[2] > 0.0 && p[4] > 0.0 && std::abs(p[3] - pair.top_row) < 1.5 && std::abs(p[5] - pair.bottom_row) < 1.5 &&
+          p[5] > p[3])) {
+      return;
+    }
+    const Eigen::Matrix<double, 7, 7> covariance = jtj.ldlt().solve(Eigen::Matrix<double, 7, 7>::Identity()) *
+                                                   (residual_sq / std::max(1, n - 7));
+    const double var_sep = covariance(3, 3) + covariance(5, 5) - 2.0 * covariance(3, 5);
+    if (!(var_sep >= 0.0) || !std::isfinite(var_sep)) return;
+    const double offset = pair.midpoint_px - 0.5 * (pair.top_row + pair.bottom_row);
+    pair.top_row = p[3];
+    pair.bottom_row = p[5];
+    pair.separation_px = p[5] - p[3];
+    pair.midpoint_px = 0.5 * (p[3] + p[5]) + offset;
+    pair.separation_sigma_px = std::sqrt(var_sep);
   }
 
   const float* g_;
@@ -424,7 +543,6 @@ LaserScan LaserRangefinder::measureRefined(const cv::Mat& frame_bgr) {
   const CameraIntrinsics& k = camera_.intrinsics();
   const int rows = sampler_.rowCount();
   const int m = options_.columns_per_segment;
-  const int w = column_width_px_;
   const int h = static_cast<int>(std::lround(options_.line_halfwidth_px));
   PairGeometry geometry;
   geometry.cy_px = k.cy_px;
@@ -435,7 +553,7 @@ LaserScan LaserRangefinder::measureRefined(const cv::Mat& frame_bgr) {
   geometry.tolerance_fraction = options_.midline_tolerance_fraction;
   const int need = std::max(2, static_cast<int>(std::ceil(options_.min_column_fraction * m - 1e-9)));
 
-  profile_.assign(static_cast<std::size_t>(rows) * static_cast<std::size_t>(m + 1), 0.0f);
+  profile_.assign(static_cast<std::size_t>(rows), 0.0f);
   std::vector<ColumnFinding> findings(static_cast<std::size_t>(m));
   std::vector<double> seps;
   std::vector<double> offsets;
@@ -450,24 +568,15 @@ LaserScan LaserRangefinder::measureRefined(const cv::Mat& frame_bgr) {
     for (int j = 0; j < m; ++j) {
       ColumnFinding& finding = findings[static_cast<std::size_t>(j)];
       finding = ColumnFinding{};
-      float* g = profile_.data() + static_cast<std::size_t>(j) * rows;
-      const int base = (segment.index * m + j) * w;
-      int first = 0;
-      int last = rows;
-      for (int c = 0; c < w; ++c) {
-        first = std::max(first, sampler_.firstInside(base + c));
-        last = std::min(last, sampler_.lastInside(base + c));
-      }
+      const int profile = segment.index * m + j;
+      const float* g = green_.data() + static_cast<std::size_t>(profile) * rows;
+      const int first = sampler_.firstInside(profile);
+      const int last = sampler_.lastInside(profile);
       seg_first = std::max(seg_first, first);
       seg_last = std::min(seg_last, last);
       if (last - first < 2 * (h + kSideWindowPx) + 3) continue;
       inside = true;
-      for (int i = first; i < last; ++i) {
-        float sum = 0.0f;
-        for (int c = 0; c < w; ++c) sum += green_[static_cast<std::size_t>(base + c) * rows + i];
-        g[i] = sum / static_cast<float>(w);
-      }
-      ProfileSearch search(g, first, last, base, w, frame_bgr, sampler_, options_, scratch_);
+      ProfileSearch search(g, first, last, profile, 1, frame_bgr, sampler_, options_, scratch_);
       const PairChoice pair = search.search(options_.min_contrast_dn, geometry, &finding.any_ridge);
       finding.paired = pair.found;
       finding.ambiguous = pair.ambiguous;
@@ -544,13 +653,13 @@ LaserScan LaserRangefinder::measureRefined(const cv::Mat& frame_bgr) {
       segment.validity = reason;
       continue;
     }
-    float* average = profile_.data() + static_cast<std::size_t>(m) * rows;
+    float* average = profile_.data();
     for (int i = seg_first; i < seg_last; ++i) {
       float sum = 0.0f;
-      for (int j = 0; j < m; ++j) sum += profile_[static_cast<std::size_t>(j) * rows + i];
+      for (int j = 0; j < m; ++j) sum += green_[static_cast<std::size_t>(segment.index * m + j) * rows + i];
       average[i] = sum / static_cast<float>(m);
     }
-    ProfileSearch search(average, seg_first, seg_last, segment.index * m * w, m * w, frame_bgr, sampler_, options_,
+    ProfileSearch search(average, seg_first, seg_last, segment.index * m, m, frame_bgr, sampler_, options_,
                          scratch_);
     bool any_ridge = false;
     const PairChoice pair = search.search(options_.min_contrast_dn / std::sqrt(m), geometry, &any_ridge);

@@ -34,11 +34,11 @@ struct LaserRangefinderOptions {
   int columns_per_segment = 6;   // m: columns examined per segment
   int maxima_per_column = 6;     // n: brightest values per column (paper method)
   double threshold = 40.0;       // minimum green value (DN) of a line pixel
-  double min_depth_m = 0.3;
+  double min_depth_m = 0.35;
   double max_depth_m = 8.0;
 
   // Refined method only.
-  int profile_width_px = 3;            // adjacent pixel columns averaged into each profile
+  int profile_width_px = 2;            // adjacent pixel columns averaged into each profile
   bool segment_average = true;         // when the columns fail, try their average (faint lines)
   double min_contrast_dn = 10.0;       // a line's green above the background on both sides
   double line_halfwidth_px = 5.0;      // where the background is sampled, each side of a peak
@@ -50,7 +50,7 @@ struct LaserRangefinderOptions {
   double min_column_fraction = 0.5;    // of the m columns, at least this many must agree
 
   // Separation uncertainty (eq. 9 turns it into the depth's).
-  double separation_sigma_floor_px = 0.12;  // refined: added to the columns' scatter
+  double separation_sigma_floor_px = 0.16;  // refined: added to the columns' scatter
   double paper_separation_sigma_px = 1.0;   // paper: integer rows, one pixel
 
   LaserMounting mounting;

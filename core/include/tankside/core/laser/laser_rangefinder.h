@@ -24,8 +24,8 @@ namespace tankside::core {
 struct LaserRidgeScratch {
   std::vector<float> smooth;
   std::vector<float> ridge;
-  std::vector<double> prefix;
-  std::vector<double> noise;
+  std::vector<float> prefix;
+  std::vector<float> noise;
 };
 
 class LaserRangefinder {

@@ -20,26 +20,31 @@ class UndistortedColumnSampler {
  public:
   UndistortedColumnSampler() = default;
   // Undistorted columns `columns_px` (fractional allowed), undistorted rows
-  // [row_begin, row_end). Throws std::invalid_argument for an empty or inverted row range.
+  // [row_begin, row_end). Each run of `group_size` consecutive columns is read as one
+  // profile, their average (a profile a few pixels wide has less noise than one pixel's).
+  // Throws std::invalid_argument for an empty row range or a column count that is not a
+  // multiple of group_size.
   UndistortedColumnSampler(const CameraModel& camera, std::vector<double> columns_px,
-                           int row_begin, int row_end);
+                           int row_begin, int row_end, int group_size = 1);
 
-  int columnCount() const { return static_cast<int>(columns_px_.size()); }
+  // Profiles, i.e. column groups.
+  int columnCount() const { return static_cast<int>(inside_.size()); }
+  int groupSize() const { return group_size_; }
   int rowBegin() const { return row_begin_; }
   int rowEnd() const { return row_end_; }
   int rowCount() const { return row_end_ - row_begin_; }
-  double columnPx(int column) const { return columns_px_[static_cast<std::size_t>(column)]; }
-  // The rows of a column whose source lies inside the distorted image: [first, last), as
-  // indices from rowBegin(). Empty (first == last) when none does.
+  // The rows of a profile whose sources all lie inside the distorted image: [first, last),
+  // as indices from rowBegin(). Empty (first == last) when none does.
   int firstInside(int column) const { return inside_[static_cast<std::size_t>(column)].first; }
   int lastInside(int column) const { return inside_[static_cast<std::size_t>(column)].second; }
 
-  // The green channel of an 8-bit BGR frame of the camera's size along every column:
-  // out[column * rowCount() + row], 0 where the source is outside the image. Throws
+  // The green channel of an 8-bit BGR frame of the camera's size along every profile:
+  // out[profile * rowCount() + row], 0 outside [firstInside, lastInside). Throws
   // std::invalid_argument for another size or type.
   void sampleGreen(const cv::Mat& bgr, std::vector<float>& out) const;
-  // All three channels (B, G, R) at one sample, for the few places that need colour.
-  cv::Vec3f sampleBgr(const cv::Mat& bgr, int column, int row_index) const;
+  // All three channels (B, G, R) of one profile at one row, for the few places that need
+  // colour; 0 outside the image.
+  cv::Vec3f sampleBgr(const cv::Mat& bgr, int profile, int row_index) const;
 
   void checkFrame(const cv::Mat& bgr) const;
 
@@ -50,13 +55,14 @@ class UndistortedColumnSampler {
     std::uint16_t wx = 0;     // 0..256
     std::uint16_t wy = 0;
   };
-  const Source& source(int column, int row_index) const {
-    return sources_[static_cast<std::size_t>(column) * static_cast<std::size_t>(rowCount()) +
-                    static_cast<std::size_t>(row_index)];
+  // Laid out profile by profile, row by row, the group's columns side by side.
+  const Source* sources(int profile, int row_index) const {
+    return sources_.data() + (static_cast<std::size_t>(profile) * static_cast<std::size_t>(rowCount()) +
+                              static_cast<std::size_t>(row_index)) * static_cast<std::size_t>(group_size_);
   }
 
   cv::Size size_;
-  std::vector<double> columns_px_;
+  int group_size_ = 1;
   int row_begin_ = 0;
   int row_end_ = 0;
   std::vector<Source> sources_;
