@@ -60,7 +60,38 @@ double ridgeCentre(const float* g, const float* smooth, int i, int first, int la
     int b = i;
     while (a - 1 >= first && g[a - 1] >= kSaturatedDn) --a;
     while (b + 1 < last && g[b + 1] >= kSaturatedDn) ++b;
-    // Refine each end by where the profile crosses the saturation level.
+    // A clipped Gaussian: the unclipped flanks on both sides still follow it, and the log of
+    // a Gaussian is a parabola whose vertex is the centre.
+    double s[5] = {0.0, 0.0, 0.0, 0.0, 0.0};  // sums of v^0..v^4
+    double t[3] = {0.0, 0.0, 0.0};            // sums of y v^0..v^2
+    int sides = 0;
+    const float floor_dn = background + 0.15f * (kSaturatedDn - background);
+    for (int side = -1; side <= 1; side += 2) {
+      int used = 0;
+      for (int k = 1; k <= 4; ++k) {
+        const int v = side < 0 ? a - k : b + k;
+        if (v < first || v >= last || !(g[v] > floor_dn && g[v] < kSaturatedDn)) continue;
+        const double x = v - i;
+        const double y = std::log(g[v] - background);
+        double p = 1.0;
+        for (int n = 0; n < 5; ++n, p *= x) s[n] += p;
+        t[0] += y;
+        t[1] += y * x;
+        t[2] += y * x * x;
+        ++used;
+      }
+      sides += used > 0 ? 1 : 0;
+    }
+    if (sides == 2 && s[0] >= 3.0) {
+      Eigen::Matrix3d normal;
+      normal << s[0], s[1], s[2], s[1], s[2], s[3], s[2], s[3], s[4];
+      const Eigen::Vector3d c = normal.ldlt().solve(Eigen::Vector3d(t[0], t[1], t[2]));
+      if (c.allFinite() && c[2] < 0.0) {
+        const double centre = i - c[1] / (2.0 * c[2]);
+        if (centre >= a - 1.0 && centre <= b + 1.0) return centre;
+      }
+    }
+    // Otherwise each end by where the profile crosses the saturation level.
     double lo = a;
     double hi = b;
     if (a - 1 >= first) lo = a - (g[a] - kSaturatedDn) / std::max(1e-3f, g[a] - g[a - 1]);

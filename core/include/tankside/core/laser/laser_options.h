@@ -32,7 +32,7 @@ struct LaserRangefinderOptions {
   double centre_offset_m = 0.0;
   int segments = 23;
   int columns_per_segment = 6;   // m: columns examined per segment
-  int maxima_per_column = 6;     // n: brightest values per column (paper method)
+  int maxima_per_column = 2;     // n: brightest local maxima per column (paper method)
   double threshold = 40.0;       // minimum green value (DN) of a line pixel
   double min_depth_m = 0.35;
   double max_depth_m = 8.0;
@@ -50,7 +50,7 @@ struct LaserRangefinderOptions {
   double min_column_fraction = 0.5;    // of the m columns, at least this many must agree
 
   // Separation uncertainty (eq. 9 turns it into the depth's).
-  double separation_sigma_floor_px = 0.16;  // refined: added to the columns' scatter
+  double separation_sigma_floor_px = 0.08;  // refined: added to the columns' scatter
   double paper_separation_sigma_px = 1.0;   // paper: integer rows, one pixel
 
   LaserMounting mounting;

@@ -1,0 +1,113 @@
+#include "tankside/core/camera/camera_calibration_file.h"
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace tankside::core {
+namespace {
+
+const char* kRos =
+    "image_width: 640\n"
+    "image_height: 480\n"
+    "camera_name: forward\n"
+    "camera_matrix:\n"
+    "  rows: 3\n"
+    "  cols: 3\n"
+    "  data: [562.0, 0.0, 321.7, 0.0, 560.0, 238.2, 0.0, 0.0, 1.0]\n"
+    "distortion_model: plumb_bob\n"
+    "distortion_coefficients:\n"
+    "  rows: 1\n"
+    "  cols: 5\n"
+    "  data: [-0.28, 0.09, 0.0008, -0.0005, 0.0]\n";
+
+const char* kFileStorage =
+    "%YAML:1.0\n"
+    "---\n"
+    "image_width: 640\n"
+    "image_height: 480\n"
+    "camera_matrix: !!opencv-matrix\n"
+    "   rows: 3\n"
+    "   cols: 3\n"
+    "   dt: d\n"
+    "   data: [ 562., 0., 321.7, 0., 560., 238.2, 0., 0., 1. ]\n"
+    "distortion_coefficients: !!opencv-matrix\n"
+    "   rows: 5\n"
+    "   cols: 1\n"
+    "   dt: d\n"
+    "   data: [ -0.28, 0.09, 8.0e-04, -5.0e-04, 0. ]\n";
+
+void expectSimulatedCamera(const CameraModel& c) {
+  EXPECT_EQ(c.intrinsics().width_px, 640);
+  EXPECT_EQ(c.intrinsics().height_px, 480);
+  EXPECT_DOUBLE_EQ(c.intrinsics().fx_px, 562.0);
+  EXPECT_DOUBLE_EQ(c.intrinsics().fy_px, 560.0);
+  EXPECT_DOUBLE_EQ(c.intrinsics().cx_px, 321.7);
+  EXPECT_DOUBLE_EQ(c.intrinsics().cy_px, 238.2);
+  EXPECT_DOUBLE_EQ(c.distortion().k1, -0.28);
+  EXPECT_DOUBLE_EQ(c.distortion().p1, 0.0008);
+}
+
+std::string errorOf(const std::string& text) {
+  try {
+    parseCameraCalibration(text, "cam.yaml");
+  } catch (const CalibrationFileError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(CameraCalibrationFile, ReadsRosCameraInfo) { expectSimulatedCamera(parseCameraCalibration(kRos, "cam.yaml")); }
+
+TEST(CameraCalibrationFile, ReadsOpenCvFileStorage) {
+  expectSimulatedCamera(parseCameraCalibration(kFileStorage, "cam.yml"));
+}
+
+TEST(CameraCalibrationFile, WrittenCameraInfoReadsBack) {
+  const CameraModel original = parseCameraCalibration(kRos, "cam.yaml");
+  const std::string text = rosCameraInfoYaml(original, "forward_camera");
+  expectSimulatedCamera(parseCameraCalibration(text, "written.yaml"));
+  EXPECT_NE(text.find("projection_matrix"), std::string::npos);
+}
+
+TEST(CameraCalibrationFile, MalformedRosFilesNameTheFieldAndLine) {
+  EXPECT_EQ(errorOf(replaced(kRos, "image_width: 640\n", "")), "cam.yaml: image_width: missing");
+  const std::string short_k = errorOf(replaced(kRos, "0.0, 0.0, 1.0]", "0.0, 1.0]"));
+  EXPECT_NE(short_k.find("cam.yaml:7: camera_matrix.data"), std::string::npos) << short_k;
+  const std::string word = errorOf(replaced(kRos, "562.0", "fx"));
+  EXPECT_NE(word.find("cam.yaml:7: camera_matrix.data[0]: 'fx' is not a number"), std::string::npos) << word;
+  const std::string model = errorOf(replaced(kRos, "plumb_bob", "equidistant"));
+  EXPECT_NE(model.find("cam.yaml:8: distortion_model: only plumb_bob"), std::string::npos) << model;
+  const std::string skew = errorOf(replaced(kRos, "[562.0, 0.0,", "[562.0, 0.5,"));
+  EXPECT_NE(skew.find("skew"), std::string::npos) << skew;
+  const std::string focal = errorOf(replaced(kRos, "[562.0,", "[-562.0,"));
+  EXPECT_NE(focal.find("focal lengths"), std::string::npos) << focal;
+  const std::string coefficients = errorOf(replaced(kRos, "data: [-0.28, 0.09, 0.0008, -0.0005, 0.0]", "data: [-0.28, 0.09]"));
+  EXPECT_NE(coefficients.find("distortion_coefficients"), std::string::npos) << coefficients;
+  const std::string width = errorOf(replaced(kRos, "image_width: 640", "image_width: 640.5"));
+  EXPECT_NE(width.find("cam.yaml:1: image_width"), std::string::npos) << width;
+  const std::string yaml = errorOf("image_width: [640\n");
+  EXPECT_NE(yaml.find("not valid YAML"), std::string::npos) << yaml;
+  EXPECT_EQ(errorOf("   \n"), "cam.yaml: the file is empty");
+  EXPECT_NE(errorOf("- 1\n- 2\n").find("expected a ROS camera_info map"), std::string::npos);
+}
+
+TEST(CameraCalibrationFile, MalformedFileStorageNamesTheField) {
+  const std::string missing = errorOf(replaced(kFileStorage, "distortion_coefficients", "distortion"));
+  EXPECT_NE(missing.find("distortion_coefficients: missing"), std::string::npos) << missing;
+  const std::string broken = errorOf("%YAML:1.0\n---\nimage_width: [\n");
+  EXPECT_NE(broken.find("cam.yaml: not a valid OpenCV FileStorage file"), std::string::npos) << broken;
+}
+
+TEST(CameraCalibrationFile, MissingFileIsAnError) {
+  EXPECT_THROW(readCameraCalibration("/nonexistent/cam.yaml"), CalibrationFileError);
+}
+
+}  // namespace
+}  // namespace tankside::core
