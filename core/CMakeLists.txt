@@ -62,6 +62,7 @@ add_library(tankside_core
   src/laser/rangefinder_accuracy_study.cpp
   src/laser/two_group_partition.cpp
   src/laser/undistorted_column_sampler.cpp
+  src/sim/checkerboard_renderer.cpp
   src/sim/compass_model.cpp
   src/sim/downward_camera_renderer.cpp
   src/sim/floor_texture.cpp
@@ -99,6 +100,7 @@ add_library(tankside_cli_app STATIC
   cli/recover_command.cpp
   cli/slam_command.cpp
   cli/laser_command.cpp
+  cli/calibrate_command.cpp
   cli/laser_study_command.cpp
   cli/sim_command.cpp
 )
@@ -109,7 +111,7 @@ target_link_libraries(tankside_cli_app
 
 # The sim command dumps frames as PNG and finds the bundled scenarios in the source tree
 # when it is run from a build directory.
-target_link_libraries(tankside_cli_app PRIVATE opencv_imgcodecs)
+target_link_libraries(tankside_cli_app PRIVATE opencv_imgcodecs opencv_calib3d opencv_imgproc)
 target_compile_definitions(tankside_cli_app PRIVATE
   TANKSIDE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/scenarios DESTINATION share/tankside)

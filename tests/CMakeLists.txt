@@ -54,6 +54,10 @@ tankside_add_test(core_laser_test
   SOURCES core/laser/two_group_partition_test.cpp core/laser/laser_rangefinder_test.cpp
   LIBS tankside::core LABELS core)
 
+tankside_add_test(core_laser_cli_test
+  SOURCES core/laser/laser_cli_test.cpp
+  LIBS tankside::core tankside_cli_app nlohmann_json::nlohmann_json opencv_imgcodecs LABELS cli)
+
 tankside_add_test(core_camera_test
   SOURCES core/camera/camera_model_test.cpp core/camera/camera_calibration_file_test.cpp
   LIBS tankside::core opencv_calib3d LABELS core)

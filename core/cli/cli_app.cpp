@@ -36,6 +36,7 @@ const std::vector<Subcommand>& subcommands() {
       {"export", "export a mission log's frames or its sensor data as rblog", &runExportCommand},
       {"recover", "rewrite a mission log that was not closed properly", &runRecoverCommand},
       {"sim", "run a simulated tank trial (events, frames, ground truth)", &runSimCommand},
+      {"calibrate", "camera intrinsics and distortion from checkerboard pictures", &runCalibrateCommand},
       {"laser", "distances to the walls from one forward frame's laser lines", &runLaserCommand},
       {"laser-study", "rangefinder accuracy on simulated frames, paper vs refined method", &runLaserStudyCommand},
       {"slam", "localisation and mapping over a log, with accuracy metrics", &runSlamCommand},

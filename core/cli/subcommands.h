@@ -22,6 +22,7 @@ int runInfoCommand(const std::vector<std::string>& args, std::ostream& out, std:
 int runExportCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runRecoverCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runCalibrateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runLaserCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runLaserStudyCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
