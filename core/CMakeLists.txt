@@ -71,6 +71,15 @@ add_library(tankside_core
   src/sim/trial_player.cpp
   src/sim/tank_geometry.cpp
   src/sim/vehicle_model.cpp
+  src/vo/body_motion.cpp
+  src/vo/correlation_peak.cpp
+  src/vo/laplacian_filter.cpp
+  src/vo/prepared_frame.cpp
+  src/vo/shift_estimator.cpp
+  src/vo/visual_odometry_stage.cpp
+  src/vo/vo_options.cpp
+  src/vo/vo_parameters.cpp
+  src/vo/warp_refinement.cpp
 )
 add_library(tankside::core ALIAS tankside_core)
 target_include_directories(tankside_core PUBLIC

@@ -14,3 +14,11 @@ tankside_add_benchmark(bench_sim SOURCES sim_bench.cpp LIBS tankside::core)
 target_compile_definitions(bench_sim PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tankside_add_benchmark(bench_fast_slam SOURCES fast_slam_bench.cpp LIBS tankside::core)
 tankside_add_benchmark(bench_ekf_slam SOURCES ekf_slam_bench.cpp LIBS tankside::core)
+
+# Visual odometry: per-frame speed against cv::phaseCorrelate (Google Benchmark), and the
+# shift accuracy table of issue #6 (a plain measurement program, see its header).
+add_library(tankside_vo_pairs STATIC ${PROJECT_SOURCE_DIR}/tests/support/vo_pairs.cpp)
+target_include_directories(tankside_vo_pairs PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(tankside_vo_pairs PUBLIC tankside::core opencv_imgproc PRIVATE tankside_warnings)
+add_executable(vo_accuracy vo_accuracy.cpp)
+target_link_libraries(vo_accuracy PRIVATE tankside_vo_pairs opencv_imgcodecs tankside_warnings)

@@ -4,6 +4,7 @@
 #include "tankside/core/logging/log_parameters.h"
 #include "tankside/core/sim/sim_parameters.h"
 #include "tankside/core/slam/slam_parameters.h"
+#include "tankside/core/vo/vo_parameters.h"
 
 namespace tankside::core {
 
@@ -12,6 +13,7 @@ void defineCoreParameters(ParameterRegistry& registry) {
   defineSimParameters(registry);
   defineSlamParameters(registry);
   defineFeatureParameters(registry);
+  defineVoParameters(registry);
 }
 
 }  // namespace tankside::core

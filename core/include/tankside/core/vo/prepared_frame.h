@@ -1,0 +1,24 @@
+#pragma once
+// One downward frame after the seed paper's preprocessing (section 4.1): greyscale, the
+// Table 1 Laplacian at full resolution, and the resampled copy that the template search
+// runs on. The refined method also keeps a lightly smoothed full-resolution copy whose
+// gradient drives its sub-pixel alignment.
+
+#include <opencv2/core/mat.hpp>
+
+#include "tankside/core/vo/vo_options.h"
+
+namespace tankside::core {
+
+struct PreparedFrame {
+  cv::Size size{};         // of the input image, full-resolution pixels
+  cv::Mat filtered;        // CV_32F, Table 1 at full resolution
+  cv::Mat resampled;       // CV_32F, `filtered` averaged over resample_factor blocks
+  cv::Mat smoothed;        // CV_32F, `filtered` smoothed (refined method only)
+  int resample_factor = 1;
+};
+
+// Throws std::invalid_argument for an empty, non-8-bit or too small image.
+PreparedFrame prepareFrame(const cv::Mat& image, const VoOptions& options);
+
+}  // namespace tankside::core

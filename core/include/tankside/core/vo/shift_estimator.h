@@ -1,0 +1,40 @@
+#pragma once
+// Where the floor moved between two prepared downward frames (seed paper eqs. 12-13).
+//
+// The result follows formats.md (`tankside-cli vo`): a floor point seen at the centre
+// (cx, cy) of the previous frame is seen at (cx + du, cy + dv) in the current one, in
+// full-resolution pixels, +u right, +v down. A frame that cannot be trusted comes back with
+// valid = false and a reason; its numbers are still filled in as far as they were measured.
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "tankside/core/vo/prepared_frame.h"
+#include "tankside/core/vo/vo_options.h"
+
+namespace tankside::core {
+
+struct ShiftEstimate {
+  double du_px = 0.0;
+  double dv_px = 0.0;
+  double dtheta_rad = 0.0;    // image rotation (+u towards +v); refined method only
+  // Normalised cross-correlation at the peak (eq. 12): of the resampled frames (paper), of
+  // the aligned full-resolution frames (refined).
+  double score = 0.0;
+  double peak_ratio = 0.0;    // second peak / peak outside the main lobe; near 1: ambiguous
+  double sharpness = 0.0;     // peak minus its neighbours' mean, resampled pixels
+  double texture_dn = 0.0;    // RMS of the resampled template / 49: how much there was to track
+  bool valid = false;
+  std::string reason;         // why not valid; empty when valid
+  Eigen::Matrix2d covariance_px2 = Eigen::Matrix2d::Zero();  // of (du, dv)
+};
+
+// `predicted_px` is the expected (du, dv); the refined method places its template so that
+// it lands near the current frame's centre. The frames must have the same size and have
+// been prepared with the same options (std::invalid_argument otherwise).
+ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& current,
+                            const VoOptions& options,
+                            const Eigen::Vector2d& predicted_px = Eigen::Vector2d::Zero());
+
+}  // namespace tankside::core

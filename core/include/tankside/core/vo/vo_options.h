@@ -1,0 +1,61 @@
+#pragma once
+// Settings of the downward-camera visual odometry (seed paper section 4), built from the
+// `vo.*` parameters by voOptionsFrom() (vo_parameters.h).
+//
+// Image axes: +u to the right, +v down, in full-resolution pixels of the input frame.
+// Body frame: +x forward, +y left, metres.
+
+#include <string>
+
+#include <Eigen/Core>
+
+namespace tankside::core {
+
+enum class VoMethod {
+  // Exactly as the seed paper writes it: template from the centre of the previous frame,
+  // integer correlation peak at the resampled resolution, every frame used.
+  kPaper,
+  // Sub-pixel, full-resolution refinement of the paper's peak, a confidence from the
+  // correlation surface, rejection of untextured and ambiguous frames, a template placed
+  // where the previous motion predicts it will be seen, and a covariance per increment.
+  kRefined,
+};
+
+// Camera-to-body axes (eq. 14): which signed image axis each body axis follows.
+// body (dx, dy) = scale * body_from_image * (du, dv). The seed paper's (and the simulator's)
+// mount is "x=+v,y=+u": the floor moving down the image means the vehicle moved forward.
+struct CameraAxes {
+  Eigen::Matrix2d body_from_image = (Eigen::Matrix2d() << 0.0, 1.0, 1.0, 0.0).finished();
+
+  // "x=+v,y=+u", "x=-u,y=+v", ...: each body axis from one signed image axis, the two image
+  // axes different. Throws std::invalid_argument naming the text.
+  static CameraAxes parse(const std::string& text);
+  static const char* const kChoices[8];
+};
+
+struct VoOptions {
+  VoMethod method = VoMethod::kRefined;
+  double scale_m_per_px = 0.001;     // c of eq. 14; the simulator's downward camera default
+  CameraAxes axes{};
+  int resample_factor = 4;           // full-resolution pixels per resampled pixel
+  double template_fraction = 0.5;    // template size as a share of the resampled frame
+  // Refined method only.
+  double min_texture_dn = 0.5;       // least RMS of the template's filtered full-res pixels / 49
+  double min_score = 0.75;           // least normalised cross-correlation after alignment
+  double max_peak_ratio = 0.8;       // greatest second-peak / peak outside the main lobe
+  int lobe_radius_px = 2;            // resampled pixels around the peak that belong to it
+  int max_candidates = 3;            // resampled peaks aligned at full resolution, at most
+  double candidate_fraction = 0.6;   // ... those at least this share of the highest
+  int refine_stride_px = 2;          // full-resolution template pixels used: every n-th
+  int max_refine_iterations = 12;
+  double min_shift_sigma_px = 0.03;  // floor of the reported shift sigma (model error)
+  bool predict_template = true;      // place the template where the last motion says
+  int max_reference_age = 5;         // frames a reference is kept across failed matches
+
+  // Throws std::invalid_argument naming the first bad value.
+  void check() const;
+};
+
+const char* voMethodName(VoMethod method);
+
+}  // namespace tankside::core

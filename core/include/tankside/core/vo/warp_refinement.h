@@ -1,0 +1,46 @@
+#pragma once
+// Sub-pixel refinement of a template match at full resolution: Gauss-Newton image alignment
+// (inverse compositional Lucas-Kanade) of a template region of the previous frame onto the
+// current frame, over a translation and a small rotation about the template's centre, with
+// the template's gain and offset matched to the current frame at every step so that a lamp
+// brighter or dimmer than before does not bias the shift.
+//
+// Pixels: +u right, +v down, full resolution. A point x of the template region in `previous`
+// is seen at R(rotation) (x - centre) + centre + translation in `current`.
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+namespace tankside::core {
+
+struct WarpRefinementOptions {
+  int stride_px = 2;        // use every n-th template pixel in u and v
+  int max_iterations = 12;
+  double converged_px = 1e-3;  // stop when the update moves no template pixel farther
+};
+
+struct RigidWarp {
+  Eigen::Vector2d translation_px = Eigen::Vector2d::Zero();
+  double rotation_rad = 0.0;  // in image axes: + turns +u towards +v
+};
+
+struct WarpRefinement {
+  bool converged = false;
+  int iterations = 0;
+  RigidWarp warp{};
+  Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  // the template's centre in `previous`
+  // Least-squares covariance of (translation u, translation v, rotation).
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  double score = 0.0;           // normalised cross-correlation at the final warp
+  double used_fraction = 0.0;   // template pixels that stayed inside `current`
+
+  // Where the point `previous_px` of the previous frame is seen in the current one.
+  Eigen::Vector2d map(const Eigen::Vector2d& previous_px) const;
+};
+
+// `previous` and `current` are CV_32F images of the same size (smooth enough for their
+// gradient to be meaningful); `region` lies inside `previous`. Starts from `initial`.
+WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current, const cv::Rect& region,
+                          const RigidWarp& initial, const WarpRefinementOptions& options);
+
+}  // namespace tankside::core

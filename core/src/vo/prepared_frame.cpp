@@ -1,0 +1,41 @@
+#include "tankside/core/vo/prepared_frame.h"
+
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+#include "tankside/core/vo/laplacian_filter.h"
+
+namespace tankside::core {
+
+namespace {
+
+// Enough pixels for a template and a search around it at the resampled resolution.
+constexpr int kMinResampledSide = 16;
+
+}  // namespace
+
+PreparedFrame prepareFrame(const cv::Mat& image, const VoOptions& options) {
+  const cv::Mat grey = toGrey(image);
+  const int factor = options.resample_factor;
+  if (grey.cols / factor < kMinResampledSide || grey.rows / factor < kMinResampledSide) {
+    throw std::invalid_argument("visual odometry: a " + std::to_string(grey.cols) + "x" +
+                                std::to_string(grey.rows) + " image is too small for resample factor " +
+                                std::to_string(factor) + " (needs " +
+                                std::to_string(kMinResampledSide * factor) + " px a side)");
+  }
+  PreparedFrame frame;
+  frame.size = grey.size();
+  frame.resample_factor = factor;
+  frame.filtered = laplacianOfTableOne(grey);
+  frame.resampled = resampleByFactor(frame.filtered, factor);
+  if (options.method == VoMethod::kRefined) {
+    // The Laplacian's response is a pixel wide; a sigma-1 blur makes its bilinear
+    // interpolation and its gradient follow the true image between pixels.
+    cv::GaussianBlur(frame.filtered, frame.smoothed, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REFLECT_101);
+  }
+  return frame;
+}
+
+}  // namespace tankside::core

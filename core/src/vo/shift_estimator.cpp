@@ -1,0 +1,178 @@
+#include "tankside/core/vo/shift_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "tankside/core/vo/correlation_peak.h"
+#include "tankside/core/vo/warp_refinement.h"
+
+namespace tankside::core {
+
+namespace {
+
+constexpr double kTableOneGain = 49.0;
+
+std::string formatNumber(double value) {
+  std::ostringstream text;
+  text.precision(3);
+  text << value;
+  return text.str();
+}
+
+// The template's top-left corner in the resampled previous frame: centred, or (refined
+// method) offset against the predicted motion so that it is seen near the current centre.
+cv::Rect templateRect(const cv::Size& resampled, double fraction, const Eigen::Vector2d& offset_px) {
+  const int width = std::clamp(static_cast<int>(std::lround(fraction * resampled.width)), 4, resampled.width);
+  const int height = std::clamp(static_cast<int>(std::lround(fraction * resampled.height)), 4, resampled.height);
+  const double x = 0.5 * (resampled.width - width) + offset_px.x();
+  const double y = 0.5 * (resampled.height - height) + offset_px.y();
+  const int left = std::clamp(static_cast<int>(std::lround(x)), 0, resampled.width - width);
+  const int top = std::clamp(static_cast<int>(std::lround(y)), 0, resampled.height - height);
+  return {left, top, width, height};
+}
+
+ShiftEstimate invalid(ShiftEstimate estimate, std::string reason) {
+  estimate.valid = false;
+  estimate.reason = std::move(reason);
+  return estimate;
+}
+
+}  // namespace
+
+ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& current,
+                            const VoOptions& options, const Eigen::Vector2d& predicted_px) {
+  if (previous.size != current.size) {
+    throw std::invalid_argument("visual odometry: frames differ in size (" +
+                                std::to_string(previous.size.width) + "x" + std::to_string(previous.size.height) +
+                                " then " + std::to_string(current.size.width) + "x" +
+                                std::to_string(current.size.height) + ")");
+  }
+  if (previous.resample_factor != current.resample_factor ||
+      previous.resample_factor != options.resample_factor) {
+    throw std::invalid_argument("visual odometry: frames were prepared with another resample factor");
+  }
+  const bool refined = options.method == VoMethod::kRefined;
+  const int factor = options.resample_factor;
+  const Eigen::Vector2d offset =
+      refined && options.predict_template ? Eigen::Vector2d(-predicted_px / factor) : Eigen::Vector2d::Zero();
+  const cv::Rect rect = templateRect(previous.resampled.size(), options.template_fraction, offset);
+  const cv::Mat templ = previous.resampled(rect);
+
+  ShiftEstimate estimate;
+  cv::Scalar mean;
+  cv::Scalar deviation;
+  cv::meanStdDev(templ, mean, deviation);
+  estimate.texture_dn = deviation[0] / kTableOneGain;
+  if (!(deviation[0] > 0.0)) {
+    return invalid(estimate, "no texture: the template is uniform");
+  }
+
+  // Eq. 12 over every template position in the resampled current frame.
+  cv::Mat surface;
+  cv::matchTemplate(current.resampled, templ, surface, cv::TM_CCOEFF_NORMED);
+  const int max_peaks = refined ? std::max(2, options.max_candidates) : 2;
+  const CorrelationPeaks peaks = findCorrelationPeaks(surface, options.lobe_radius_px, max_peaks);
+  const CorrelationPeak& best = peaks.best();
+  estimate.score = best.score;
+  estimate.peak_ratio = peaks.peakRatio();
+  estimate.sharpness = best.sharpness;
+  // Eq. 13 in full-resolution pixels: where the template was found minus where it was taken.
+  const auto coarseShift = [&](const CorrelationPeak& peak) {
+    return Eigen::Vector2d(peak.location.x - rect.x, peak.location.y - rect.y);
+  };
+  estimate.du_px = factor * coarseShift(best).x();
+  estimate.dv_px = factor * coarseShift(best).y();
+
+  if (!refined) {
+    // Quantisation of the integer peak: uniform over one resampled pixel.
+    estimate.covariance_px2 = Eigen::Matrix2d::Identity() * (factor * factor / 12.0);
+    estimate.valid = true;
+    return estimate;
+  }
+
+  if (estimate.texture_dn < options.min_texture_dn) {
+    return invalid(estimate, "too little texture: " + formatNumber(estimate.texture_dn) + " DN < " +
+                                 formatNumber(options.min_texture_dn) + " DN");
+  }
+
+  // Full-resolution alignment of the same template region from the resampled peak, and from
+  // each competing peak that comes close to it: on a periodic floor the resampled surface
+  // cannot tell the periods apart, the full-resolution correlation usually can.
+  const cv::Rect region(rect.x * factor, rect.y * factor, rect.width * factor, rect.height * factor);
+  WarpRefinementOptions refine;
+  refine.stride_px = options.refine_stride_px;
+  refine.max_iterations = options.max_refine_iterations;
+  struct Candidate {
+    RigidWarp initial;
+    WarpRefinement refinement;
+  };
+  std::vector<Candidate> candidates;
+  for (const CorrelationPeak& peak : peaks.peaks) {
+    if (!candidates.empty() && !(peak.score > options.candidate_fraction * best.score)) break;
+    Candidate candidate;
+    candidate.initial.translation_px = factor * (coarseShift(peak) + peak.subpixel_offset);
+    candidate.refinement = refineWarp(previous.smoothed, current.smoothed, region, candidate.initial, refine);
+    candidates.push_back(candidate);
+  }
+  const auto acceptable = [&](const Candidate& c) {
+    return c.refinement.converged &&
+           (c.refinement.warp.translation_px - c.initial.translation_px).norm() <= 1.5 * factor;
+  };
+  const Candidate* chosen = nullptr;
+  const Candidate* rival = nullptr;
+  for (const Candidate& c : candidates) {
+    if (!acceptable(c)) continue;
+    if (chosen == nullptr || c.refinement.score > chosen->refinement.score) {
+      rival = chosen;
+      chosen = &c;
+    } else if (rival == nullptr || c.refinement.score > rival->refinement.score) {
+      rival = &c;
+    }
+  }
+  if (chosen == nullptr) {
+    const WarpRefinement& first = candidates.front().refinement;
+    if (!first.converged) {
+      return invalid(estimate, "sub-pixel alignment did not converge in " + std::to_string(first.iterations) +
+                                   " iterations");
+    }
+    return invalid(estimate, "sub-pixel alignment moved " +
+                                 formatNumber((first.warp.translation_px - candidates.front().initial.translation_px).norm()) +
+                                 " px from the correlation peak");
+  }
+  const WarpRefinement& refinement = chosen->refinement;
+  // The resampled peak's height depends on where the motion falls between resampled pixels;
+  // the aligned full-resolution correlation does not, so it is the one that is judged.
+  estimate.score = refinement.score;
+  if (rival != nullptr) estimate.peak_ratio = std::max(0.0, rival->refinement.score) / refinement.score;
+  const Eigen::Vector2d centre(0.5 * (previous.size.width - 1), 0.5 * (previous.size.height - 1));
+  const Eigen::Vector2d shift = refinement.map(centre) - centre;
+  estimate.du_px = shift.x();
+  estimate.dv_px = shift.y();
+  estimate.dtheta_rad = refinement.warp.rotation_rad;
+  if (estimate.score < options.min_score) {
+    return invalid(estimate, "weak match: correlation " + formatNumber(estimate.score) + " < " +
+                                 formatNumber(options.min_score) + " after alignment");
+  }
+  if (estimate.peak_ratio > options.max_peak_ratio) {
+    return invalid(estimate, "ambiguous match: second peak " + formatNumber(estimate.peak_ratio) +
+                                 " of the first (> " + formatNumber(options.max_peak_ratio) + ")");
+  }
+  // Propagate (t, theta) to the image centre's shift, then add the model-error floor.
+  Eigen::Matrix<double, 2, 3> jacobian;
+  const Eigen::Vector2d arm = centre - refinement.centre_px;
+  const double c = std::cos(refinement.warp.rotation_rad);
+  const double s = std::sin(refinement.warp.rotation_rad);
+  jacobian << 1.0, 0.0, -s * arm.x() - c * arm.y(), 0.0, 1.0, c * arm.x() - s * arm.y();
+  estimate.covariance_px2 = jacobian * refinement.covariance * jacobian.transpose() +
+                            Eigen::Matrix2d::Identity() * (options.min_shift_sigma_px * options.min_shift_sigma_px);
+  estimate.valid = true;
+  return estimate;
+}
+
+}  // namespace tankside::core

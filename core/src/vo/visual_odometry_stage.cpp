@@ -1,0 +1,76 @@
+#include "tankside/core/vo/visual_odometry_stage.h"
+
+#include <chrono>
+
+namespace tankside::core {
+
+VisualOdometryStage::VisualOdometryStage(const VoOptions& options) : options_(options) { options_.check(); }
+
+void VisualOdometryStage::setOptions(const VoOptions& options) {
+  options.check();
+  if (options.method != options_.method || options.resample_factor != options_.resample_factor) restart_ = true;
+  options_ = options;
+}
+
+void VisualOdometryStage::reset() {
+  restart_ = true;
+  reference_.reset();
+  predicted_px_.setZero();
+  last_ = {};
+  counts_ = {};
+}
+
+std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFrame& frame) {
+  const auto started = std::chrono::steady_clock::now();
+  ++counts_.frames;
+  PreparedFrame current = prepareFrame(frame.image, options_);
+  last_ = {};
+  last_.header = frame.header;
+  const auto finish = [&] {
+    last_.elapsed_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  };
+  if (restart_ || !reference_ || reference_->size != current.size) {
+    restart_ = false;
+    reference_ = std::move(current);
+    reference_header_ = frame.header;
+    reference_age_ = 0;
+    predicted_px_.setZero();
+    ++counts_.restarts;
+    finish();
+    return std::nullopt;
+  }
+
+  last_.has_reference = true;
+  last_.reference_sequence = reference_header_.sequence;
+  // The motion since the reference is expected to be one frame's motion per frame elapsed.
+  const Eigen::Vector2d predicted = predicted_px_ * (reference_age_ + 1);
+  last_.shift = estimateShift(*reference_, current, options_, predicted);
+  last_.motion = bodyMotionFromShift(last_.shift, options_);
+
+  std::optional<TranslationOdometry> odometry;
+  if (last_.shift.valid) {
+    odometry = TranslationOdometry{frame.header, last_.motion.delta_m, last_.motion.covariance_m2};
+    predicted_px_ = Eigen::Vector2d(last_.shift.du_px, last_.shift.dv_px) / (reference_age_ + 1);
+    ++counts_.increments;
+  } else {
+    ++counts_.rejected;
+  }
+  const bool keep_reference = !last_.shift.valid && options_.method == VoMethod::kRefined &&
+                              reference_age_ + 1 < options_.max_reference_age;
+  if (keep_reference) {
+    ++reference_age_;
+  } else {
+    if (!last_.shift.valid) {
+      ++counts_.references_dropped;
+      predicted_px_.setZero();
+    }
+    reference_ = std::move(current);
+    reference_header_ = frame.header;
+    reference_age_ = 0;
+  }
+  finish();
+  return odometry;
+}
+
+}  // namespace tankside::core
