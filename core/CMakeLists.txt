@@ -100,6 +100,11 @@ add_library(tankside_cli_app STATIC
   cli/recover_command.cpp
   cli/slam_command.cpp
   cli/sim_command.cpp
+  cli/trajectory_output.cpp
+  cli/frame_pair.cpp
+  cli/vo_command.cpp
+  cli/vo_scale_command.cpp
+  cli/deadreckon_command.cpp
 )
 target_include_directories(tankside_cli_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(tankside_cli_app

@@ -37,6 +37,9 @@ const std::vector<Subcommand>& subcommands() {
       {"recover", "rewrite a mission log that was not closed properly", &runRecoverCommand},
       {"sim", "run a simulated tank trial (events, frames, ground truth)", &runSimCommand},
       {"slam", "localisation and mapping over a log, with accuracy metrics", &runSlamCommand},
+      {"vo", "visual odometry between two downward frames", &runVoCommand},
+      {"vo-scale", "calibrate the visual odometry's metres per pixel from two frames", &runVoScaleCommand},
+      {"deadreckon", "visual odometry + compass over a mission log, with accuracy metrics", &runDeadreckonCommand},
   };
   return kCommands;
 }

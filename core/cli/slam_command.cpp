@@ -11,6 +11,7 @@
 #include "tankside/core/log/rblog_reader.h"
 #include "tankside/core/params/core_parameters.h"
 #include "tankside/core/slam/slam_runner.h"
+#include "trajectory_output.h"
 
 namespace tankside::cli {
 
@@ -27,24 +28,8 @@ constexpr const char* kUsage =
     "against outliers); --init-from-truth starts at the log's first truth pose.\n"
     "--trajectory writes t,x,y,theta per filter step; --map writes id,x,y,sxx,sxy,syy.\n";
 
-nlohmann::json optionalJson(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-void writeTrajectory(const std::string& path, const std::vector<core::TrajectoryRow>& rows) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  out.precision(10);
-  out << "t,x,y,theta\n";
-  for (const auto& r : rows) {
-    out << r.t_s << "," << r.world_from_body.x() << "," << r.world_from_body.y() << ","
-        << r.world_from_body.theta() << "\n";
-  }
-  if (!out) throw std::runtime_error("error writing " + path);
 }
 
 void writeMap(const std::string& path, const core::Snapshot& snapshot) {
@@ -136,11 +121,7 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   result["steps"] = runner.trajectory().size();
   result["landmarks"] = snapshot.landmarks.size();
   result["runtime_s"] = runner.filterSeconds();
-  result["ate_rmse_m"] = optionalJson(metrics.ate_rmse_m);
-  result["rmse_unaligned_m"] = optionalJson(metrics.rmse_unaligned_m);
-  result["max_error_m"] = optionalJson(metrics.max_error_m);
-  result["final_error_m"] = optionalJson(metrics.final_error_m);
-  result["nees_mean"] = optionalJson(metrics.nees_mean);
+  addTrajectoryMetrics(metrics, result);
   result["wall_time_s"] = wall_s;
   result["observations_used"] = counts.observations_used;
   result["observations_rejected"] = counts.observations_rejected;

@@ -23,6 +23,9 @@ int runExportCommand(const std::vector<std::string>& args, std::ostream& out, st
 int runRecoverCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runVoCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runVoScaleCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 // Every subcommand, in the order `tankside-cli --help` lists them.
 const std::vector<Subcommand>& subcommands();

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/LU>
+
 namespace tankside::core {
 
 namespace {

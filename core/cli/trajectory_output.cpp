@@ -1,0 +1,32 @@
+#include "trajectory_output.h"
+
+#include <fstream>
+#include <stdexcept>
+
+namespace tankside::cli {
+
+nlohmann::json optionalJson(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+void writeTrajectory(const std::string& path, const std::vector<core::TrajectoryRow>& rows) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out.precision(10);
+  out << "t,x,y,theta\n";
+  for (const auto& r : rows) {
+    out << r.t_s << "," << r.world_from_body.x() << "," << r.world_from_body.y() << ","
+        << r.world_from_body.theta() << "\n";
+  }
+  if (!out) throw std::runtime_error("error writing " + path);
+}
+
+void addTrajectoryMetrics(const core::TrajectoryMetrics& metrics, nlohmann::json& result) {
+  result["ate_rmse_m"] = optionalJson(metrics.ate_rmse_m);
+  result["rmse_unaligned_m"] = optionalJson(metrics.rmse_unaligned_m);
+  result["max_error_m"] = optionalJson(metrics.max_error_m);
+  result["final_error_m"] = optionalJson(metrics.final_error_m);
+  result["nees_mean"] = optionalJson(metrics.nees_mean);
+}
+
+}  // namespace tankside::cli
