@@ -78,6 +78,20 @@ tankside_add_test(core_fastslam_test
           core/slam/resampling_test.cpp
   LIBS tankside::core LABELS core)
 
+# Visual odometry: known-motion image pairs shared by its tests, accuracy program and benchmark.
+add_library(tankside_vo_pairs STATIC support/vo_pairs.cpp)
+target_include_directories(tankside_vo_pairs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(tankside_vo_pairs PUBLIC tankside::core opencv_imgproc PRIVATE tankside_warnings)
+
+tankside_add_test(core_vo_test
+  SOURCES core/vo/laplacian_filter_test.cpp core/vo/shift_estimator_test.cpp
+          core/vo/visual_odometry_stage_test.cpp core/vo/vo_parameters_test.cpp
+  LIBS tankside::core tankside_vo_pairs opencv_imgproc LABELS core)
+
+tankside_add_test(vo_cli_test
+  SOURCES cli/vo_cli_test.cpp
+  LIBS tankside_cli_app tankside_vo_pairs opencv_imgcodecs nlohmann_json::nlohmann_json LABELS cli)
+
 tankside_add_test(cli_test
   SOURCES cli/cli_test.cpp
   LIBS tankside_cli_app LABELS cli)

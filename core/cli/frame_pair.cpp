@@ -1,6 +1,7 @@
 #include "frame_pair.h"
 
 #include <chrono>
+#include <filesystem>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -12,6 +13,8 @@ namespace tankside::cli {
 namespace {
 
 cv::Mat readImage(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) throw std::runtime_error(path + ": no such file");
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_UNCHANGED);

@@ -17,8 +17,6 @@ tankside_add_benchmark(bench_ekf_slam SOURCES ekf_slam_bench.cpp LIBS tankside::
 
 # Visual odometry: per-frame speed against cv::phaseCorrelate (Google Benchmark), and the
 # shift accuracy table of issue #6 (a plain measurement program, see its header).
-add_library(tankside_vo_pairs STATIC ${PROJECT_SOURCE_DIR}/tests/support/vo_pairs.cpp)
-target_include_directories(tankside_vo_pairs PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(tankside_vo_pairs PUBLIC tankside::core opencv_imgproc PRIVATE tankside_warnings)
+tankside_add_benchmark(bench_vo SOURCES vo_bench.cpp LIBS tankside::core tankside_vo_pairs opencv_imgproc)
 add_executable(vo_accuracy vo_accuracy.cpp)
 target_link_libraries(vo_accuracy PRIVATE tankside_vo_pairs opencv_imgcodecs tankside_warnings)

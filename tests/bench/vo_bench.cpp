@@ -1,0 +1,107 @@
+// Per-frame cost of the downward-camera visual odometry on 640x480 frames of the simulated
+// floor, against OpenCV's phaseCorrelate on the same frames in the same run.
+//
+// One iteration is what each new frame costs in the pipeline: the new frame's preparation
+// (greyscale, Table 1 filter, resampling, and for the refined method the smoothed copy)
+// plus its match against the previous frame, which was prepared in the previous step.
+// phaseCorrelate likewise converts the new frame to floating point and correlates it with
+// the already converted previous one. Each benchmark also reports its accuracy on the same
+// pairs (counters median_error_px, p90_error_px, valid_fraction), measured once, untimed.
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/imgproc.hpp>
+
+#include "tankside/core/vo/prepared_frame.h"
+#include "tankside/core/vo/shift_estimator.h"
+#include "vo_pairs.h"
+
+namespace {
+
+using tankside::core::VoMethod;
+using tankside::core::VoOptions;
+
+const std::vector<tankside::test::ShiftPair>& pairs() {
+  static const std::vector<tankside::test::ShiftPair> kPairs = tankside::test::simulatorFloorPairs(24, 7);
+  return kPairs;
+}
+
+struct Accuracy {
+  std::vector<double> errors_px;
+  int valid = 0;
+};
+
+void report(benchmark::State& state, Accuracy accuracy) {
+  std::sort(accuracy.errors_px.begin(), accuracy.errors_px.end());
+  const auto at = [&](double q) {
+    if (accuracy.errors_px.empty()) return -1.0;
+    return accuracy.errors_px[static_cast<std::size_t>(q * static_cast<double>(accuracy.errors_px.size() - 1))];
+  };
+  state.counters["median_error_px"] = at(0.5);
+  state.counters["p90_error_px"] = at(0.9);
+  state.counters["valid_fraction"] = static_cast<double>(accuracy.valid) / static_cast<double>(pairs().size());
+}
+
+void visualOdometryPerFrame(benchmark::State& state, VoMethod method) {
+  VoOptions options;
+  options.method = method;
+  std::vector<tankside::core::PreparedFrame> previous;
+  Accuracy accuracy;
+  for (const auto& pair : pairs()) {
+    previous.push_back(tankside::core::prepareFrame(pair.previous, options));
+    const auto e = tankside::core::estimateShift(previous.back(), tankside::core::prepareFrame(pair.current, options),
+                                                 options);
+    if (!e.valid) continue;
+    ++accuracy.valid;
+    accuracy.errors_px.push_back(std::hypot(e.du_px - pair.du_px, e.dv_px - pair.dv_px));
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto current = tankside::core::prepareFrame(pairs()[k].current, options);
+    benchmark::DoNotOptimize(tankside::core::estimateShift(previous[k], current, options));
+    k = (k + 1) % pairs().size();
+  }
+  report(state, accuracy);
+}
+
+void BM_VoRefinedPerFrame(benchmark::State& state) { visualOdometryPerFrame(state, VoMethod::kRefined); }
+void BM_VoPaperPerFrame(benchmark::State& state) { visualOdometryPerFrame(state, VoMethod::kPaper); }
+
+cv::Mat floatGrey(const cv::Mat& bgr) {
+  cv::Mat grey;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  cv::Mat out;
+  grey.convertTo(out, CV_64F);
+  return out;
+}
+
+void BM_PhaseCorrelatePerFrame(benchmark::State& state) {
+  cv::Mat window;
+  cv::createHanningWindow(window, pairs().front().previous.size(), CV_64F);
+  std::vector<cv::Mat> previous;
+  Accuracy accuracy;
+  for (const auto& pair : pairs()) {
+    previous.push_back(floatGrey(pair.previous));
+    // phaseCorrelate(a, b): a point at p in a is at p + result in b.
+    const cv::Point2d shift = cv::phaseCorrelate(previous.back(), floatGrey(pair.current), window);
+    ++accuracy.valid;
+    accuracy.errors_px.push_back(std::hypot(shift.x - pair.du_px, shift.y - pair.dv_px));
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(cv::phaseCorrelate(previous[k], floatGrey(pairs()[k].current), window));
+    k = (k + 1) % pairs().size();
+  }
+  report(state, accuracy);
+}
+
+BENCHMARK(BM_VoRefinedPerFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoPaperPerFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PhaseCorrelatePerFrame)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

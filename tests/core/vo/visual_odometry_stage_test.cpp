@@ -1,0 +1,102 @@
+#include "tankside/core/vo/visual_odometry_stage.h"
+
+#include <Eigen/LU>
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "tankside/core/model/pose2.h"
+#include "tankside/core/sim/downward_camera_renderer.h"
+#include "tankside/core/sim/floor_texture.h"
+
+namespace tankside::core {
+namespace {
+
+class VisualOdometryStageTest : public ::testing::Test {
+ protected:
+  VisualOdometryStageTest() : floor_(FloorTextureOptions{}, {0.0, 0.0}, {2.0, 2.0}, 8), renderer_(camera_, floor_, 9) {}
+
+  DownwardFrame frameAt(const Pose2& pose, std::uint64_t sequence) {
+    DownwardFrame frame;
+    frame.header.sequence = sequence;
+    frame.header.capture = Stamp::fromNanoseconds(static_cast<std::int64_t>(sequence) * 33'000'000);
+    frame.image = renderer_.render(pose);
+    return frame;
+  }
+
+  DownwardCameraOptions camera_;
+  FloorTexture floor_;
+  DownwardCameraRenderer renderer_;
+};
+
+TEST_F(VisualOdometryStageTest, SumsBodyMotionOverAStraightRun) {
+  VisualOdometryStage stage(VoOptions{});
+  // Forward 3.3 mm and left 0.7 mm per frame, the start turned 0.4 rad in the world.
+  const Pose2 start(1.0, 1.0, 0.4);
+  const Pose2 step(0.0033, 0.0007, 0.0);
+  Pose2 pose = start;
+  EXPECT_FALSE(stage.process(frameAt(pose, 0)).has_value());
+  EXPECT_FALSE(stage.lastResult().has_reference);
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (std::uint64_t k = 1; k <= 20; ++k) {
+    pose = pose * step;
+    const auto odometry = stage.process(frameAt(pose, k));
+    ASSERT_TRUE(odometry.has_value()) << stage.lastResult().shift.reason;
+    EXPECT_EQ(odometry->header.sequence, k);
+    EXPECT_GT(odometry->covariance_m2.determinant(), 0.0);
+    sum += odometry->delta_m;
+  }
+  // 0.6 % of the run: the alignment's interpolation bias repeats at a constant sub-pixel phase.
+  EXPECT_NEAR(sum.x(), 20 * 0.0033, 4e-4);
+  EXPECT_NEAR(sum.y(), 20 * 0.0007, 4e-4);
+  EXPECT_EQ(stage.counts().increments, 20u);
+}
+
+TEST_F(VisualOdometryStageTest, AFailedFrameKeepsTheReferenceSoNoMotionIsLost) {
+  VisualOdometryStage stage(VoOptions{});
+  const Pose2 a(1.0, 1.0, 0.0);
+  const Pose2 b = a * Pose2(0.004, 0.0, 0.0);
+  const Pose2 c = b * Pose2(0.004, 0.0, 0.0);
+  stage.process(frameAt(a, 0));
+  ASSERT_TRUE(stage.process(frameAt(b, 1)).has_value());
+  DownwardFrame dark = frameAt(b, 2);
+  dark.image.setTo(cv::Scalar::all(0));  // the lamp failed for one frame
+  EXPECT_FALSE(stage.process(dark).has_value());
+  EXPECT_FALSE(stage.lastResult().shift.valid);
+  EXPECT_FALSE(stage.lastResult().shift.reason.empty());
+  const auto after = stage.process(frameAt(c, 3));
+  ASSERT_TRUE(after.has_value()) << stage.lastResult().shift.reason;
+  EXPECT_EQ(stage.lastResult().reference_sequence, 1u);
+  EXPECT_NEAR(after->delta_m.x(), 0.004, 1e-4);
+  EXPECT_EQ(stage.counts().rejected, 1u);
+  EXPECT_EQ(stage.counts().references_dropped, 0u);
+}
+
+TEST_F(VisualOdometryStageTest, AFrameOfAnotherSizeRestartsTheStage) {
+  VisualOdometryStage stage(VoOptions{});
+  stage.process(frameAt(Pose2(1.0, 1.0, 0.0), 0));
+  DownwardFrame small = frameAt(Pose2(1.0, 1.0, 0.0), 1);
+  cv::resize(small.image, small.image, cv::Size(320, 240));
+  EXPECT_FALSE(stage.process(small).has_value());
+  EXPECT_FALSE(stage.lastResult().has_reference);
+  EXPECT_EQ(stage.counts().restarts, 2u);
+  DownwardFrame empty;
+  EXPECT_THROW(stage.process(empty), std::invalid_argument);
+}
+
+TEST_F(VisualOdometryStageTest, MotionFollowsTheSimulatorsAxesConvention) {
+  // Eq. 14 with the default axes: forward motion is +x, leftward +y, whatever the heading.
+  VisualOdometryStage stage(VoOptions{});
+  const Pose2 a(1.2, 0.9, -2.0);
+  stage.process(frameAt(a, 0));
+  const auto forward = stage.process(frameAt(a * Pose2(0.01, 0.0, 0.0), 1));
+  ASSERT_TRUE(forward.has_value());
+  EXPECT_NEAR(forward->delta_m.x(), 0.01, 1e-4);
+  EXPECT_NEAR(forward->delta_m.y(), 0.0, 1e-4);
+  const auto left = stage.process(frameAt(a * Pose2(0.01, 0.008, 0.0), 2));
+  ASSERT_TRUE(left.has_value());
+  EXPECT_NEAR(left->delta_m.x(), 0.0, 1e-4);
+  EXPECT_NEAR(left->delta_m.y(), 0.008, 1e-4);
+}
+
+}  // namespace
+}  // namespace tankside::core
