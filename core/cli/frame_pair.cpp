@@ -21,7 +21,7 @@ cv::Mat readImage(const std::string& path) {
   } catch (const cv::Exception& e) {
     throw std::runtime_error(path + ": cannot read as an image (" + e.what() + ")");
   }
-  if (image.empty()) throw std::runtime_error(path + ": cannot read as an image (missing, or not a format OpenCV reads)");
+  if (image.empty()) throw std::runtime_error(path + ": cannot read as an image (not a format OpenCV reads)");
   if (image.depth() != CV_8U) throw std::runtime_error(path + ": only 8-bit images are used");
   return image;
 }

@@ -37,16 +37,17 @@ cv::Mat toGrey(const cv::Mat& image) {
 
 cv::Mat laplacianOfTableOne(const cv::Mat& grey) {
   CV_Assert(grey.type() == CV_8UC1);
+  // 49 * 255 fits 16 bits: the unnormalised box sum stays in integers, exactly.
   cv::Mat box;
-  cv::boxFilter(grey, box, CV_32F, cv::Size(kLaplacianKernelSize, kLaplacianKernelSize),
-                cv::Point(-1, -1), false, cv::BORDER_REFLECT_101);
+  cv::boxFilter(grey, box, CV_16U, cv::Size(kLaplacianKernelSize, kLaplacianKernelSize), cv::Point(-1, -1),
+                false, cv::BORDER_REFLECT_101);
   cv::Mat filtered(grey.size(), CV_32F);
-  constexpr float kCentreWeight = kLaplacianKernelSize * kLaplacianKernelSize;
+  constexpr int kCentreWeight = kLaplacianKernelSize * kLaplacianKernelSize;
   for (int v = 0; v < grey.rows; ++v) {
     const auto* g = grey.ptr<std::uint8_t>(v);
-    const auto* b = box.ptr<float>(v);
+    const auto* b = box.ptr<std::uint16_t>(v);
     auto* f = filtered.ptr<float>(v);
-    for (int u = 0; u < grey.cols; ++u) f[u] = kCentreWeight * g[u] - b[u];
+    for (int u = 0; u < grey.cols; ++u) f[u] = static_cast<float>(kCentreWeight * g[u] - b[u]);
   }
   return filtered;
 }

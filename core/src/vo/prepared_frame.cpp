@@ -28,12 +28,19 @@ PreparedFrame prepareFrame(const cv::Mat& image, const VoOptions& options) {
   PreparedFrame frame;
   frame.size = grey.size();
   frame.resample_factor = factor;
-  frame.filtered = laplacianOfTableOne(grey);
-  frame.resampled = resampleByFactor(frame.filtered, factor);
-  if (options.method == VoMethod::kRefined) {
-    // The Laplacian's response is a pixel wide; a sigma-1 blur makes its bilinear
-    // interpolation and its gradient follow the true image between pixels.
-    cv::GaussianBlur(frame.filtered, frame.smoothed, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REFLECT_101);
+  if (options.method == VoMethod::kPaper) {
+    frame.filtered = laplacianOfTableOne(grey);
+    frame.resampled = resampleByFactor(frame.filtered, factor);
+  } else {
+    // The Laplacian's response is a pixel wide; smoothed with a sigma-1 Gaussian its bilinear
+    // interpolation and its gradient follow the image between pixels. The two filters
+    // commute, so the grey image is smoothed first, where it is cheapest; the resampled copy
+    // is taken from the same image.
+    cv::Mat smooth_grey;
+    cv::GaussianBlur(grey, smooth_grey, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REFLECT_101);
+    frame.smoothed = laplacianOfTableOne(smooth_grey);
+    frame.filtered = frame.smoothed;
+    frame.resampled = resampleByFactor(frame.smoothed, factor);
   }
   return frame;
 }

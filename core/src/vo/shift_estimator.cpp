@@ -108,6 +108,10 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   WarpRefinementOptions refine;
   refine.stride_px = options.refine_stride_px;
   refine.max_iterations = options.max_refine_iterations;
+  refine.converged_px = 5e-3;
+  WarpRefinementOptions sparse_pass = refine;
+  sparse_pass.stride_px = 2 * refine.stride_px;
+  sparse_pass.converged_px = 0.05;
   struct Candidate {
     RigidWarp initial;
     WarpRefinement refinement;
@@ -117,7 +121,11 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     if (!candidates.empty() && !(peak.score > options.candidate_fraction * best.score)) break;
     Candidate candidate;
     candidate.initial.translation_px = factor * (coarseShift(peak) + peak.subpixel_offset);
-    candidate.refinement = refineWarp(previous.smoothed, current.smoothed, region, candidate.initial, refine);
+    // A sparse pass brings the warp to a tenth of a pixel at a quarter of the cost; the
+    // full pass then only has to polish it.
+    const WarpRefinement sparse = refineWarp(previous.smoothed, current.smoothed, region, candidate.initial, sparse_pass);
+    const RigidWarp start = sparse.converged ? sparse.warp : candidate.initial;
+    candidate.refinement = refineWarp(previous.smoothed, current.smoothed, region, start, refine);
     candidates.push_back(candidate);
   }
   const auto acceptable = [&](const Candidate& c) {

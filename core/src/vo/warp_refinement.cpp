@@ -68,9 +68,17 @@ WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current, const
   }
   if (pixels.size() < 16) return result;
 
+  // The Gauss-Newton matrix over all template pixels, once; the few that a warp carries
+  // outside the current frame are taken out again in the iteration that loses them.
+  Eigen::Matrix3d full_hessian = Eigen::Matrix3d::Zero();
+  for (const TemplatePixel& px : pixels) {
+    const Eigen::Vector3d sd = px.steepest.cast<double>();
+    full_hessian.noalias() += sd * sd.transpose();
+  }
+
   std::vector<float> warped(pixels.size());
   std::vector<unsigned char> inside(pixels.size());
-  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d hessian = full_hessian;
   double residual_sq = 0.0;
   std::size_t used = 0;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
@@ -80,11 +88,17 @@ WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current, const
     // Gain and offset of the current frame relative to the template, over the pixels inside.
     double sum_t = 0.0, sum_i = 0.0, sum_tt = 0.0, sum_ii = 0.0, sum_ti = 0.0;
     used = 0;
+    hessian = full_hessian;
     for (std::size_t k = 0; k < pixels.size(); ++k) {
-      const Eigen::Vector2f p = r * pixels[k].offset + origin;
+      const TemplatePixel& px = pixels[k];
+      const Eigen::Vector2f p = r * px.offset + origin;
       inside[k] = sample(current, p.x(), p.y(), warped[k]);
-      if (!inside[k]) continue;
-      const double t = pixels[k].value;
+      if (!inside[k]) {
+        const Eigen::Vector3d sd = px.steepest.cast<double>();
+        hessian.noalias() -= sd * sd.transpose();
+        continue;
+      }
+      const double t = px.value;
       const double i = warped[k];
       sum_t += t;
       sum_i += i;
@@ -106,20 +120,18 @@ WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current, const
     const float gain = static_cast<float>(std::sqrt(var_t / var_i));
     const float offset = static_cast<float>(mean_t - gain * mean_i);
 
-    hessian.setZero();
-    Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
-    residual_sq = 0.0;
+    Eigen::Vector3f gradient = Eigen::Vector3f::Zero();
+    float residual_sq_f = 0.0f;
     for (std::size_t k = 0; k < pixels.size(); ++k) {
       if (!inside[k]) continue;
       const float e = gain * warped[k] + offset - pixels[k].value;
-      const Eigen::Vector3d sd = pixels[k].steepest.cast<double>();
-      hessian.noalias() += sd * sd.transpose();
-      gradient.noalias() += sd * static_cast<double>(e);
-      residual_sq += static_cast<double>(e) * e;
+      gradient += pixels[k].steepest * e;
+      residual_sq_f += e * e;
     }
+    residual_sq = residual_sq_f;
     const Eigen::LDLT<Eigen::Matrix3d> solver(hessian);
     if (solver.info() != Eigen::Success) return result;
-    const Eigen::Vector3d delta = solver.solve(gradient);
+    const Eigen::Vector3d delta = solver.solve(gradient.cast<double>());
     if (!delta.allFinite()) return result;
     // W <- W o W(delta)^-1: rotation theta - dtheta, translation t - R(new) * dt.
     result.warp.rotation_rad -= delta.z();

@@ -41,7 +41,7 @@ struct VoOptions {
   double template_fraction = 0.5;    // template size as a share of the resampled frame
   // Refined method only.
   double min_texture_dn = 0.5;       // least RMS of the template's filtered full-res pixels / 49
-  double min_score = 0.75;           // least normalised cross-correlation after alignment
+  double min_score = 0.88;           // least normalised cross-correlation after alignment
   double max_peak_ratio = 0.8;       // greatest second-peak / peak outside the main lobe
   int lobe_radius_px = 2;            // resampled pixels around the peak that belong to it
   int max_candidates = 3;            // resampled peaks aligned at full resolution, at most
