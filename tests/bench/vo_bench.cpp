@@ -47,6 +47,7 @@ void report(benchmark::State& state, Accuracy accuracy) {
 }
 
 void visualOdometryPerFrame(benchmark::State& state, VoMethod method) {
+  cv::setNumThreads(1);  // one core, as the target is stated
   VoOptions options;
   options.method = method;
   std::vector<tankside::core::PreparedFrame> previous;
@@ -80,6 +81,7 @@ cv::Mat floatGrey(const cv::Mat& bgr) {
 }
 
 void BM_PhaseCorrelatePerFrame(benchmark::State& state) {
+  cv::setNumThreads(1);
   cv::Mat window;
   cv::createHanningWindow(window, pairs().front().previous.size(), CV_64F);
   std::vector<cv::Mat> previous;
@@ -105,13 +107,4 @@ BENCHMARK(BM_PhaseCorrelatePerFrame)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-// One core, as the target is stated: OpenCV's own worker threads would otherwise hide
-// part of the cost from the wall-clock time.
-int main(int argc, char** argv) {
-  cv::setNumThreads(1);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+BENCHMARK_MAIN();

@@ -46,7 +46,7 @@ struct VoOptions {
   int lobe_radius_px = 2;            // resampled pixels around the peak that belong to it
   int max_candidates = 3;            // resampled peaks aligned at full resolution, at most
   double candidate_fraction = 0.6;   // ... those at least this share of the highest
-  int refine_stride_px = 2;          // full-resolution template pixels used: every n-th
+  int refine_stride_px = 3;          // full-resolution template pixels used: every n-th
   int max_refine_iterations = 12;
   double min_shift_sigma_px = 0.03;  // floor of the reported shift sigma (model error)
   bool predict_template = true;      // place the template where the last motion says
