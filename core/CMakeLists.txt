@@ -80,6 +80,15 @@ add_library(tankside_core
   src/sim/trial_player.cpp
   src/sim/tank_geometry.cpp
   src/sim/vehicle_model.cpp
+  src/vo/body_motion.cpp
+  src/vo/correlation_peak.cpp
+  src/vo/laplacian_filter.cpp
+  src/vo/prepared_frame.cpp
+  src/vo/shift_estimator.cpp
+  src/vo/visual_odometry_stage.cpp
+  src/vo/vo_options.cpp
+  src/vo/vo_parameters.cpp
+  src/vo/warp_refinement.cpp
 )
 add_library(tankside::core ALIAS tankside_core)
 target_include_directories(tankside_core PUBLIC
@@ -103,6 +112,11 @@ add_library(tankside_cli_app STATIC
   cli/calibrate_command.cpp
   cli/laser_study_command.cpp
   cli/sim_command.cpp
+  cli/trajectory_output.cpp
+  cli/frame_pair.cpp
+  cli/vo_command.cpp
+  cli/vo_scale_command.cpp
+  cli/deadreckon_command.cpp
 )
 target_include_directories(tankside_cli_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(tankside_cli_app

@@ -40,6 +40,9 @@ const std::vector<Subcommand>& subcommands() {
       {"laser", "distances to the walls from one forward frame's laser lines", &runLaserCommand},
       {"laser-study", "rangefinder accuracy on simulated frames, paper vs refined method", &runLaserStudyCommand},
       {"slam", "localisation and mapping over a log, with accuracy metrics", &runSlamCommand},
+      {"vo", "visual odometry between two downward frames", &runVoCommand},
+      {"vo-scale", "calibrate the visual odometry's metres per pixel from two frames", &runVoScaleCommand},
+      {"deadreckon", "visual odometry + compass over a mission log, with accuracy metrics", &runDeadreckonCommand},
   };
   return kCommands;
 }

@@ -26,6 +26,9 @@ int runCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
 int runLaserCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runLaserStudyCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runVoCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runVoScaleCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 // Every subcommand, in the order `tankside-cli --help` lists them.
 const std::vector<Subcommand>& subcommands();

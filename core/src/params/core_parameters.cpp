@@ -5,6 +5,7 @@
 #include "tankside/core/logging/log_parameters.h"
 #include "tankside/core/sim/sim_parameters.h"
 #include "tankside/core/slam/slam_parameters.h"
+#include "tankside/core/vo/vo_parameters.h"
 
 namespace tankside::core {
 
@@ -14,6 +15,7 @@ void defineCoreParameters(ParameterRegistry& registry) {
   defineSlamParameters(registry);
   defineFeatureParameters(registry);
   defineLaserParameters(registry);
+  defineVoParameters(registry);
 }
 
 }  // namespace tankside::core
