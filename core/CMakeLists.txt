@@ -49,6 +49,9 @@ add_library(tankside_core
   src/log/mcap_record_decoder.cpp
   src/log/mcap_record_encoder.cpp
   src/log/mcap_writer.cpp
+  src/log/logged_calibration.cpp
+  src/pipeline/perception_stage.cpp
+  src/pipeline/sensor_pipeline.cpp
   src/log/mission_reader.cpp
   src/log/mission_recorder.cpp
   src/log/proto_schema.cpp
@@ -108,10 +111,13 @@ add_library(tankside_cli_app STATIC
   cli/export_command.cpp
   cli/recover_command.cpp
   cli/slam_command.cpp
+  cli/slam_input.cpp
   cli/laser_command.cpp
   cli/calibrate_command.cpp
   cli/laser_study_command.cpp
   cli/sim_command.cpp
+  cli/scenario_directories.cpp
+  cli/eval_command.cpp
   cli/trajectory_output.cpp
   cli/frame_pair.cpp
   cli/vo_command.cpp

@@ -39,6 +39,7 @@ const std::vector<Subcommand>& subcommands() {
       {"calibrate", "camera intrinsics and distortion from checkerboard pictures", &runCalibrateCommand},
       {"laser", "distances to the walls from one forward frame's laser lines", &runLaserCommand},
       {"laser-study", "rangefinder accuracy on simulated frames, paper vs refined method", &runLaserStudyCommand},
+      {"eval", "Monte-Carlo trials on the simulator, every filter, median and worst metrics", &runEvalCommand},
       {"slam", "localisation and mapping over a log, with accuracy metrics", &runSlamCommand},
       {"vo", "visual odometry between two downward frames", &runVoCommand},
       {"vo-scale", "calibrate the visual odometry's metres per pixel from two frames", &runVoScaleCommand},

@@ -12,6 +12,7 @@
 
 #include "command_line.h"
 #include "parameter_arguments.h"
+#include "scenario_directories.h"
 #include "subcommands.h"
 #include "tankside/core/log/mission_recorder.h"
 #include "tankside/core/params/core_parameters.h"
@@ -43,21 +44,6 @@ constexpr const char* kUsage =
     "Prints one JSON object: {\"scenario\",\"seed\",\"duration_s\",\"events\":{kind: count},\n"
     "\"distance_m\",\"route_finished\",\"final_pose\",\"frames_written\",\"events_recorded\",\n"
     "\"log_files\",\"elapsed_s\",\"real_time_factor\"}.\n";
-
-// Where bundled scenarios are found: beside an installed binary, then the source tree.
-std::vector<fs::path> scenarioDirectories() {
-  std::vector<fs::path> dirs;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    dirs.push_back(exe.parent_path().parent_path() / "share" / "tankside" / "scenarios");
-    dirs.push_back(exe.parent_path() / "scenarios");
-  }
-#ifdef TANKSIDE_SCENARIO_DIR
-  dirs.emplace_back(TANKSIDE_SCENARIO_DIR);
-#endif
-  return dirs;
-}
 
 nlohmann::json poseJson(const core::Pose2& pose) {
   return {{"x_m", pose.x()}, {"y_m", pose.y()}, {"theta_rad", pose.theta()}};

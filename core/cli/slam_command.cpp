@@ -8,9 +8,9 @@
 #include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/eval/trajectory_metrics.h"
-#include "tankside/core/log/rblog_reader.h"
+#include "slam_input.h"
 #include "tankside/core/params/core_parameters.h"
-#include "tankside/core/slam/slam_runner.h"
+#include "tankside/core/pipeline/sensor_pipeline.h"
 #include "trajectory_output.h"
 
 namespace tankside::cli {
@@ -21,16 +21,17 @@ constexpr const char* kUsage =
     "usage: tankside-cli slam INPUT --filter ekf|fastslam|deadreckon [--params P.yaml]...\n"
     "                    [--set key=value]... [--known-ids] [--init-from-truth] [--seed N]\n"
     "                    [--trajectory OUT.csv] [--map OUT.csv]\n\n"
-    "Runs localisation and mapping over INPUT (a .rblog text log) and prints one JSON object:\n"
+    "Runs localisation and mapping over INPUT and prints one JSON object:\n"
     "{\"filter\",\"steps\",\"landmarks\",\"runtime_s\",\"ate_rmse_m\",\"rmse_unaligned_m\",\n"
     " \"max_error_m\",\"final_error_m\",\"nees_mean\", ...}; a metric that cannot be computed\n"
     "(no truth in the log) is null. --known-ids uses the log's landmark ids (still gated\n"
     "against outliers); --init-from-truth starts at the log's first truth pose.\n"
-    "--trajectory writes t,x,y,theta per filter step; --map writes id,x,y,sxx,sxy,syy.\n";
-
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
+    "--trajectory writes t,x,y,theta per filter step; --map writes id,x,y,sxx,sxy,syy.\n"
+    "INPUT is a .rblog text log (odometry, headings, sightings, scans) or a .mcap mission log,\n"
+    "whose images go through the whole pipeline: forward frames through the rangefinder\n"
+    "(laser.*, with the log's forward camera calibration) to scans and corners, downward\n"
+    "frames through the visual odometry (vo.*) to translations, with the compass. For a\n"
+    "mission log \"pipeline\" reports the frames used and refused.\n";
 
 void writeMap(const std::string& path, const core::Snapshot& snapshot) {
   std::ofstream out(path);
@@ -78,30 +79,35 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   if (const auto seed = command_line.value("--seed")) registry.setFromText("fastslam.seed", *seed);
   const core::SlamRunOptions run_options = core::slamRunOptionsFrom(registry);
 
-  if (!endsWith(input, ".rblog")) {
-    err << "tankside-cli slam: " << input << ": only .rblog input is read by this version\n";
-    return kExitBadInput;
-  }
-  const std::vector<core::SensorEvent> events = core::readRblogFile(input);
-
+  SlamInput source = SlamInput::open(input);
   nlohmann::json notes = nlohmann::json::array();
   core::Pose2 start;
   if (command_line.has("--init-from-truth")) {
-    bool found = false;
-    for (const auto& e : events) {
-      if (const auto* truth = std::get_if<core::GroundTruthPose>(&e)) {
-        start = truth->world_from_body;
-        found = true;
-        break;
-      }
+    if (source.firstTruth()) {
+      start = *source.firstTruth();
+    } else {
+      notes.push_back("--init-from-truth: the log has no truth; started at the origin");
     }
-    if (!found) notes.push_back("--init-from-truth: the log has no truth; started at the origin");
+  }
+  core::SensorPipelineOptions pipeline_options = core::sensorPipelineOptionsFrom(registry);
+  pipeline_options.slam = run_options;
+  pipeline_options.known_ids = command_line.has("--known-ids");
+  if (source.forwardCamera()) {
+    pipeline_options.perception.forward_camera = *source.forwardCamera();
+  } else if (source.isMissionLog()) {
+    notes.push_back("the log has no forward camera calibration: the simulated vehicle's camera is assumed");
   }
 
-  core::SlamRunner runner(run_options, start, command_line.has("--known-ids"));
+  core::SensorPipeline pipeline(pipeline_options, start);
   const auto wall_start = std::chrono::steady_clock::now();
-  for (const auto& e : events) runner.process(e);
+  source.forEach([&](core::SensorEvent&& e) {
+    pipeline.process(e);
+    return true;
+  });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const core::SlamRunner& runner = pipeline.runner();
+  for (const auto& p : source.problems()) notes.push_back(p);
+  for (const auto& n : pipeline.perception().notes()) notes.push_back(n);
 
   const auto& counts = runner.counts();
   if (counts.predictions == 0) notes.push_back("the log has no odometry: the pose never moved");
@@ -125,6 +131,20 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   result["wall_time_s"] = wall_s;
   result["observations_used"] = counts.observations_used;
   result["observations_rejected"] = counts.observations_rejected;
+  if (source.isMissionLog()) {
+    const core::PerceptionCounts& p = pipeline.perception().counts();
+    const core::VoCounts& vo = pipeline.perception().visualOdometry().counts();
+    result["pipeline"] = {{"forward_frames", p.forward_frames},
+                          {"forward_frames_refused", p.forward_frames_refused},
+                          {"mean_valid_segments", p.forward_frames > 0 ? static_cast<double>(p.valid_segments) /
+                                                                             static_cast<double>(p.forward_frames)
+                                                                       : 0.0},
+                          {"corners", counts.corners},
+                          {"downward_frames", p.downward_frames},
+                          {"downward_frames_refused", p.downward_frames_refused},
+                          {"vo_increments", vo.increments},
+                          {"vo_rejected", vo.rejected}};
+  }
   result["notes"] = notes;
   out << result.dump() << "\n";
   for (const auto& n : notes) err << "tankside-cli slam: " << n.get<std::string>() << "\n";

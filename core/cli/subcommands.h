@@ -25,6 +25,7 @@ int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::
 int runCalibrateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runLaserCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runLaserStudyCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runEvalCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runVoCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runVoScaleCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);

@@ -1,0 +1,247 @@
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <ostream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "command_line.h"
+#include "parameter_arguments.h"
+#include "scenario_directories.h"
+#include "subcommands.h"
+#include "tankside/core/eval/trajectory_metrics.h"
+#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/sensor_pipeline.h"
+#include "tankside/core/sim/scenario_loader.h"
+#include "tankside/core/sim/sim_parameters.h"
+#include "tankside/core/sim/simulated_trial.h"
+#include "trajectory_output.h"
+
+namespace tankside::cli {
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: tankside-cli eval --scenario NAME|FILE.yaml --seeds K [--first-seed S]\n"
+    "                         [--filter ekf|fastslam|deadreckon]... [--duration S] [--jobs N]\n"
+    "                         [--table] [--params P.yaml] [--set key=value]...\n\n"
+    "Monte-Carlo trials on the simulator: for each of K seeds (S, S+1, ...) the scenario is\n"
+    "simulated and its frames run through the whole pipeline (rangefinder, visual odometry,\n"
+    "compass, corners) into each filter given (default: all three; deadreckon is visual\n"
+    "odometry with the compass as the heading, the seed paper's Fig. 27 baseline), all\n"
+    "started at the scenario's start pose. Prints {\"scenario\",\"seeds\",\"runs\":[{\"seed\",\n"
+    "\"filter\",\"ate_rmse_m\",\"rmse_unaligned_m\",\"max_error_m\",\"final_error_m\",\"nees_mean\",\n"
+    "\"landmarks\",\"distance_m\",\"runtime_s\"}],\"summary\":{filter:{metric:{\"median\",\"worst\"}}}}\n"
+    "or, with --table, a Markdown table of the summary. The sim.* parameters set the trial\n"
+    "(sim.seed is replaced by each seed). --jobs runs seeds in parallel (results do not change).\n";
+
+const char* const kMetricNames[] = {"ate_rmse_m", "rmse_unaligned_m", "max_error_m", "final_error_m", "nees_mean"};
+
+struct Run {
+  std::uint64_t seed = 0;
+  std::string filter;
+  core::TrajectoryMetrics metrics;
+  std::size_t landmarks = 0;
+  double distance_m = 0.0;
+  double runtime_s = 0.0;
+};
+
+std::optional<double> metricOf(const core::TrajectoryMetrics& m, const std::string& name) {
+  if (name == "ate_rmse_m") return m.ate_rmse_m;
+  if (name == "rmse_unaligned_m") return m.rmse_unaligned_m;
+  if (name == "max_error_m") return m.max_error_m;
+  if (name == "final_error_m") return m.final_error_m;
+  return m.nees_mean;
+}
+
+// One seed: one simulated trial, one perception stage, one runner per filter.
+std::vector<Run> runSeed(const core::Scenario& scenario, core::SimOptions sim_options,
+                         const core::SensorPipelineOptions& pipeline_options,
+                         const std::vector<core::SlamRunOptions>& filters, std::uint64_t seed) {
+  sim_options.seed = seed;
+  core::SimulatedTrial trial(scenario, sim_options);
+  core::PerceptionOptions perception_options = pipeline_options.perception;
+  perception_options.forward_camera = sim_options.forward.camera();
+  core::PerceptionStage perception(perception_options);
+  std::vector<core::SlamRunner> runners;
+  runners.reserve(filters.size());
+  for (const auto& f : filters) runners.emplace_back(f, scenario.start, false);
+  while (auto event = trial.next()) {
+    if (auto derived = perception.process(event->event)) {
+      for (auto& r : runners) r.process(*derived);
+    }
+  }
+  std::vector<Run> runs;
+  for (std::size_t i = 0; i < runners.size(); ++i) {
+    Run run;
+    run.seed = seed;
+    run.filter = filters[i].filter;
+    run.metrics = core::evaluateTrajectory(runners[i].trajectory(), runners[i].truth());
+    core::Snapshot snapshot;
+    runners[i].filter().fillSnapshot(snapshot);
+    run.landmarks = snapshot.landmarks.size();
+    run.distance_m = trial.distanceTravelledM();
+    run.runtime_s = runners[i].filterSeconds();
+    runs.push_back(run);
+  }
+  return runs;
+}
+
+std::string cell(const nlohmann::json& summary, const std::string& metric, int decimals) {
+  const auto& m = summary.at(metric);
+  if (m.at("median").is_null()) return "-";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f / %.*f", decimals, m.at("median").get<double>(), decimals,
+                m.at("worst").get<double>());
+  return text;
+}
+
+}  // namespace
+
+int runEvalCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::vector<OptionSpec> options = parameterOptions();
+  for (const char* name : {"--scenario", "--seeds", "--first-seed", "--duration", "--jobs"}) {
+    options.push_back({name, true, false});
+  }
+  options.push_back({"--filter", true, true});
+  options.push_back({"--table", false, false});
+  CommandLine command_line("eval", options);
+  command_line.parse(args);
+  if (command_line.helpRequested()) {
+    out << kUsage;
+    return kExitOk;
+  }
+  command_line.requirePositionals(0, 0, "no positional arguments");
+  const auto scenario_name = command_line.value("--scenario");
+  if (!scenario_name) throw UsageError("eval: --scenario NAME|FILE.yaml is required");
+  auto count = [&](const char* name, long fallback, long low, long high) {
+    const auto text = command_line.value(name);
+    if (!text) return fallback;
+    std::size_t used = 0;
+    long v = 0;
+    try {
+      v = std::stol(*text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != text->size() || v < low || v > high) {
+      throw UsageError(std::string("eval: ") + name + " '" + *text + "' is not a whole number in [" +
+                       std::to_string(low) + ", " + std::to_string(high) + "]");
+    }
+    return v;
+  };
+  if (!command_line.value("--seeds")) throw UsageError("eval: --seeds K is required");
+  const long seeds = count("--seeds", 1, 1, 10000);
+  const long first_seed = count("--first-seed", 1, 0, 1L << 40);
+  const long jobs = count("--jobs", 1, 1, 64);
+  std::vector<std::string> filter_names = command_line.values("--filter");
+  if (filter_names.empty()) filter_names = {"ekf", "fastslam", "deadreckon"};
+  for (const auto& f : filter_names) {
+    if (f != "ekf" && f != "fastslam" && f != "deadreckon") {
+      throw UsageError("eval: --filter '" + f + "' is not ekf, fastslam or deadreckon");
+    }
+  }
+
+  core::ParameterRegistry registry;
+  core::defineCoreParameters(registry);
+  applyParameterArguments(command_line, registry);
+  if (const auto duration = command_line.value("--duration")) registry.setFromText("sim.duration_s", *duration);
+  const core::SimOptions sim_options = core::simOptionsFrom(registry);
+  const core::SensorPipelineOptions pipeline_options = core::sensorPipelineOptionsFrom(registry);
+  std::vector<core::SlamRunOptions> filters;
+  for (const auto& f : filter_names) {
+    registry.setFromText("slam.filter", f);
+    core::SlamRunOptions run = core::slamRunOptionsFrom(registry);
+    // Dead reckoning is the seed paper's: the compass gives the heading outright.
+    if (f == "deadreckon") run.compass_use = core::CompassUse::kControl;
+    filters.push_back(run);
+  }
+  const core::Scenario scenario = core::loadScenarioFile(core::resolveScenario(*scenario_name, scenarioDirectories()));
+
+  std::vector<std::vector<Run>> per_seed(static_cast<std::size_t>(seeds));
+  std::vector<std::string> failures;
+  std::mutex failures_mutex;
+  std::atomic<long> next{0};
+  auto work = [&] {
+    for (long i = next++; i < seeds; i = next++) {
+      try {
+        per_seed[static_cast<std::size_t>(i)] =
+            runSeed(scenario, sim_options, pipeline_options, filters, static_cast<std::uint64_t>(first_seed + i));
+      } catch (const std::exception& e) {
+        const std::lock_guard<std::mutex> lock(failures_mutex);
+        failures.push_back("seed " + std::to_string(first_seed + i) + ": " + e.what());
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (long j = 1; j < std::min(jobs, seeds); ++j) threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  if (!failures.empty()) {
+    std::sort(failures.begin(), failures.end());
+    err << "tankside-cli eval: " << failures.front() << "\n";
+    return kExitBadInput;
+  }
+
+  nlohmann::json runs = nlohmann::json::array();
+  std::map<std::string, std::map<std::string, std::vector<double>>> values;
+  for (const auto& seed_runs : per_seed) {
+    for (const Run& run : seed_runs) {
+      nlohmann::json j = {{"seed", run.seed}, {"filter", run.filter}};
+      addTrajectoryMetrics(run.metrics, j);
+      j["landmarks"] = run.landmarks;
+      j["distance_m"] = run.distance_m;
+      j["runtime_s"] = run.runtime_s;
+      runs.push_back(j);
+      for (const char* metric : kMetricNames) {
+        if (const auto v = metricOf(run.metrics, metric)) values[run.filter][metric].push_back(*v);
+      }
+    }
+  }
+  nlohmann::json summary = nlohmann::json::object();
+  for (const auto& f : filter_names) {
+    nlohmann::json s = nlohmann::json::object();
+    for (const char* metric : kMetricNames) {
+      std::vector<double> v = values[f][metric];
+      if (v.empty()) {
+        s[metric] = {{"median", nullptr}, {"worst", nullptr}};
+        continue;
+      }
+      std::sort(v.begin(), v.end());
+      const double median = v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+      // The worst NEES is the one farthest from consistency (3 for a 3-DOF pose), either way.
+      double worst = v.back();
+      if (std::string(metric) == "nees_mean") {
+        worst = std::abs(std::log(v.front() / 3.0)) > std::abs(std::log(v.back() / 3.0)) ? v.front() : v.back();
+      }
+      s[metric] = {{"median", median}, {"worst", worst}};
+    }
+    summary[f] = s;
+  }
+
+  if (command_line.has("--table")) {
+    out << "| filter | ATE (median / worst) m | max error m | final error m | mean NEES |\n"
+           "|---|---|---|---|---|\n";
+    for (const auto& f : filter_names) {
+      out << "| " << f << " | " << cell(summary[f], "ate_rmse_m", 3) << " | " << cell(summary[f], "max_error_m", 3)
+          << " | " << cell(summary[f], "final_error_m", 3) << " | " << cell(summary[f], "nees_mean", 2) << " |\n";
+    }
+    out << "\n" << seeds << " seeds from " << first_seed << ", scenario " << scenario.name
+        << "; the 95 % chi-square band of a 3-DOF NEES is [0.216, 9.35].\n";
+    return kExitOk;
+  }
+  out << nlohmann::json{{"scenario", scenario.name},
+                        {"seeds", seeds},
+                        {"first_seed", first_seed},
+                        {"runs", runs},
+                        {"summary", summary}}
+             .dump()
+      << "\n";
+  return kExitOk;
+}
+
+}  // namespace tankside::cli

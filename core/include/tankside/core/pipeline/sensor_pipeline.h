@@ -1,0 +1,48 @@
+#pragma once
+// The whole pipeline of architecture.md, one event at a time, the same for live, replay and
+// headless: the perception stage (perception_stage.h: rangefinder, visual odometry) feeding
+// the SLAM runner (compass, odometry, sightings, scan corners, EKF or FastSLAM), and a
+// Snapshot of the result on request.
+
+#include <cstdint>
+
+#include "tankside/core/model/sensor_event.h"
+#include "tankside/core/model/snapshot.h"
+#include "tankside/core/params/parameter_registry.h"
+#include "tankside/core/pipeline/perception_stage.h"
+#include "tankside/core/slam/slam_parameters.h"
+#include "tankside/core/slam/slam_runner.h"
+
+namespace tankside::core {
+
+struct SensorPipelineOptions {
+  PerceptionOptions perception;
+  SlamRunOptions slam;
+  bool known_ids = false;  // sightings' ids are the correspondences
+};
+
+// Every part from the registry (`slam.*`, `laser.*`, `vo.*`, ...); the forward camera is the
+// simulated vehicle's until a calibration says otherwise. Throws like each part's own *From().
+SensorPipelineOptions sensorPipelineOptionsFrom(const ParameterRegistry& registry);
+
+class SensorPipeline {
+ public:
+  // Throws std::invalid_argument for options that a part refuses.
+  SensorPipeline(const SensorPipelineOptions& options, const Pose2& initial_pose);
+
+  void process(const SensorEvent& event);
+
+  // The current estimate with the last scan and its diagnostics.
+  SnapshotPtr snapshot() const;
+
+  const SlamRunner& runner() const { return runner_; }
+  const PerceptionStage& perception() const { return perception_; }
+
+ private:
+  PerceptionStage perception_;
+  SlamRunner runner_;
+  Stamp last_stamp_;
+  std::uint64_t steps_ = 0;
+};
+
+}  // namespace tankside::core
