@@ -62,9 +62,10 @@ void defineSlamParameters(ParameterRegistry& r) {
   const SlamRunOptions d;
   r.define(ParameterSpec::choice("slam.filter", d.filter, {"ekf", "fastslam", "deadreckon"},
                                  "localisation filter"));
-  r.define(ParameterSpec::choice("slam.compass_use", "measurement", {"measurement", "control"},
+  r.define(ParameterSpec::choice("slam.compass_use", "auto", {"auto", "measurement", "control"},
                                  "compass as a heading measurement, or as the control's heading "
-                                 "(the seed's odometry model)"));
+                                 "(the seed's odometry model); auto: the control's once the odometry is "
+                                 "visual translations, which carry no rotation"));
   r.define(ParameterSpec::real("slam.compass_sigma_rad", d.compass_sigma_rad, "rad", 1e-5, 1.0,
                                "compass noise (one sigma)"));
   r.define(ParameterSpec::real("slam.range_sigma_m", d.range_sigma_m, "m", 1e-4, 10.0,
@@ -107,7 +108,10 @@ void defineSlamParameters(ParameterRegistry& r) {
 SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   SlamRunOptions o;
   o.filter = r.text("slam.filter");
-  o.compass_use = r.text("slam.compass_use") == "control" ? CompassUse::kControl : CompassUse::kMeasurement;
+  const std::string compass_use = r.text("slam.compass_use");
+  o.compass_use = compass_use == "control"       ? CompassUse::kControl
+                  : compass_use == "measurement" ? CompassUse::kMeasurement
+                                                 : CompassUse::kAuto;
   o.compass_sigma_rad = r.real("slam.compass_sigma_rad");
   o.range_sigma_m = r.real("slam.range_sigma_m");
   o.range_sigma_per_m = r.real("slam.range_sigma_per_m");

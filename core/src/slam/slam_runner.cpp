@@ -119,7 +119,7 @@ void SlamRunner::process(const SensorEvent& event) {
     {
       const Stopwatch watch(filter_seconds_);
       const PoseIncrement inc = incrementFromTranslation(vo->delta_m, vo->covariance_m2, dt, options_.odometry);
-      if (options_.compass_use == CompassUse::kControl && heading_rad_) {
+      if (options_.compass_use != CompassUse::kMeasurement && heading_rad_) {
         filter_->predictWithAbsoluteHeading(vo->delta_m, inc.covariance.topLeftCorner<2, 2>(), *heading_rad_,
                                             options_.compass_sigma_rad);
       } else {
@@ -133,7 +133,10 @@ void SlamRunner::process(const SensorEvent& event) {
   if (const auto* heading = std::get_if<HeadingMeasurement>(&event)) {
     heading_rad_ = heading->heading_rad;
     ++counts_.headings;
-    if (options_.compass_use == CompassUse::kMeasurement) {
+    // Auto: a measurement until visual odometry shows up to take the heading as its control.
+    const bool as_measurement = options_.compass_use == CompassUse::kMeasurement ||
+                                (options_.compass_use == CompassUse::kAuto && !last_vo_t_s_);
+    if (as_measurement) {
       const double sigma = heading->sigma_rad > 0.0 ? heading->sigma_rad : options_.compass_sigma_rad;
       const Stopwatch watch(filter_seconds_);
       filter_->correctHeading(heading->heading_rad, sigma);

@@ -13,11 +13,14 @@
 
 namespace tankside::core {
 
-enum class CompassUse { kMeasurement, kControl };
+// How compass headings enter the filter. kAuto: as the control's heading (the seed paper's
+// odometry model, eqs. 15-17) once the odometry is visual translations, which carry no
+// rotation of their own; as heading measurements with odometry that has rotation.
+enum class CompassUse { kAuto, kMeasurement, kControl };
 
 struct SlamRunOptions {
   std::string filter = "ekf";  // ekf | fastslam | deadreckon
-  CompassUse compass_use = CompassUse::kMeasurement;
+  CompassUse compass_use = CompassUse::kAuto;
   double compass_sigma_rad = 0.01745;     // 1 degree
   double range_sigma_m = 0.10;            // sighting noise where the source gives none
   double range_sigma_per_m = 0.02;        // ... growing with range
