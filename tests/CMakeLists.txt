@@ -58,6 +58,14 @@ tankside_add_test(core_laser_cli_test
   SOURCES core/laser/laser_cli_test.cpp
   LIBS tankside::core tankside_cli_app nlohmann_json::nlohmann_json opencv_imgcodecs LABELS cli)
 
+tankside_add_test(core_pipeline_test
+  SOURCES core/pipeline/sensor_pipeline_test.cpp
+  LIBS tankside::core LABELS core)
+
+tankside_add_test(core_pipeline_cli_test
+  SOURCES core/pipeline/pipeline_cli_test.cpp
+  LIBS tankside_cli_app nlohmann_json::nlohmann_json LABELS cli)
+
 tankside_add_test(core_camera_test
   SOURCES core/camera/camera_model_test.cpp core/camera/camera_calibration_file_test.cpp
   LIBS tankside::core opencv_calib3d LABELS core)
