@@ -51,6 +51,7 @@ add_library(tankside_core
   src/log/mcap_writer.cpp
   src/log/logged_calibration.cpp
   src/pipeline/perception_stage.cpp
+  src/pipeline/pipeline_worker.cpp
   src/pipeline/sensor_pipeline.cpp
   src/log/mission_reader.cpp
   src/log/mission_recorder.cpp

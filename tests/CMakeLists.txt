@@ -59,7 +59,7 @@ tankside_add_test(core_laser_cli_test
   LIBS tankside::core tankside_cli_app nlohmann_json::nlohmann_json opencv_imgcodecs LABELS cli)
 
 tankside_add_test(core_pipeline_test
-  SOURCES core/pipeline/sensor_pipeline_test.cpp
+  SOURCES core/pipeline/sensor_pipeline_test.cpp core/pipeline/pipeline_worker_test.cpp
   LIBS tankside::core LABELS core)
 
 tankside_add_test(core_pipeline_cli_test

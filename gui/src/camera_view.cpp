@@ -21,6 +21,11 @@ void CameraView::clearFrame() {
   update();
 }
 
+void CameraView::setOverlay(std::vector<OverlayMark> marks) {
+  overlay_ = std::move(marks);
+  update();
+}
+
 bool CameraView::isStale() const {
   return image_.isNull() || !received_.isValid() || received_.elapsed() > stale_after_ms_;
 }
@@ -38,6 +43,17 @@ void CameraView::paintEvent(QPaintEvent*) {
   const QRect target(QPoint((width() - fitted.width()) / 2, (height() - fitted.height()) / 2),
                      fitted);
   p.drawImage(target, image_);
+  if (!overlay_.empty()) {
+    const double sx = static_cast<double>(target.width()) / image_.width();
+    const double sy = static_cast<double>(target.height()) / image_.height();
+    p.setRenderHint(QPainter::Antialiasing);
+    for (const OverlayMark& m : overlay_) {
+      p.setPen(QPen(m.colour, 2));
+      const double x = target.left() + (m.image_px.x() + 0.5) * sx;
+      const double y = target.top() + (m.image_px.y() + 0.5) * sy;
+      p.drawLine(QPointF(x - m.half_width_px * sx, y), QPointF(x + m.half_width_px * sx, y));
+    }
+  }
   const bool stale = isStale();
   const QString caption =
       title_ + "  t=" + QString::fromStdString(capture_.toString()).left(12) +

@@ -3,14 +3,26 @@
 // age. With no frame (or a frame older than the stale limit) it says so instead of showing a
 // frozen picture as if it were live.
 
+#include <vector>
+
+#include <QColor>
 #include <QElapsedTimer>
 #include <QImage>
+#include <QPointF>
 #include <QString>
 #include <QWidget>
 
 #include "tankside/core/model/stamp.h"
 
 namespace tankside::gui {
+
+// A short horizontal tick drawn over the picture, in the picture's own pixels (for the laser
+// lines found in each image segment).
+struct OverlayMark {
+  QPointF image_px;
+  double half_width_px = 6.0;
+  QColor colour;
+};
 
 class CameraView : public QWidget {
   Q_OBJECT
@@ -20,6 +32,9 @@ class CameraView : public QWidget {
 
   void setFrame(const QImage& image, core::Stamp capture);
   void clearFrame();
+  // Marks over the current picture, until replaced; an empty list removes them.
+  void setOverlay(std::vector<OverlayMark> marks);
+  std::size_t overlayCount() const { return overlay_.size(); }
   bool hasFrame() const { return !image_.isNull(); }
   // A frame is stale when none newer arrived within this many milliseconds.
   void setStaleAfterMs(int ms) { stale_after_ms_ = ms; }
@@ -36,6 +51,7 @@ class CameraView : public QWidget {
   core::Stamp capture_;
   QElapsedTimer received_;
   int stale_after_ms_ = 1000;
+  std::vector<OverlayMark> overlay_;
 };
 
 }  // namespace tankside::gui

@@ -18,6 +18,7 @@
 #include "map_view.h"
 #include "parameter_panel.h"
 #include "station_parameters.h"
+#include "tankside/core/pipeline/pipeline_worker.h"
 #include "tankside/core/sim/trial_player.h"
 #include "tankside/core/version.h"
 
@@ -82,15 +83,37 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
 }
 
 MainWindow::~MainWindow() {
-  if (demo_) demo_->stop();
+  stopDemo();
   registry_.removeListener(listener_);
   relay_->detach();
 }
 
-void MainWindow::startDemo(std::unique_ptr<core::TrialPlayer> player) {
+void MainWindow::stopDemo() {
+  // The player feeds the pipeline, so it stops first.
   if (demo_) demo_->stop();
+  if (pipeline_) pipeline_->stop();
+}
+
+void MainWindow::startDemo(std::unique_ptr<core::TrialPlayer> player) {
+  stopDemo();
   demo_ = std::move(player);
   const core::Scenario& scenario = demo_->scenario();
+  forward_camera_model_ = demo_->options().forward.camera();
+  try {
+    pipeline_ = std::make_unique<core::PipelineWorker>(registry_, forward_camera_model_, scenario.start);
+    core::PipelineWorker* worker = pipeline_.get();
+    demo_->setEventSink([worker](const core::SensorEvent& e) { worker->submit(e); });
+    demo_->setLapSink([worker](int, const core::Pose2& start) { worker->restart(start); });
+    pipeline_->start();
+  } catch (const std::exception& e) {
+    pipeline_.reset();
+    logger_.error("pipeline", std::string("the pipeline cannot run with these parameters: ") + e.what());
+  }
+  drawn_snapshot_.reset();
+  drawn_laser_.reset();
+  pipeline_restarts_seen_ = 0;
+  pipeline_error_shown_ = false;
+  map_->clearEstimate();
   std::vector<std::vector<Eigen::Vector2d>> polygons = {scenario.walls_m};
   polygons.insert(polygons.end(), scenario.pillars_m.begin(), scenario.pillars_m.end());
   map_->setTank(polygons);
@@ -121,17 +144,56 @@ void MainWindow::pollDemo() {
   if (view.lap != demo_lap_) {
     demo_lap_ = view.lap;
     map_->clearTrack();
+    map_->clearEstimate();
     logger_.info("sim", "trial finished; starting lap " + std::to_string(view.lap + 1));
   }
   if (view.forward) forward_camera_->setFrame(toQImage(view.forward->image_bgr), view.forward->header.capture);
   if (view.downward) downward_camera_->setFrame(toQImage(view.downward->image), view.downward->header.capture);
   if (view.truth) map_->setVehiclePose(*view.truth);
   map_->appendTrack(view.new_track_m);
+  drawPipeline();
   source_label_->setText(tr("simulated trial '%1', t = %2 s, lap %3, %4 frames dropped")
                              .arg(QString::fromStdString(demo_->scenario().name))
                              .arg(view.sim_time_s, 0, 'f', 1)
                              .arg(view.lap + 1)
                              .arg(view.dropped_frames));
+}
+
+void MainWindow::drawPipeline() {
+  if (!pipeline_) return;
+  const core::PipelineOutput out = pipeline_->latest();
+  if (!out.error.empty()) {
+    if (!pipeline_error_shown_) {
+      logger_.error("pipeline", "the pipeline stopped: " + out.error);
+      pipeline_error_shown_ = true;
+    }
+    return;
+  }
+  if (out.restarts != pipeline_restarts_seen_) {
+    pipeline_restarts_seen_ = out.restarts;
+    map_->clearEstimate();
+  }
+  if (out.snapshot && out.snapshot != drawn_snapshot_) {
+    drawn_snapshot_ = out.snapshot;
+    map_->setEstimate(*out.snapshot);
+  }
+  if (out.laser && out.laser != drawn_laser_) {
+    drawn_laser_ = out.laser;
+    // Each segment's two lines where the rangefinder found them (undistorted rows at the
+    // segment's centre column), moved back into the distorted picture the view shows: green
+    // for a reading, amber where the segment was refused.
+    std::vector<OverlayMark> marks;
+    for (const core::LaserSegment& s : out.laser->segments) {
+      if (s.separation_px <= 0.0) continue;
+      const QColor colour = s.valid() ? QColor(90, 255, 120) : QColor(255, 180, 60);
+      for (double row : {s.upper_row_px, s.lower_row_px}) {
+        const Eigen::Vector2d pixel = forward_camera_model_.distortPoint(
+            forward_camera_model_.idealPixelToNormalised({s.centre_column_px, row}));
+        marks.push_back({QPointF(pixel.x(), pixel.y()), 8.0, colour});
+      }
+    }
+    forward_camera_->setOverlay(std::move(marks));
+  }
 }
 
 void MainWindow::createDocks() {
@@ -223,7 +285,7 @@ void MainWindow::restoreLayout() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  if (demo_) demo_->stop();
+  stopDemo();
   saveLayout();
   event->accept();
 }

@@ -9,7 +9,10 @@
 #include <QMainWindow>
 #include <QString>
 
+#include "tankside/core/camera/camera_model.h"
+#include "tankside/core/laser/laser_scan.h"
 #include "tankside/core/logging/logger.h"
+#include "tankside/core/model/snapshot.h"
 #include "tankside/core/params/parameter_registry.h"
 
 class QLabel;
@@ -17,6 +20,7 @@ class QSettings;
 class QTimer;
 
 namespace tankside::core {
+class PipelineWorker;
 class TrialPlayer;
 }
 
@@ -46,8 +50,10 @@ class MainWindow : public QMainWindow {
   void resetLayout();
   void saveLayout();
 
-  // Shows a simulated trial as the vehicle: its cameras, the tank and the true track. The
-  // window owns the player and stops it when it closes.
+  // Shows a simulated trial as the vehicle: its cameras, the tank and the true track, and
+  // runs the pipeline on it (rangefinder, visual odometry, SLAM) on a worker thread: the
+  // laser lines found over the forward picture, the estimate, its ellipses, the landmarks
+  // and the particles on the map. The window owns the player and stops it when it closes.
   void startDemo(std::unique_ptr<core::TrialPlayer> player);
 
  protected:
@@ -61,6 +67,8 @@ class MainWindow : public QMainWindow {
   void applyDisplayParameters();
   void showStatusProblem(const QString& text);
   void pollDemo();
+  void drawPipeline();
+  void stopDemo();
 
   core::ParameterRegistry& registry_;
   core::Logger& logger_;
@@ -69,6 +77,12 @@ class MainWindow : public QMainWindow {
   int listener_ = 0;
   QByteArray default_state_;
   std::unique_ptr<core::TrialPlayer> demo_;
+  std::unique_ptr<core::PipelineWorker> pipeline_;
+  core::SnapshotPtr drawn_snapshot_;
+  std::shared_ptr<const core::LaserScan> drawn_laser_;
+  std::uint64_t pipeline_restarts_seen_ = 0;
+  bool pipeline_error_shown_ = false;
+  core::CameraModel forward_camera_model_;
   QTimer* demo_timer_ = nullptr;
   int demo_lap_ = 0;
   bool demo_error_shown_ = false;

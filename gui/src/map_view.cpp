@@ -10,6 +10,7 @@
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
+#include <Eigen/Eigenvalues>
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
@@ -41,6 +42,13 @@ constexpr double kAxisY[3] = {0.35, 0.85, 0.40};
 constexpr double kTank[3] = {0.85, 0.88, 0.92};
 constexpr double kVehicle[3] = {0.30, 0.85, 0.95};
 constexpr double kTrack[3] = {0.95, 0.65, 0.25};
+constexpr double kEstimate[3] = {0.95, 0.35, 0.85};
+constexpr double kLandmark[3] = {1.00, 0.90, 0.30};
+constexpr double kTentative[3] = {0.55, 0.50, 0.30};
+constexpr double kParticle[3] = {0.60, 0.75, 1.00};
+constexpr int kEllipseSegments = 40;
+constexpr std::size_t kMaxParticlesDrawn = 2000;
+
 
 vtkSmartPointer<vtkActor> makeLineActor(const double color[3], float width) {
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
@@ -58,6 +66,22 @@ void addSegment(vtkPoints* points, vtkCellArray* lines, double x0, double y0, do
   const vtkIdType b = points->InsertNextPoint(x1, y1, z);
   const vtkIdType ids[2] = {a, b};
   lines->InsertNextCell(2, ids);
+}
+
+// The 2-sigma ellipse of a 2x2 covariance around `centre`, as line segments.
+void addEllipse(vtkPoints* points, vtkCellArray* lines, const Eigen::Vector2d& centre, const Eigen::Matrix2d& covariance,
+                double z) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(0.5 * (covariance + covariance.transpose()));
+  if (solver.info() != Eigen::Success) return;
+  const Eigen::Vector2d radii = 2.0 * solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  const Eigen::Matrix2d axes = solver.eigenvectors();
+  Eigen::Vector2d previous = centre + axes * Eigen::Vector2d(radii.x(), 0.0);
+  for (int i = 1; i <= kEllipseSegments; ++i) {
+    const double a = 2.0 * 3.14159265358979323846 * i / kEllipseSegments;
+    const Eigen::Vector2d next = centre + axes * Eigen::Vector2d(radii.x() * std::cos(a), radii.y() * std::sin(a));
+    addSegment(points, lines, previous.x(), previous.y(), next.x(), next.y(), z);
+    previous = next;
+  }
 }
 
 }  // namespace
@@ -89,6 +113,15 @@ class MapView::Internals {
   vtkSmartPointer<vtkActor> vehicle = makeLineActor(kVehicle, 2.5f);
   vtkSmartPointer<vtkActor> track = makeLineActor(kTrack, 2.0f);
   std::vector<Eigen::Vector2d> track_points;
+  vtkSmartPointer<vtkActor> estimate = makeLineActor(kEstimate, 2.5f);
+  vtkSmartPointer<vtkActor> estimate_track = makeLineActor(kEstimate, 1.5f);
+  vtkSmartPointer<vtkActor> pose_ellipse = makeLineActor(kEstimate, 1.5f);
+  vtkSmartPointer<vtkActor> landmarks = makeLineActor(kLandmark, 2.0f);
+  vtkSmartPointer<vtkActor> tentative = makeLineActor(kTentative, 1.0f);
+  vtkSmartPointer<vtkActor> particles = makeLineActor(kParticle, 1.0f);
+  std::vector<Eigen::Vector2d> estimate_points;
+  std::size_t landmark_count = 0;
+  std::size_t particle_count = 0;
   std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> tank_bounds;  // min, max corners
   MapDisplayOptions options;
 
@@ -205,6 +238,12 @@ MapView::MapView(QWidget* parent) : QWidget(parent), internals_(std::make_unique
   in.renderer->AddActor(in.track);
   in.renderer->AddActor(in.vehicle);
   in.vehicle->SetVisibility(0);
+  for (vtkActor* a : {in.particles.Get(), in.tentative.Get(), in.landmarks.Get(), in.estimate_track.Get(),
+                      in.pose_ellipse.Get(), in.estimate.Get()}) {
+    in.renderer->AddActor(a);
+  }
+  in.particles->GetProperty()->SetPointSize(2.0f);
+  in.estimate->SetVisibility(0);
 
   in.grid_caption->GetTextProperty()->SetFontSize(14);
   in.grid_caption->GetTextProperty()->SetColor(0.80, 0.84, 0.90);
@@ -275,6 +314,92 @@ void MapView::appendTrack(const std::vector<Eigen::Vector2d>& points_m) {
   Internals::setLines(internals_->track, points, lines);
   internals_->render();
 }
+
+void MapView::setEstimate(const core::Snapshot& snapshot) {
+  Internals& in = *internals_;
+  const core::Pose2& pose = snapshot.world_from_body;
+  {
+    const Eigen::Vector2d nose = pose.transformFrom({0.20, 0.0});
+    const Eigen::Vector2d left = pose.transformFrom({-0.10, 0.10});
+    const Eigen::Vector2d right = pose.transformFrom({-0.10, -0.10});
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> lines;
+    addSegment(points, lines, nose.x(), nose.y(), left.x(), left.y(), 0.06);
+    addSegment(points, lines, left.x(), left.y(), right.x(), right.y(), 0.06);
+    addSegment(points, lines, right.x(), right.y(), nose.x(), nose.y(), 0.06);
+    Internals::setLines(in.estimate, points, lines);
+    in.estimate->SetVisibility(1);
+  }
+  {
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> lines;
+    addEllipse(points, lines, pose.translation(), snapshot.pose_covariance.topLeftCorner<2, 2>(), 0.06);
+    Internals::setLines(in.pose_ellipse, points, lines);
+  }
+  auto& track = in.estimate_points;
+  if (track.empty() || (track.back() - pose.translation()).norm() > 0.01) track.push_back(pose.translation());
+  {
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> lines;
+    for (std::size_t i = 1; i < track.size(); ++i) {
+      addSegment(points, lines, track[i - 1].x(), track[i - 1].y(), track[i].x(), track[i].y(), 0.05);
+    }
+    Internals::setLines(in.estimate_track, points, lines);
+  }
+  {
+    vtkNew<vtkPoints> permanent_points;
+    vtkNew<vtkCellArray> permanent_lines;
+    vtkNew<vtkPoints> tentative_points;
+    vtkNew<vtkCellArray> tentative_lines;
+    for (const core::LandmarkEstimate& l : snapshot.landmarks) {
+      vtkPoints* points = l.permanent ? permanent_points.Get() : tentative_points.Get();
+      vtkCellArray* lines = l.permanent ? permanent_lines.Get() : tentative_lines.Get();
+      const Eigen::Vector2d& p = l.position_m;
+      addSegment(points, lines, p.x() - 0.06, p.y(), p.x() + 0.06, p.y(), 0.05);
+      addSegment(points, lines, p.x(), p.y() - 0.06, p.x(), p.y() + 0.06, 0.05);
+      addEllipse(points, lines, p, l.covariance_m2, 0.05);
+    }
+    Internals::setLines(in.landmarks, permanent_points, permanent_lines);
+    Internals::setLines(in.tentative, tentative_points, tentative_lines);
+    in.landmark_count = snapshot.landmarks.size();
+  }
+  {
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> vertices;
+    const std::size_t stride = std::max<std::size_t>(1, snapshot.particles.size() / kMaxParticlesDrawn);
+    std::size_t drawn = 0;
+    for (std::size_t i = 0; i < snapshot.particles.size(); i += stride, ++drawn) {
+      const Eigen::Vector2d p = snapshot.particles[i].world_from_body.translation();
+      const vtkIdType id = points->InsertNextPoint(p.x(), p.y(), 0.045);
+      vertices->InsertNextCell(1, &id);
+    }
+    vtkNew<vtkPolyData> cloud;
+    cloud->SetPoints(points);
+    cloud->SetVerts(vertices);
+    vtkPolyDataMapper::SafeDownCast(in.particles->GetMapper())->SetInputData(cloud);
+    in.particle_count = drawn;
+  }
+  in.render();
+}
+
+void MapView::clearEstimate() {
+  Internals& in = *internals_;
+  in.estimate_points.clear();
+  in.landmark_count = 0;
+  in.particle_count = 0;
+  for (vtkActor* a : {in.estimate_track.Get(), in.pose_ellipse.Get(), in.landmarks.Get(), in.tentative.Get(),
+                      in.particles.Get()}) {
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> lines;
+    Internals::setLines(a, points, lines);
+  }
+  in.estimate->SetVisibility(0);
+  in.render();
+}
+
+std::size_t MapView::estimateTrackLength() const { return internals_->estimate_points.size(); }
+std::size_t MapView::drawnLandmarks() const { return internals_->landmark_count; }
+std::size_t MapView::drawnParticles() const { return internals_->particle_count; }
 
 void MapView::clearTrack() {
   internals_->track_points.clear();

@@ -12,6 +12,7 @@
 
 #include "station_parameters.h"
 #include "tankside/core/model/pose2.h"
+#include "tankside/core/model/snapshot.h"
 
 namespace tankside::gui {
 
@@ -33,6 +34,15 @@ class MapView : public QWidget {
   void appendTrack(const std::vector<Eigen::Vector2d>& points_m);
   void clearTrack();
   std::size_t trackLength() const;
+
+  // The pipeline's estimate: the estimated vehicle and its track, the pose's 2-sigma ellipse,
+  // each landmark with its 2-sigma ellipse (permanent ones bright, tentative ones dim) and,
+  // for FastSLAM, the particle cloud.
+  void setEstimate(const core::Snapshot& snapshot);
+  void clearEstimate();
+  std::size_t estimateTrackLength() const;
+  std::size_t drawnLandmarks() const;
+  std::size_t drawnParticles() const;
 
   // Frames the tank when one is set, else the whole grid.
   void fitView();

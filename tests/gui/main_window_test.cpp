@@ -180,5 +180,23 @@ TEST_F(MainWindowTest, ShowsASimulatedTrialWhenNoVehicleIsGiven) {
   window.grab().save(QStringLiteral(TANKSIDE_BINARY_DIR "/gui_test_demo.png"));
 }
 
+TEST_F(MainWindowTest, RunsThePipelineOnTheDemoAndDrawsItsEstimate) {
+  registry_.set("sim.floor.texel_m", 0.002);
+  auto player = std::make_unique<core::TrialPlayer>(
+      core::loadScenarioFile(TANKSIDE_SOURCE_DIR "/resources/scenarios/paper-room.yaml"),
+      core::simOptionsFrom(registry_), 2.0);
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  window.startDemo(std::move(player));
+  // The estimate moves along with the vehicle, the first corner becomes a landmark, and the
+  // forward view marks the laser lines the rangefinder found.
+  ASSERT_TRUE(waitFor([&] {
+    return window.mapView()->estimateTrackLength() >= 3 && window.mapView()->drawnLandmarks() >= 1 &&
+           window.forwardCamera()->overlayCount() >= 20;
+  }, 60000)) << "track " << window.mapView()->estimateTrackLength() << ", landmarks "
+             << window.mapView()->drawnLandmarks() << ", overlay " << window.forwardCamera()->overlayCount();
+}
+
 }  // namespace
 }  // namespace tankside::gui

@@ -9,6 +9,14 @@ namespace tankside::core {
 PerceptionStage::PerceptionStage(const PerceptionOptions& options)
     : options_(options), rangefinder_(options.forward_camera, options.laser), vo_(options.vo) {}
 
+void PerceptionStage::setOptions(const PerceptionOptions& options) {
+  LaserRangefinder rangefinder(options.forward_camera, options.laser);  // throws before anything changes
+  options.vo.check();
+  rangefinder_ = std::move(rangefinder);
+  vo_.setOptions(options.vo);
+  options_ = options;
+}
+
 void PerceptionStage::note(const std::string& kind, const std::string& text) {
   if (std::find(noted_kinds_.begin(), noted_kinds_.end(), kind) != noted_kinds_.end()) return;
   noted_kinds_.push_back(kind);

@@ -62,13 +62,17 @@ void TrialPlayer::run() {
   using Clock = std::chrono::steady_clock;
   SimOptions options = options_;
   try {
-    while (!stop_) {
+    for (int lap = 0; !stop_; ++lap) {
+      if (lap > 0 && lap_sink_) lap_sink_(lap, scenario_.start);
       SimulatedTrial trial(scenario_, options);
       const auto wall_start = Clock::now();
       while (!stop_ && !trial.finished()) {
         const double elapsed_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
         const Stamp target = Stamp::fromSeconds(std::min(elapsed_s * speed_, trial.end().seconds()));
-        for (const TrialEvent& e : trial.runUntil(target)) deliver(e.event);
+        for (const TrialEvent& e : trial.runUntil(target)) {
+          deliver(e.event);
+          if (event_sink_) event_sink_(e.event);
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
       ++options.seed;  // the next lap differs

@@ -44,6 +44,11 @@ class PerceptionStage {
   // Throws std::invalid_argument for options that a part refuses.
   explicit PerceptionStage(const PerceptionOptions& options);
 
+  // New settings from the next frame on. The visual odometry keeps its reference unless its
+  // method or resampling changed (see VisualOdometryStage::setOptions). Throws
+  // std::invalid_argument for refused options, keeping the current ones.
+  void setOptions(const PerceptionOptions& options);
+
   // The event for the SLAM runner, or nullopt when there is none (a first downward frame,
   // a refused frame, a recorded scan passed over).
   std::optional<SensorEvent> process(const SensorEvent& event);

@@ -31,6 +31,8 @@ class SensorPipeline {
   SensorPipeline(const SensorPipelineOptions& options, const Pose2& initial_pose);
 
   void process(const SensorEvent& event);
+  // See PerceptionStage::setOptions; the filter keeps its state.
+  void setPerceptionOptions(const PerceptionOptions& options) { perception_.setOptions(options); }
 
   // The current estimate with the last scan and its diagnostics.
   SnapshotPtr snapshot() const;

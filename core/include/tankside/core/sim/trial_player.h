@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -41,12 +42,20 @@ class TrialPlayer {
   TrialPlayer(const TrialPlayer&) = delete;
   TrialPlayer& operator=(const TrialPlayer&) = delete;
 
+  // Called on the player's thread for every event, and when a new lap starts (from the
+  // scenario's start pose again). Set before start().
+  using EventSink = std::function<void(const SensorEvent&)>;
+  using LapSink = std::function<void(int lap, const Pose2& start)>;
+  void setEventSink(EventSink sink) { event_sink_ = std::move(sink); }
+  void setLapSink(LapSink sink) { lap_sink_ = std::move(sink); }
+
   void start();
   void stop();
 
   // Moves out what arrived since the last call (frames, track), copies the rest.
   TrialView take();
   const Scenario& scenario() const { return scenario_; }
+  const SimOptions& options() const { return options_; }
 
  private:
   void run();
@@ -55,6 +64,8 @@ class TrialPlayer {
   Scenario scenario_;
   SimOptions options_;
   double speed_;
+  EventSink event_sink_;
+  LapSink lap_sink_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
   std::mutex mutex_;
