@@ -106,6 +106,7 @@ target_link_libraries(tankside_core
 add_library(tankside_cli_app STATIC
   cli/cli_app.cpp
   cli/command_line.cpp
+  cli/number_arguments.cpp
   cli/parameter_arguments.cpp
   cli/params_command.cpp
   cli/info_command.cpp

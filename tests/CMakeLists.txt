@@ -57,6 +57,7 @@ tankside_add_test(core_laser_test
 tankside_add_test(core_laser_cli_test
   SOURCES core/laser/laser_cli_test.cpp
   LIBS tankside::core tankside_cli_app nlohmann_json::nlohmann_json opencv_imgcodecs LABELS cli)
+target_include_directories(core_laser_cli_test PRIVATE support)
 
 tankside_add_test(core_pipeline_test
   SOURCES core/pipeline/sensor_pipeline_test.cpp core/pipeline/pipeline_worker_test.cpp
@@ -65,6 +66,7 @@ tankside_add_test(core_pipeline_test
 tankside_add_test(core_pipeline_cli_test
   SOURCES core/pipeline/pipeline_cli_test.cpp
   LIBS tankside_cli_app nlohmann_json::nlohmann_json LABELS cli)
+target_include_directories(core_pipeline_cli_test PRIVATE support)
 
 tankside_add_test(core_camera_test
   SOURCES core/camera/camera_model_test.cpp core/camera/camera_calibration_file_test.cpp

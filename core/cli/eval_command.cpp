@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command_line.h"
+#include "number_arguments.h"
 #include "parameter_arguments.h"
 #include "scenario_directories.h"
 #include "subcommands.h"
@@ -119,21 +120,9 @@ int runEvalCommand(const std::vector<std::string>& args, std::ostream& out, std:
   const auto scenario_name = command_line.value("--scenario");
   if (!scenario_name) throw UsageError("eval: --scenario NAME|FILE.yaml is required");
   auto count = [&](const char* name, long fallback, long low, long high) {
-    const auto text = command_line.value(name);
-    if (!text) return fallback;
-    std::size_t used = 0;
-    long v = 0;
-    try {
-      v = std::stol(*text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != text->size() || v < low || v > high) {
-      throw UsageError(std::string("eval: ") + name + " '" + *text + "' is not a whole number in [" +
-                       std::to_string(low) + ", " + std::to_string(high) + "]");
-    }
-    return v;
+    return wholeNumberOption(command_line, "eval", name, fallback, low, high);
   };
+
   if (!command_line.value("--seeds")) throw UsageError("eval: --seeds K is required");
   const long seeds = count("--seeds", 1, 1, 10000);
   const long first_seed = count("--first-seed", 1, 0, 1L << 40);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command_line.h"
+#include "number_arguments.h"
 #include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/laser/laser_parameters.h"
@@ -84,21 +85,9 @@ int runLaserStudyCommand(const std::vector<std::string>& args, std::ostream& out
   }
   command_line.requirePositionals(0, 0, "no positional arguments");
   auto count = [&](const char* name, int fallback, int low) {
-    const auto text = command_line.value(name);
-    if (!text) return fallback;
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(*text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != text->size() || v < low || v > 100000) {
-      throw UsageError(std::string("laser-study: ") + name + " '" + *text + "' is not a whole number in [" +
-                       std::to_string(low) + ", 100000]");
-    }
-    return v;
+    return static_cast<int>(wholeNumberOption(command_line, "laser-study", name, fallback, low, 100000));
   };
+
   core::RangefinderStudyOptions study;
   study.frames_per_condition = count("--frames", study.frames_per_condition, 1);
   study.dark_frames_per_condition = count("--dark-frames", study.dark_frames_per_condition, 0);

@@ -36,6 +36,17 @@ const BenchFrame& benchFrame() {
   return frame;
 }
 
+// cv::remap's maps for the whole frame (fixed-point, as fast as remap goes), made once.
+std::pair<cv::Mat, cv::Mat> undistortionMaps(const BenchFrame& frame) {
+  const CameraIntrinsics& k = frame.camera.intrinsics;
+  const PlumbBobDistortion& d = frame.camera.distortion;
+  const cv::Matx33d K(k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0);
+  const cv::Vec<double, 5> D(d.k1, d.k2, d.p1, d.p2, d.k3);
+  std::pair<cv::Mat, cv::Mat> maps;
+  cv::initUndistortRectifyMap(K, D, cv::Mat(), K, frame.image.size(), CV_16SC2, maps.first, maps.second);
+  return maps;
+}
+
 void runRangefinder(benchmark::State& state, LaserMethod method) {
   const BenchFrame& frame = benchFrame();
   LaserRangefinderOptions options;
@@ -60,16 +71,10 @@ BENCHMARK(BM_RangefinderPaper)->Unit(benchmark::kMicrosecond);
 // loop, as one would), then extract from the undistorted frame.
 void runRemapThenExtract(benchmark::State& state, LaserMethod method) {
   const BenchFrame& frame = benchFrame();
-  const CameraIntrinsics& k = frame.camera.intrinsics;
-  const PlumbBobDistortion& d = frame.camera.distortion;
-  const cv::Matx33d K(k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0);
-  const cv::Vec<double, 5> D(d.k1, d.k2, d.p1, d.p2, d.k3);
-  cv::Mat map_x;
-  cv::Mat map_y;
-  cv::initUndistortRectifyMap(K, D, cv::Mat(), K, frame.image.size(), CV_16SC2, map_x, map_y);
+  const auto [map_x, map_y] = undistortionMaps(frame);
   LaserRangefinderOptions options;
   options.method = method;
-  LaserRangefinder rangefinder(CameraModel(k, PlumbBobDistortion{}), options);
+  LaserRangefinder rangefinder(CameraModel(frame.camera.intrinsics, PlumbBobDistortion{}), options);
   cv::Mat undistorted;
   std::size_t valid = 0;
   for (auto _ : state) {
@@ -90,13 +95,7 @@ BENCHMARK(BM_RemapThenExtractPaper)->Unit(benchmark::kMicrosecond);
 // The undistortion step alone, both ways: the whole frame by remap, or the sampled pixels.
 void BM_RemapWholeFrame(benchmark::State& state) {
   const BenchFrame& frame = benchFrame();
-  const CameraIntrinsics& k = frame.camera.intrinsics;
-  const PlumbBobDistortion& d = frame.camera.distortion;
-  const cv::Matx33d K(k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0);
-  const cv::Vec<double, 5> D(d.k1, d.k2, d.p1, d.p2, d.k3);
-  cv::Mat map_x;
-  cv::Mat map_y;
-  cv::initUndistortRectifyMap(K, D, cv::Mat(), K, frame.image.size(), CV_16SC2, map_x, map_y);
+  const auto [map_x, map_y] = undistortionMaps(frame);
   cv::Mat undistorted;
   for (auto _ : state) {
     cv::remap(frame.image, undistorted, map_x, map_y, cv::INTER_LINEAR);

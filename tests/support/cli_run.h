@@ -1,6 +1,7 @@
 #pragma once
 // Runs tankside-cli in-process, as the CLI tests call it.
 
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +21,14 @@ inline Result run(const std::vector<std::string>& args) {
   std::ostringstream err;
   const int code = runCli(args, out, err);
   return {code, out.str(), err.str()};
+}
+
+// An empty directory for one test's files, below the build tree.
+inline std::filesystem::path freshDirectory(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(TANKSIDE_BINARY_DIR) / "test-output" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 }  // namespace tankside::cli

@@ -10,7 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "../laser/rendered_laser_frame.h"
-#include "cli_app.h"
+#include "cli_run.h"
 #include "tankside/core/camera/camera_calibration_file.h"
 #include "tankside/core/sim/checkerboard_renderer.h"
 
@@ -18,26 +18,6 @@ namespace tankside::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-Result run(const std::vector<std::string>& args) {
-  std::ostringstream out;
-  std::ostringstream err;
-  const int code = runCli(args, out, err);
-  return {code, out.str(), err.str()};
-}
-
-fs::path freshDirectory(const std::string& name) {
-  const fs::path dir = fs::path(TANKSIDE_BINARY_DIR) / "test-output" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 void writeText(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 

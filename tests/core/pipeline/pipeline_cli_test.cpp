@@ -5,30 +5,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "cli_app.h"
+#include "cli_run.h"
 
 namespace tankside::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-Result run(const std::vector<std::string>& args) {
-  std::ostringstream out;
-  std::ostringstream err;
-  const int code = runCli(args, out, err);
-  return {code, out.str(), err.str()};
-}
-
 TEST(CliSlamMission, RunsTheWholePipelineFromTheLogsImages) {
-  const fs::path dir = fs::path(TANKSIDE_BINARY_DIR) / "test-output" / "slam-mission";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = freshDirectory("slam-mission");
   const std::string log = (dir / "trial.mcap").string();
   ASSERT_EQ(run({"sim", "--scenario", "paper-room", "--duration", "12", "--seed", "3", "--out", log}).code, 0);
   const Result r = run({"slam", log, "--filter", "ekf", "--init-from-truth", "--trajectory", (dir / "t.csv").string()});
