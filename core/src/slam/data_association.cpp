@@ -40,6 +40,11 @@ Pairwise pairwise(const AssociationModel& model, const std::vector<Observation>&
   p.nu.assign(observations.size(), std::vector<Eigen::Vector2d>(static_cast<std::size_t>(n)));
   for (std::size_t i = 0; i < observations.size(); ++i) {
     for (int j = 0; j < n; ++j) {
+      if (!model.canMatch(i, j)) {
+        p.nis[i][static_cast<std::size_t>(j)] = std::numeric_limits<double>::infinity();
+        p.nu[i][static_cast<std::size_t>(j)].setZero();
+        continue;
+      }
       Eigen::Matrix2d S;
       model.innovation(observations[i], j, &p.nu[i][static_cast<std::size_t>(j)], &S);
       p.nis[i][static_cast<std::size_t>(j)] = nis(p.nu[i][static_cast<std::size_t>(j)], S);
@@ -57,9 +62,9 @@ double smallestNis(const Pairwise& p, std::size_t i) {
 class JointSearch {
  public:
   JointSearch(const AssociationModel& model, const std::vector<Observation>& observations,
-              const Pairwise& p, const AssociationOptions& options)
-      : model_(model), observations_(observations), p_(p) {
-    const double gate = chiSquareQuantile(options.gate_probability, 2);
+              const Pairwise& p, const AssociationGates& gates)
+      : model_(model), observations_(observations), p_(p), gates_(gates), independent_(model.landmarksIndependent()) {
+    const double gate = gates.match();
     candidates_.resize(observations.size());
     for (std::size_t i = 0; i < observations.size(); ++i) {
       for (std::size_t j = 0; j < p.nis[i].size(); ++j) {
@@ -68,13 +73,10 @@ class JointSearch {
     }
     current_.assign(observations.size(), -1);
     best_ = current_;
-    for (std::size_t k = 0; k <= observations.size(); ++k) {
-      joint_threshold_.push_back(k == 0 ? 0.0 : chiSquareQuantile(options.gate_probability, 2 * static_cast<int>(k)));
-    }
   }
 
   std::vector<int> run() {
-    search(0, 0);
+    search(0, 0, 0.0);
     return best_;
   }
 
@@ -92,11 +94,13 @@ class JointSearch {
     return nu.dot(ldlt.solve(nu));
   }
 
-  void search(std::size_t i, int pairings) {
+  // `nis_so_far` is the joint NIS of the pairings made so far (used only with independent
+  // landmarks, where it is their sum).
+  void search(std::size_t i, int pairings, double nis_so_far) {
     const int remaining = static_cast<int>(observations_.size() - i);
     if (pairings + remaining < best_pairings_) return;  // cannot beat the best
     if (i == observations_.size()) {
-      const double value = pairings == 0 ? 0.0 : jointNis(pairsOf(current_));
+      const double value = pairings == 0 ? 0.0 : independent_ ? nis_so_far : jointNis(pairsOf(current_));
       if (pairings > best_pairings_ || (pairings == best_pairings_ && value < best_nis_)) {
         best_pairings_ = pairings;
         best_nis_ = value;
@@ -109,11 +113,13 @@ class JointSearch {
       for (std::size_t a = 0; a < i; ++a) used = used || current_[a] == slot;
       if (used) continue;
       current_[i] = slot;
-      const auto pairs = pairsOf(current_);
-      if (jointNis(pairs) <= joint_threshold_[pairs.size()]) search(i + 1, pairings + 1);
+      const auto k = static_cast<std::size_t>(pairings + 1);
+      const double joint = independent_ ? nis_so_far + p_.nis[i][static_cast<std::size_t>(slot)]
+                                        : jointNis(pairsOf(current_));
+      if (joint <= gates_.joint(static_cast<int>(k))) search(i + 1, pairings + 1, joint);
       current_[i] = -1;
     }
-    search(i + 1, pairings);  // observation i left unpaired
+    search(i + 1, pairings, nis_so_far);  // observation i left unpaired
   }
 
   static std::vector<std::pair<int, int>> pairsOf(const std::vector<int>& assignment) {
@@ -127,8 +133,9 @@ class JointSearch {
   const AssociationModel& model_;
   const std::vector<Observation>& observations_;
   const Pairwise& p_;
+  const AssociationGates& gates_;
+  bool independent_;
   std::vector<std::vector<int>> candidates_;
-  std::vector<double> joint_threshold_;  // chi-square gate for k pairs, 2k dof
   std::vector<int> current_;
   std::vector<int> best_;
   int best_pairings_ = -1;
@@ -202,8 +209,31 @@ double chiSquareQuantile(double probability, int dof) {
   return k * t * t * t;
 }
 
+namespace {
+constexpr int kPrecomputedJointGates = 32;
+}  // namespace
+
+AssociationGates::AssociationGates(const AssociationOptions& options)
+    : probability_(options.gate_probability),
+      match_(chiSquareQuantile(options.gate_probability, 2)),
+      new_landmark_(chiSquareQuantile(options.new_landmark_probability, 2)),
+      known_id_(chiSquareQuantile(options.known_id_gate_probability, 2)) {
+  joint_.push_back(0.0);
+  for (int k = 1; k <= kPrecomputedJointGates; ++k) joint_.push_back(chiSquareQuantile(probability_, 2 * k));
+}
+
+double AssociationGates::joint(int pairings) const {
+  if (pairings >= 0 && pairings < static_cast<int>(joint_.size())) return joint_[static_cast<std::size_t>(pairings)];
+  return chiSquareQuantile(probability_, 2 * pairings);
+}
+
 std::vector<int> associate(const AssociationModel& model, const std::vector<Observation>& observations,
                            const AssociationOptions& options) {
+  return associate(model, observations, options, AssociationGates(options));
+}
+
+std::vector<int> associate(const AssociationModel& model, const std::vector<Observation>& observations,
+                           const AssociationOptions& options, const AssociationGates& gates) {
   std::vector<int> result(observations.size(), kNewLandmark);
   const int n = model.landmarkCount();
   if (observations.empty()) return result;
@@ -224,7 +254,7 @@ std::vector<int> associate(const AssociationModel& model, const std::vector<Obse
   }
 
   if (options.method == AssociationMethod::kKnownIds) {
-    const double gate = chiSquareQuantile(options.known_id_gate_probability, 2);
+    const double gate = gates.knownId();
     for (std::size_t i = 0; i < observations.size(); ++i) {
       if (!observations[i].known_id) {
         result[i] = kRejected;
@@ -241,8 +271,8 @@ std::vector<int> associate(const AssociationModel& model, const std::vector<Obse
   }
 
   const Pairwise p = pairwise(model, observations);
-  const double gate = chiSquareQuantile(options.gate_probability, 2);
-  const double new_threshold = chiSquareQuantile(options.new_landmark_probability, 2);
+  const double gate = gates.match();
+  const double new_threshold = gates.newLandmark();
   if (options.method == AssociationMethod::kMahalanobis) {
     for (std::size_t i = 0; i < observations.size(); ++i) {
       int best_slot = -1;
@@ -272,7 +302,7 @@ std::vector<int> associate(const AssociationModel& model, const std::vector<Obse
   }
 
   // Joint compatibility.
-  const std::vector<int> paired = JointSearch(model, observations, p, options).run();
+  const std::vector<int> paired = JointSearch(model, observations, p, gates).run();
   for (std::size_t i = 0; i < observations.size(); ++i) {
     if (paired[i] >= 0) {
       result[i] = paired[i];

@@ -32,8 +32,7 @@ void EkfSlamOptions::check() const {
 
 EkfSlam::EkfSlam(const EkfSlamOptions& options, const Pose2& initial_pose,
                  const Eigen::Matrix3d& initial_covariance)
-    : options_(options) {
-  options_.check();
+    : options_(options), gates_((options.check(), options.association)) {
   if (!initial_covariance.allFinite()) throw std::invalid_argument("initial pose covariance is not finite");
   reserve(3 + 2 * 32);
   x_.head<3>() = initial_pose.vector();
@@ -231,7 +230,7 @@ Eigen::MatrixXd EkfSlam::jointInnovationCovariance(const std::vector<Observation
 CorrectionReport EkfSlam::correct(const std::vector<Observation>& observations, Stamp stamp) {
   CorrectionReport report;
   report.landmark_ids.assign(observations.size(), -1);
-  const std::vector<int> decisions = associate(*this, observations, options_.association);
+  const std::vector<int> decisions = associate(*this, observations, options_.association, gates_);
   for (std::size_t i = 0; i < observations.size(); ++i) {
     const int decision = decisions[i];
     if (decision == kRejected) {

@@ -52,11 +52,10 @@ void FastSlamOptions::check() const {
 }
 
 FastSlam::FastSlam(const FastSlamOptions& options, const Pose2& initial_pose, const Eigen::Matrix3d& initial_covariance)
-    : options_(options) {
-  options_.check();
+    : options_(options), gates_((options.check(), options.association)) {
   if (!initial_covariance.allFinite()) throw std::invalid_argument("initial pose covariance is not finite");
   known_ids_ = options_.association.method == AssociationMethod::kKnownIds;
-  candidate_scale_ = kCandidateSafety * std::sqrt(chiSquareQuantile(options_.association.new_landmark_probability, 2));
+  candidate_scale_ = kCandidateSafety * std::sqrt(gates_.newLandmark());
   const Eigen::Matrix3d root = covarianceSqrt(initial_covariance);
   const auto n = static_cast<std::size_t>(options_.particles);
   particles_.resize(n);
@@ -124,32 +123,28 @@ double FastSlam::unmatchedLogLikelihood(const Observation& o) const {
   return -0.5 * options_.new_landmark_nis - 0.5 * std::log(4.0 * kPi * kPi * det);
 }
 
-std::vector<int> FastSlam::candidateSlots(const std::vector<Observation>& observations) const {
-  std::vector<int> slots;
-  if (known_ids_) {
-    for (const Observation& o : observations) {
+std::vector<std::vector<int>> FastSlam::candidateSlots(const std::vector<Observation>& observations) const {
+  std::vector<std::vector<int>> slots(observations.size());
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    const Observation& o = observations[i];
+    if (known_ids_) {
       if (!o.known_id) continue;
       const auto it = slot_of_id_.find(*o.known_id);
-      if (it != slot_of_id_.end()) slots.push_back(it->second);
+      if (it != slot_of_id_.end()) slots[i].push_back(it->second);
+      continue;
     }
-  } else {
     const double min_radius_m =
         options_.association.method == AssociationMethod::kNearest ? options_.association.gate_m : 0.0;
-    for (const Observation& o : observations) {
-      Eigen::AlignedBox2d observed;
-      for (const Particle& particle : particles_) {
-        observed.extend(landmarkFromRangeBearing(particle.world_from_body, o.range_bearing));
-      }
-      // The spread of a sighting in the world does not depend on the heading it is seen from.
-      Eigen::Matrix2d Fz;
-      landmarkFromRangeBearing(Pose2(), o.range_bearing, nullptr, &Fz);
-      const double variance_m2 = largestEigenvalue(Fz * o.covariance * Fz.transpose());
-      const std::vector<int> near = index_.near(observed, candidate_scale_, variance_m2, min_radius_m);
-      slots.insert(slots.end(), near.begin(), near.end());
+    Eigen::AlignedBox2d observed;
+    for (const Particle& particle : particles_) {
+      observed.extend(landmarkFromRangeBearing(particle.world_from_body, o.range_bearing));
     }
+    // The spread of a sighting in the world does not depend on the heading it is seen from.
+    Eigen::Matrix2d Fz;
+    landmarkFromRangeBearing(Pose2(), o.range_bearing, nullptr, &Fz);
+    const double variance_m2 = largestEigenvalue(Fz * o.covariance * Fz.transpose());
+    slots[i] = index_.near(observed, candidate_scale_, variance_m2, min_radius_m);  // ascending
   }
-  std::sort(slots.begin(), slots.end());
-  slots.erase(std::unique(slots.begin(), slots.end()), slots.end());
   return slots;
 }
 
@@ -226,12 +221,12 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
 
   // Association, per particle, on the landmarks that can be near a sighting.
   decisions_.assign(static_cast<std::size_t>(n) * m, kRejected);
-  const std::vector<int> candidates = m > 0 ? candidateSlots(observations) : std::vector<int>{};
+  const std::vector<std::vector<int>> candidates = candidateSlots(observations);
   if (m > 0) {
     forEachParticleChunk(n, options_.threads, [&](int begin, int end) {
       for (int p = begin; p < end; ++p) {
         const ParticleAssociationModel model(particles_[static_cast<std::size_t>(p)], candidates, slot_of_id_);
-        const std::vector<int> decided = associate(model, observations, options_.association);
+        const std::vector<int> decided = associate(model, observations, options_.association, gates_);
         for (std::size_t i = 0; i < m; ++i) {
           decisions_[static_cast<std::size_t>(p) * m + i] = decided[i] >= 0 ? model.filterSlot(decided[i]) : decided[i];
         }

@@ -1,5 +1,7 @@
 #include "tankside/core/slam/particle_association.h"
 
+#include <algorithm>
+
 #include "tankside/core/slam/range_bearing_model.h"
 
 namespace tankside::core {
@@ -15,6 +17,36 @@ ParticleAssociationModel::ParticleAssociationModel(const Particle& particle, con
       landmarks_.push_back(landmark);
     }
   }
+}
+
+ParticleAssociationModel::ParticleAssociationModel(const Particle& particle,
+                                                   const std::vector<std::vector<int>>& candidates_per_observation,
+                                                   const std::unordered_map<int, int>& slot_of_id)
+    : particle_(particle), slot_of_id_(slot_of_id) {
+  std::vector<int> all;
+  for (const auto& list : candidates_per_observation) all.insert(all.end(), list.begin(), list.end());
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  slots_.reserve(all.size());
+  landmarks_.reserve(all.size());
+  particle.landmarks.findSorted(all.data(), all.size(), [&](std::size_t i, const ParticleLandmark& landmark) {
+    slots_.push_back(all[i]);
+    landmarks_.push_back(&landmark);
+  });
+  observations_ = candidates_per_observation.size();
+  allowed_.assign(observations_ * slots_.size(), 0);
+  for (std::size_t i = 0; i < observations_; ++i) {
+    const std::vector<int>& list = candidates_per_observation[i];
+    std::size_t index = 0;
+    for (const int slot : list) {  // both ascending: one merge pass
+      while (index < slots_.size() && slots_[index] < slot) ++index;
+      if (index < slots_.size() && slots_[index] == slot) allowed_[i * slots_.size() + index] = 1;
+    }
+  }
+}
+
+bool ParticleAssociationModel::canMatch(std::size_t observation, int index) const {
+  return observations_ == 0 || allowed_[observation * slots_.size() + static_cast<std::size_t>(index)] != 0;
 }
 
 int ParticleAssociationModel::slotOfId(int id) const {

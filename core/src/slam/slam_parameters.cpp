@@ -21,6 +21,9 @@ void SlamRunOptions::check() const {
     }
   }
   if (!(range_sigma_per_m >= 0.0)) throw std::invalid_argument("slam range_sigma_per_m must be >= 0");
+  if (!(velocity_delay_s >= 0.0 && velocity_delay_s <= 10.0)) {
+    throw std::invalid_argument("slam velocity_delay_s = " + std::to_string(velocity_delay_s) + " must be in [0, 10]");
+  }
   if (!(corner_position_sigma_m >= 0.0)) throw std::invalid_argument("slam corner_position_sigma_m must be >= 0");
   odometry.check();
   ekf.check();
@@ -95,6 +98,10 @@ void defineSlamParameters(ParameterRegistry& r) {
   r.define(ParameterSpec::real("motion.rotation_per_sqrt_s", n.rotation_per_sqrt_s, "rad/sqrt(s)", 0.0,
                                10.0, "rotation random walk per square-root second"));
 
+  r.define(ParameterSpec::real("motion.velocity_delay_s", d.velocity_delay_s, "s", 0.0, 10.0,
+                               "odom_vw velocities take effect this long after their time stamp "
+                               "(actuator lag of commanded velocities; 0 for measured ones)"));
+
   defineAssociationParameters(r, "ekf");
   const LandmarkLifecycleOptions l;
   r.define(ParameterSpec::integer("ekf.confirm_sightings", l.confirm_sightings, "", 1, 100,
@@ -121,6 +128,7 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.odometry.rotation_per_sqrt_m = r.real("motion.rotation_per_sqrt_m");
   o.odometry.translation_per_sqrt_s = r.real("motion.translation_per_sqrt_s");
   o.odometry.rotation_per_sqrt_s = r.real("motion.rotation_per_sqrt_s");
+  o.velocity_delay_s = r.real("motion.velocity_delay_s");
   o.ekf.association = associationOptionsFrom(r, "ekf");
   o.ekf.lifecycle.confirm_sightings = static_cast<int>(r.integer("ekf.confirm_sightings"));
   o.ekf.lifecycle.tentative_timeout_s = r.real("ekf.tentative_timeout_s");

@@ -51,7 +51,7 @@ SlamRunner::SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose,
   }
 }
 
-void SlamRunner::advanceTo(double t_s) {
+void SlamRunner::predictTo(double t_s) {
   if (last_t_s_ && velocity_ && t_s > *last_t_s_) {
     const Stopwatch watch(filter_seconds_);
     filter_->predict(incrementFromVelocity(velocity_->forward_mps, velocity_->yaw_rate_radps,
@@ -59,6 +59,16 @@ void SlamRunner::advanceTo(double t_s) {
     ++counts_.predictions;
   }
   if (!last_t_s_ || t_s > *last_t_s_) last_t_s_ = t_s;
+}
+
+void SlamRunner::advanceTo(double t_s) {
+  // Velocities take effect `velocity_delay_s` after they were logged (actuator lag).
+  while (!pending_velocities_.empty() && pending_velocities_.front().effective_t_s <= t_s) {
+    predictTo(pending_velocities_.front().effective_t_s);
+    velocity_ = pending_velocities_.front().velocity;
+    pending_velocities_.pop_front();
+  }
+  predictTo(t_s);
 }
 
 void SlamRunner::record(double t_s) {
@@ -98,7 +108,12 @@ void SlamRunner::process(const SensorEvent& event) {
   advanceTo(t);
 
   if (const auto* vw = std::get_if<VelocityOdometry>(&event)) {
-    velocity_ = HeldVelocity{vw->forward_mps, vw->yaw_rate_radps};  // applies from now on
+    const HeldVelocity held{vw->forward_mps, vw->yaw_rate_radps};
+    if (options_.velocity_delay_s > 0.0) {
+      pending_velocities_.push_back({t + options_.velocity_delay_s, held});
+    } else {
+      velocity_ = held;  // applies from now on
+    }
     record(t);
     return;
   }

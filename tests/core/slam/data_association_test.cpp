@@ -101,5 +101,55 @@ TEST(DataAssociation, OptionsAreChecked) {
   EXPECT_THROW(associationMethodFromName("psychic"), std::invalid_argument);
 }
 
+// The same landmarks, declaring them independent (the particle case), with optional pairs
+// ruled out by a spatial index.
+class IndependentFakeModel : public FakeModel {
+ public:
+  std::vector<std::pair<std::size_t, int>> excluded;  // (observation, slot)
+  bool landmarksIndependent() const override { return true; }
+  bool canMatch(std::size_t observation, int slot) const override {
+    for (const auto& e : excluded) {
+      if (e.first == observation && e.second == slot) return false;
+    }
+    return true;
+  }
+};
+
+TEST(DataAssociation, IndependentLandmarksGiveTheJointDecisionsOfTheFullCovariance) {
+  FakeModel full;
+  IndependentFakeModel independent;
+  full.landmarks = {{0, 0}, {0.3, 0}, {2, 2}, {2.25, 2}, {5, 5}};
+  independent.landmarks = full.landmarks;
+  AssociationOptions options;
+  options.method = AssociationMethod::kJoint;
+  const AssociationGates gates(options);
+  // Sets with ambiguous pairs, a shared nearest landmark, an outlier and a new one.
+  const std::vector<std::vector<Observation>> sets = {
+      {at(0.1, 0.0), at(0.2, 0.0), at(2.1, 2.0), at(9, 9)},
+      {at(0.15, 0.0), at(2.12, 2.0), at(2.2, 2.0), at(5.05, 5.0), at(0.0, 0.33)},
+      {at(0.0, 0.0)}};
+  for (const auto& set : sets) {
+    EXPECT_EQ(associate(independent, set, options, gates), associate(full, set, options, gates));
+  }
+  // A pair the index rules out is not offered: the observation goes to the other candidate.
+  independent.excluded = {{0, 0}};
+  const auto r = associate(independent, {at(0.1, 0.0)}, options, gates);
+  EXPECT_EQ(r, (std::vector<int>{1}));
+}
+
+TEST(DataAssociation, GatesAreTheChiSquareQuantilesOfTheOptions) {
+  AssociationOptions options;
+  options.gate_probability = 0.95;
+  options.new_landmark_probability = 0.999;
+  options.known_id_gate_probability = 0.9999;
+  const AssociationGates gates(options);
+  EXPECT_DOUBLE_EQ(gates.match(), chiSquareQuantile(0.95, 2));
+  EXPECT_DOUBLE_EQ(gates.newLandmark(), chiSquareQuantile(0.999, 2));
+  EXPECT_DOUBLE_EQ(gates.knownId(), chiSquareQuantile(0.9999, 2));
+  EXPECT_DOUBLE_EQ(gates.joint(3), chiSquareQuantile(0.95, 6));
+  EXPECT_DOUBLE_EQ(gates.joint(100), chiSquareQuantile(0.95, 200));  // beyond the precomputed ones
+  EXPECT_EQ(gates.joint(0), 0.0);
+}
+
 }  // namespace
 }  // namespace tankside::core

@@ -40,6 +40,24 @@ TEST(PersistentLandmarkMap, StoresFindsAndErasesBySlot) {
   EXPECT_EQ(slots, (std::vector<int>{0, 37}));
 }
 
+TEST(PersistentLandmarkMap, FindSortedAgreesWithFindSlotBySlot) {
+  PersistentLandmarkMap<double> map;
+  for (const int slot : {0, 3, 4, 17, 18, 63, 64, 200}) map.set(slot, 0.5 * slot);
+  // Present and absent slots, out of range on both sides.
+  const std::vector<int> query = {-3, 0, 1, 3, 4, 16, 17, 63, 64, 65, 199, 200, 5000};
+  std::vector<std::pair<std::size_t, double>> found;
+  map.findSorted(query.data(), query.size(), [&](std::size_t i, const double& v) { found.emplace_back(i, v); });
+  std::vector<std::pair<std::size_t, double>> expected;
+  for (std::size_t i = 0; i < query.size(); ++i) {
+    if (const double* v = map.find(query[i])) expected.emplace_back(i, *v);
+  }
+  EXPECT_EQ(found, expected);
+  EXPECT_EQ(found.size(), 7u);
+  found.clear();
+  map.findSorted(query.data(), 0, [&](std::size_t i, const double& v) { found.emplace_back(i, v); });
+  EXPECT_TRUE(found.empty());
+}
+
 TEST(PersistentLandmarkMap, UpdatingACopyLeavesTheOriginalUnchanged) {
   const PersistentLandmarkMap<double> original = filled(100);
   PersistentLandmarkMap<double> copy = original;

@@ -100,5 +100,22 @@ TEST(SlamRunner, HeldVelocityIsIntegratedUntilTheNextEvent) {
   EXPECT_NEAR(runner.filter().pose().x(), 1.0, 1e-9);
 }
 
+TEST(SlamRunner, DelayedVelocitiesTakeEffectAfterTheActuatorLag) {
+  SlamRunOptions options = defaults();
+  options.filter = "deadreckon";
+  options.velocity_delay_s = 0.5;
+  SlamRunner runner(options, Pose2(), false);
+  runner.process(VelocityOdometry{at(0.0), 1.0, 0.0});
+  runner.process(HeadingMeasurement{at(0.4), 0.0, 0.0});
+  EXPECT_NEAR(runner.filter().pose().x(), 0.0, 1e-12);  // not moving yet
+  runner.process(VelocityOdometry{at(1.0), 0.0, 0.0});   // stop, from t = 1.5 on
+  runner.process(HeadingMeasurement{at(1.2), 0.0, 0.0});
+  EXPECT_NEAR(runner.filter().pose().x(), 0.7, 1e-9);
+  runner.process(HeadingMeasurement{at(3.0), 0.0, 0.0});
+  EXPECT_NEAR(runner.filter().pose().x(), 1.0, 1e-9);  // 1 m/s held for exactly 1 s
+  options.velocity_delay_s = -0.1;
+  EXPECT_THROW(SlamRunner(options, Pose2(), false), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace tankside::core

@@ -40,6 +40,24 @@ struct AssociationOptions {
 // dof (the joint gates), Wilson-Hilferty (within 1%) for odd dof above 1.
 double chiSquareQuantile(double probability, int dof);
 
+// The chi-square thresholds of one AssociationOptions, computed once: a quantile costs a
+// bisection, and association runs for every observation set (in FastSLAM, for every particle).
+class AssociationGates {
+ public:
+  explicit AssociationGates(const AssociationOptions& options);
+  double match() const { return match_; }              // NIS gate of one pairing (2 dof)
+  double newLandmark() const { return new_landmark_; }  // beyond this NIS to all: a new landmark
+  double knownId() const { return known_id_; }          // known-id outlier gate
+  double joint(int pairings) const;                     // gate of k pairings (2k dof)
+
+ private:
+  double probability_;
+  double match_;
+  double new_landmark_;
+  double known_id_;
+  std::vector<double> joint_;  // [k] for k pairings, precomputed up to a typical set size
+};
+
 // The filter's side of association: innovations of observation-landmark pairs.
 class AssociationModel {
  public:
@@ -51,12 +69,22 @@ class AssociationModel {
                           Eigen::Matrix2d* S) const = 0;
   virtual Eigen::Vector2d observedPosition(const Observation& obs) const = 0;  // world frame
   virtual Eigen::Vector2d landmarkPosition(int slot) const = 0;
+  // True when the innovations of different landmarks are uncorrelated (a particle's map: the
+  // pose is given). The joint NIS of pairings with distinct landmarks is then the sum of their
+  // NIS, and the joint search needs no joint covariance.
+  virtual bool landmarksIndependent() const { return false; }
+  // False when landmark `slot` is known to lie outside every gate of observation number
+  // `observation` (a spatial index said so): its innovation is then not computed.
+  virtual bool canMatch(std::size_t /*observation*/, int /*slot*/) const { return true; }
   // Joint innovation covariance of several (observation, slot) pairs, 2k x 2k.
   virtual Eigen::MatrixXd jointInnovationCovariance(const std::vector<Observation>& observations,
                                                     const std::vector<std::pair<int, int>>& pairs) const = 0;
 };
 
 // One decision per observation: a landmark slot, kNewLandmark or kRejected.
+std::vector<int> associate(const AssociationModel& model, const std::vector<Observation>& observations,
+                           const AssociationOptions& options, const AssociationGates& gates);
+// The same, computing the gates for this one call.
 std::vector<int> associate(const AssociationModel& model, const std::vector<Observation>& observations,
                            const AssociationOptions& options);
 

@@ -78,6 +78,7 @@ class EkfSlam : public SlamFilter, private AssociationModel {
   bool applyUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& S, const Eigen::VectorXd& nu);
 
   EkfSlamOptions options_;
+  AssociationGates gates_;
   Eigen::VectorXd x_;  // capacity-sized; first dim_ entries active
   Eigen::MatrixXd P_;  // capacity-sized; top-left dim_ x dim_ active
   Eigen::Index dim_ = 3;

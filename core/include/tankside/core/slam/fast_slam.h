@@ -81,7 +81,8 @@ class FastSlam : public SlamFilter {
   int slotId(int slot) const { return slot_ids_[static_cast<std::size_t>(slot)]; }
 
  private:
-  std::vector<int> candidateSlots(const std::vector<Observation>& observations) const;
+  // Per observation, the slots (ascending) that can be inside its gate in some particle.
+  std::vector<std::vector<int>> candidateSlots(const std::vector<Observation>& observations) const;
   int slotForNewLandmark(const Observation& observation);
   void applyObservations(Particle& particle, const std::vector<Observation>& observations, const int* decisions,
                          const std::vector<int>& new_slots, Stamp stamp, std::vector<int>& dropped) const;
@@ -93,6 +94,7 @@ class FastSlam : public SlamFilter {
   std::vector<double> logWeights() const;
 
   FastSlamOptions options_;
+  AssociationGates gates_;
   bool known_ids_ = false;
   double candidate_scale_ = 0.0;  // radius of the candidate search in standard deviations
   std::vector<Particle> particles_;

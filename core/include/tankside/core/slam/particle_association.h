@@ -22,6 +22,10 @@ class ParticleAssociationModel : public AssociationModel {
   // `slot_of_id` maps known ids to filter slots (may be empty).
   ParticleAssociationModel(const Particle& particle, const std::vector<int>& candidate_slots,
                            const std::unordered_map<int, int>& slot_of_id);
+  // The same, with the candidates of each observation apart (ascending filter slots, one list
+  // per observation): an observation is tested only against its own candidates.
+  ParticleAssociationModel(const Particle& particle, const std::vector<std::vector<int>>& candidates_per_observation,
+                           const std::unordered_map<int, int>& slot_of_id);
 
   // The filter slot behind an association index.
   int filterSlot(int index) const { return slots_[static_cast<std::size_t>(index)]; }
@@ -31,6 +35,8 @@ class ParticleAssociationModel : public AssociationModel {
   void innovation(const Observation& obs, int index, Eigen::Vector2d* nu, Eigen::Matrix2d* S) const override;
   Eigen::Vector2d observedPosition(const Observation& obs) const override;
   Eigen::Vector2d landmarkPosition(int index) const override;
+  bool landmarksIndependent() const override { return true; }
+  bool canMatch(std::size_t observation, int index) const override;
   Eigen::MatrixXd jointInnovationCovariance(const std::vector<Observation>& observations,
                                             const std::vector<std::pair<int, int>>& pairs) const override;
 
@@ -39,6 +45,8 @@ class ParticleAssociationModel : public AssociationModel {
   const std::unordered_map<int, int>& slot_of_id_;
   std::vector<int> slots_;
   std::vector<const ParticleLandmark*> landmarks_;
+  std::size_t observations_ = 0;  // 0: every pair allowed
+  std::vector<char> allowed_;     // [observation * slots + index]
 };
 
 }  // namespace tankside::core

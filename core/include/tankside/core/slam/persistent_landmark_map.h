@@ -40,6 +40,17 @@ class PersistentLandmarkMap {
   }
   bool contains(int slot) const { return find(slot) != nullptr; }
 
+  // find() for each of `slots` (ascending, no repeats), in one descent that shares the path
+  // down to where the slots part: f(i, value) for every slots[i] present.
+  template <typename F>
+  void findSorted(const int* slots, std::size_t count, F&& f) const {
+    std::size_t begin = 0;
+    while (begin < count && slots[begin] < 0) ++begin;
+    std::size_t end = begin;
+    while (end < count && slots[end] < capacity()) ++end;
+    if (begin < end) findRange(root_.get(), depth_, 0, slots, begin, end, f);
+  }
+
   // Stores `value` in `slot` (inserting or replacing); grows the tree when the slot is beyond
   // its capacity. Returns the number of nodes it allocated (the copied path).
   int set(int slot, T value) {
@@ -120,6 +131,21 @@ class PersistentLandmarkMap {
     copy->child[side] = std::move(rest);
     copy->child[1 - side] = other;
     return copy;
+  }
+
+  template <typename F>
+  static void findRange(const Node* node, int level, int first_slot, const int* slots, std::size_t begin,
+                        std::size_t end, F& f) {
+    if (node == nullptr) return;
+    if (level == 0) {
+      f(begin, static_cast<const Leaf*>(node)->value);
+      return;
+    }
+    const int middle = first_slot + (1 << (level - 1));
+    std::size_t split = begin;
+    while (split < end && slots[split] < middle) ++split;
+    if (begin < split) findRange(node->child[0].get(), level - 1, first_slot, slots, begin, split, f);
+    if (split < end) findRange(node->child[1].get(), level - 1, middle, slots, split, end, f);
   }
 
   template <typename F>

@@ -27,6 +27,9 @@ struct SlamRunOptions {
   double corner_position_sigma_m = 0.05;
   double initial_position_sigma_m = 1e-3; // of the start pose
   double initial_heading_sigma_rad = 1e-3;
+  // Logged velocities take effect this long after their stamp (commanded velocities lead the
+  // motion by the actuator's lag; 0 for measured ones).
+  double velocity_delay_s = 0.0;
   OdometryNoise odometry;
   EkfSlamOptions ekf;
   FastSlamOptions fastslam;

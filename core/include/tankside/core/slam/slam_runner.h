@@ -4,6 +4,7 @@
 // updates or controls, landmark sightings and scan corners observation sets. Ground truth is
 // kept aside for evaluation and never reaches the filter.
 
+#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -43,7 +44,8 @@ class SlamRunner {
   double filterSeconds() const { return filter_seconds_; }
 
  private:
-  void advanceTo(double t_s);
+  void advanceTo(double t_s);  // applies due delayed velocities, then predicts to t_s
+  void predictTo(double t_s);
   void record(double t_s);
   Observation toObservation(const LandmarkSighting& sighting) const;
   void correct(const std::vector<Observation>& observations, Stamp stamp);
@@ -64,6 +66,11 @@ class SlamRunner {
     double yaw_rate_radps = 0.0;
   };
   std::optional<HeldVelocity> velocity_;
+  struct PendingVelocity {
+    double effective_t_s = 0.0;
+    HeldVelocity velocity;
+  };
+  std::deque<PendingVelocity> pending_velocities_;
   std::optional<double> last_delta_t_s_;
   std::optional<double> last_vo_t_s_;
   std::optional<double> heading_rad_;
