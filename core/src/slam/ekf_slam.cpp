@@ -36,6 +36,7 @@ EkfSlam::EkfSlam(const EkfSlamOptions& options, const Pose2& initial_pose,
   if (!initial_covariance.allFinite()) throw std::invalid_argument("initial pose covariance is not finite");
   reserve(3 + 2 * 32);
   x_.head<3>() = initial_pose.vector();
+  predicted_pose_ = initial_pose.vector();
   P_.topLeftCorner<3, 3>() = 0.5 * (initial_covariance + initial_covariance.transpose());
 }
 
@@ -66,6 +67,13 @@ void EkfSlam::predict(const PoseIncrement& increment) {
   Eigen::Matrix3d G;
   Eigen::Matrix3d R;
   const Pose2 moved = predictPose(pose(), increment, &G, &R);
+  if (options_.first_estimate_jacobians) {
+    // Phi of the first-estimates EKF: the heading moves the position by the difference of
+    // the positions predicted at this step and the previous one.
+    G(0, 2) = -(moved.y() - predicted_pose_.y());
+    G(1, 2) = moved.x() - predicted_pose_.x();
+  }
+  predicted_pose_ = moved.vector();
   x_.head<3>() = moved.vector();
   const Eigen::Index n = dim_ - 3;
   P_.topLeftCorner<3, 3>() = G * P_.topLeftCorner<3, 3>() * G.transpose() + R;
@@ -83,6 +91,7 @@ void EkfSlam::predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,
   Eigen::Matrix3d R;
   const Pose2 moved = core::predictWithAbsoluteHeading(pose(), translation_m, translation_covariance_m2,
                                                        heading_rad, heading_sigma_rad, &G, &R);
+  predicted_pose_ = moved.vector();
   x_.head<3>() = moved.vector();
   const Eigen::Index n = dim_ - 3;
   P_.topLeftCorner<3, 3>() = G * P_.topLeftCorner<3, 3>() * G.transpose() + R;
@@ -136,12 +145,21 @@ void EkfSlam::correctHeading(double heading_rad, double sigma_rad) {
   applyUpdate(PHt, S, nu);  // S >= sigma^2 > 0: always applied
 }
 
+void EkfSlam::measurementJacobians(int slot, Eigen::Matrix<double, 2, 3>* Hp, Eigen::Matrix2d* Hl) const {
+  if (options_.first_estimate_jacobians) {
+    predictRangeBearing(Pose2::fromVector(predicted_pose_), first_estimates_[static_cast<std::size_t>(slot)], Hp, Hl);
+  } else {
+    predictRangeBearing(pose(), landmarkPosition(slot), Hp, Hl);
+  }
+}
+
 bool EkfSlam::update(int slot, const Observation& observation) {
   requirePositive(observation.covariance);
   const Eigen::Index l = 3 + 2 * slot;
   Eigen::Matrix<double, 2, 3> Hp;
   Eigen::Matrix2d Hl;
-  const Eigen::Vector2d predicted = predictRangeBearing(pose(), x_.segment<2>(l), &Hp, &Hl);
+  measurementJacobians(slot, &Hp, &Hl);
+  const Eigen::Vector2d predicted = predictRangeBearing(pose(), x_.segment<2>(l));
   const Eigen::MatrixXd PHt = P_.block(0, 0, dim_, 3) * Hp.transpose() + P_.block(0, l, dim_, 2) * Hl.transpose();
   const Eigen::Matrix2d S = Hp * PHt.topRows<3>() + Hl * PHt.middleRows<2>(l) + observation.covariance;
   const Eigen::VectorXd nu = rangeBearingInnovation(observation.range_bearing, predicted);
@@ -165,6 +183,7 @@ int EkfSlam::augment(const Observation& observation, int id) {
   LandmarkRecord record;
   record.id = id;
   landmarks_.push_back(record);
+  first_estimates_.push_back(m);
   return landmarkCount() - 1;
 }
 
@@ -178,6 +197,7 @@ void EkfSlam::removeLandmark(int slot) {
   }
   dim_ -= 2;
   landmarks_.erase(landmarks_.begin() + slot);
+  first_estimates_.erase(first_estimates_.begin() + slot);
 }
 
 int EkfSlam::slotOfId(int id) const {
@@ -191,6 +211,8 @@ void EkfSlam::innovation(const Observation& obs, int slot, Eigen::Vector2d* nu, 
   const Eigen::Index l = 3 + 2 * slot;
   Eigen::Matrix<double, 2, 3> Hp;
   Eigen::Matrix2d Hl;
+  // Gating asks how far the sighting is from the landmark as now estimated: the Jacobians at
+  // the current estimates (the first-estimates ones serve the update's consistency).
   const Eigen::Vector2d predicted = predictRangeBearing(pose(), x_.segment<2>(l), &Hp, &Hl);
   *nu = rangeBearingInnovation(obs.range_bearing, predicted);
   const Eigen::Matrix2d cross = Hp * P_.block<3, 2>(0, l) * Hl.transpose();
@@ -251,7 +273,11 @@ CorrectionReport EkfSlam::correct(const std::vector<Observation>& observations, 
       ++report.rejected;  // numerically unusable (degenerate innovation covariance)
       continue;
     }
-    recordSighting(landmarks_[static_cast<std::size_t>(slot)], stamp, options_.lifecycle);
+    if (recordSighting(landmarks_[static_cast<std::size_t>(slot)], stamp, options_.lifecycle)) {
+      // Confirmed: its linearisation point from now on is the estimate of several sightings,
+      // not the one sighting that created it (which may have been an outlier).
+      first_estimates_[static_cast<std::size_t>(slot)] = landmarkPosition(slot);
+    }
     report.landmark_ids[i] = landmarks_[static_cast<std::size_t>(slot)].id;
   }
   // Known ids are trusted to be real landmarks; only self-made ones can be spurious.

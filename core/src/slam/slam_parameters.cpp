@@ -104,6 +104,10 @@ void defineSlamParameters(ParameterRegistry& r) {
 
   defineAssociationParameters(r, "ekf");
   const LandmarkLifecycleOptions l;
+  r.define(ParameterSpec::flag("ekf.first_estimate_jacobians", EkfSlamOptions{}.first_estimate_jacobians,
+                               "Jacobians at the predicted pose and each landmark's first estimate "
+                               "(first-estimates EKF): keeps the global heading unobservable, so the "
+                               "filter does not grow overconfident in it"));
   r.define(ParameterSpec::integer("ekf.confirm_sightings", l.confirm_sightings, "", 1, 100,
                                   "sightings that make a new landmark permanent"));
   r.define(ParameterSpec::real("ekf.tentative_timeout_s", l.tentative_timeout_s, "s", 0.1, 3600.0,
@@ -131,6 +135,7 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.velocity_delay_s = r.real("motion.velocity_delay_s");
   o.ekf.association = associationOptionsFrom(r, "ekf");
   o.ekf.lifecycle.confirm_sightings = static_cast<int>(r.integer("ekf.confirm_sightings"));
+  o.ekf.first_estimate_jacobians = r.flag("ekf.first_estimate_jacobians");
   o.ekf.lifecycle.tentative_timeout_s = r.real("ekf.tentative_timeout_s");
   o.fastslam = fastSlamOptionsFrom(r);
   o.feature_profile = fixedFeatureProfile(r);

@@ -6,7 +6,14 @@
 //  - each observation is applied on its own with the two non-zero blocks of H, in Joseph
 //    form as one rank-4 pass over the covariance (O(n^2), no n x n temporaries);
 //  - augmentation fills the new rows from the pose rows (eqs. 32-34);
-//  - headings and bearings are wrapped; the covariance is kept symmetric.
+//  - headings and bearings are wrapped; the covariance is kept symmetric;
+//  - with first_estimate_jacobians (the default), the Jacobians are those of the
+//    first-estimates EKF (Huang, Mourikis and Roumeliotis, 2008): the prediction's G from the
+//    positions predicted at consecutive steps, and H at the pose as predicted and at each
+//    landmark's first estimate. Jacobians at the latest estimates let the filter gain
+//    information about the global heading, which no relative sighting carries: the standard
+//    EKF SLAM grows overconfident in its heading, and then wrong. Evaluated at fixed points,
+//    the linearised system keeps the nonlinear one's unobservable directions.
 // The covariance lives in a buffer with spare capacity, so adding a landmark does not copy it.
 
 #include <cstdint>
@@ -29,6 +36,7 @@ namespace tankside::core {
 struct EkfSlamOptions {
   AssociationOptions association;
   LandmarkLifecycleOptions lifecycle;
+  bool first_estimate_jacobians = true;
   void check() const;
 };
 
@@ -83,6 +91,10 @@ class EkfSlam : public SlamFilter, private AssociationModel {
   Eigen::MatrixXd P_;  // capacity-sized; top-left dim_ x dim_ active
   Eigen::Index dim_ = 3;
   std::vector<LandmarkRecord> landmarks_;
+  std::vector<Eigen::Vector2d> first_estimates_;  // per landmark, where augment() put it
+  Eigen::Vector3d predicted_pose_ = Eigen::Vector3d::Zero();  // after the last prediction
+  // Range-bearing Jacobians for `slot`: at the first estimates, or at the current ones.
+  void measurementJacobians(int slot, Eigen::Matrix<double, 2, 3>* Hp, Eigen::Matrix2d* Hl) const;
   std::uint64_t updates_since_symmetrise_ = 0;
   int next_id_ = 0;
 };

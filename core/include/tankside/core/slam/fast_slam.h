@@ -7,8 +7,10 @@
 // Done the way that scales and reproduces:
 //  - landmark maps are persistent trees shared between particles (log-N FastSLAM): resampling
 //    copies root pointers, an update copies one root-to-leaf path;
-//  - association runs per particle with the same associate() as the EKF, on the few landmarks
-//    that can be near an observation (ParticleLandmarkIndex);
+//  - association runs per particle with the same associate() as the EKF, each observation
+//    against the few landmarks that can be near it (ParticleLandmarkIndex), with the gates
+//    computed once; given the particle's pose its landmarks are independent, so the joint
+//    compatibility of a pairing set is the sum of its NIS and needs no joint covariance;
 //  - an observation matched to no landmark (new or rejected) weighs as much as a match at NIS
 //    `new_landmark_nis` with the observation's own covariance, so calling a sighting new is
 //    neither free nor forbidden;
