@@ -17,6 +17,11 @@ namespace tankside::core {
 
 namespace {
 
+// Motion is sampled into the particles only when a measurement needs them (or this much
+// heading uncertainty has piled up, beyond which composing increments to first order would
+// misrepresent the spread); between measurements odometry at a high rate costs O(1).
+constexpr double kMaxPendingHeadingSigma = 0.05;  // rad
+
 // The resampling draw has its own stream, apart from every particle's.
 constexpr std::uint64_t kResampleStream = ~0ULL;
 
@@ -72,6 +77,33 @@ FastSlam::FastSlam(const FastSlamOptions& options, const Pose2& initial_pose, co
 }
 
 void FastSlam::predict(const PoseIncrement& increment) {
+  if (!pending_) {
+    pending_ = increment;
+  } else {
+    // Composed to first order, as the EKF propagates it: exact for the mean, and for the
+    // covariance as long as the pending heading uncertainty is small (checked below).
+    Eigen::Matrix3d J_pending;
+    Eigen::Matrix3d J_increment;
+    const Pose2 composed = pending_->delta.compose(increment.delta, &J_pending, &J_increment);
+    pending_->covariance = J_pending * pending_->covariance * J_pending.transpose() +
+                           J_increment * increment.covariance * J_increment.transpose();
+    pending_->delta = composed;
+  }
+  if (pending_->covariance(2, 2) > kMaxPendingHeadingSigma * kMaxPendingHeadingSigma) {
+    applyPendingMotion();
+    return;
+  }
+  // Until the particles are moved, the summary is the sampled set's moved by the motion.
+  Eigen::Matrix3d G;
+  Eigen::Matrix3d V;
+  mean_ = sampled_mean_.compose(pending_->delta, &G, &V);
+  covariance_ = G * sampled_covariance_ * G.transpose() + V * pending_->covariance * V.transpose();
+}
+
+void FastSlam::applyPendingMotion() {
+  if (!pending_) return;
+  const PoseIncrement increment = *pending_;
+  pending_.reset();
   const Eigen::Matrix3d root = covarianceSqrt(increment.covariance);
   const std::uint64_t step = step_++;
   const Pose2& delta = increment.delta;
@@ -89,6 +121,7 @@ void FastSlam::predict(const PoseIncrement& increment) {
 void FastSlam::predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,
                                           const Eigen::Matrix2d& translation_covariance_m2, double heading_rad,
                                           double heading_sigma_rad) {
+  applyPendingMotion();
   if (!(heading_sigma_rad >= 0.0) || !std::isfinite(heading_rad)) {
     throw std::invalid_argument("heading " + std::to_string(heading_rad) + " / sigma " +
                                 std::to_string(heading_sigma_rad) + " must be finite, sigma >= 0");
@@ -110,6 +143,7 @@ void FastSlam::predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,
 
 void FastSlam::correctHeading(double heading_rad, double sigma_rad) {
   if (!(sigma_rad > 0.0) || !std::isfinite(heading_rad)) throw std::invalid_argument("heading sigma must be > 0");
+  applyPendingMotion();
   for (Particle& particle : particles_) {
     const double z = wrapAngle(heading_rad - particle.world_from_body.theta()) / sigma_rad;
     particle.log_weight += -0.5 * z * z;
@@ -213,6 +247,7 @@ void FastSlam::ageLandmarks(Particle& particle, Stamp stamp, std::vector<int>& d
 
 CorrectionReport FastSlam::correct(const std::vector<Observation>& observations, Stamp stamp) {
   for (const Observation& o : observations) requirePositive(o);
+  applyPendingMotion();
   const int n = options_.particles;
   const std::size_t m = observations.size();
   CorrectionReport report;
@@ -299,6 +334,7 @@ void FastSlam::resampleIfDegenerate() {
 }
 
 void FastSlam::resample() {
+  applyPendingMotion();
   ParticleRandom random(options_.seed, step_++, kResampleStream);
   const std::vector<int> ancestors = lowVarianceResample(logWeights(), random.uniform());
   std::vector<Particle> next;
@@ -343,6 +379,8 @@ void FastSlam::updateSummary() {
   }
   mean_ = Pose2(x, y, heading);
   covariance_ = 0.5 * (covariance + covariance.transpose());
+  sampled_mean_ = mean_;
+  sampled_covariance_ = covariance_;
 }
 
 int FastSlam::landmarkCount() const { return particles_[static_cast<std::size_t>(best_)].landmarks.size(); }
@@ -359,7 +397,9 @@ void FastSlam::fillSnapshot(Snapshot& snapshot) const {
   });
   snapshot.particles.clear();
   snapshot.particles.reserve(particles_.size());
-  for (const Particle& p : particles_) snapshot.particles.push_back({p.world_from_body, std::exp(p.log_weight)});
+  // Motion not yet sampled moves every particle by its mean.
+  const Pose2 pending = pending_ ? pending_->delta : Pose2();
+  for (const Particle& p : particles_) snapshot.particles.push_back({p.world_from_body * pending, std::exp(p.log_weight)});
   snapshot.diagnostics.effective_sample_size = ess_;
 }
 

@@ -182,6 +182,48 @@ TEST(FastSlam, IdenticalResultsWithOneAndSeveralThreads) {
   }
 }
 
+TEST(FastSlam, MotionBetweenMeasurementsIsSampledOnceWithTheComposedSpread) {
+  FastSlamOptions options;
+  options.particles = 4000;
+  FastSlam filter(options, Pose2(1.0, 2.0, 0.3), Eigen::Matrix3d::Zero());
+  // 50 small straight steps: little heading noise piles up, so nothing is sampled yet.
+  OdometryNoise noise;
+  noise.rotation_per_sqrt_m = 0.01;
+  noise.rotation_per_sqrt_s = 0.001;
+  const PoseIncrement step = incrementFromDelta(Pose2(0.02, 0.0, 0.0), 0.02, noise);
+  Pose2 expected_mean(1.0, 2.0, 0.3);
+  for (int k = 0; k < 50; ++k) {
+    filter.predict(step);
+    expected_mean = expected_mean * step.delta;
+  }
+  for (const Particle& p : filter.particles()) ASSERT_EQ(p.world_from_body.vector(), Pose2(1.0, 2.0, 0.3).vector());
+  EXPECT_TRUE(filter.pose().vector().isApprox(expected_mean.vector(), 1e-12));  // the summary moved
+  const Eigen::Matrix3d predicted_covariance = filter.poseCovariance();
+  filter.applyPendingMotion();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Particle& p : filter.particles()) mean += p.world_from_body.translation() / options.particles;
+  EXPECT_NEAR((mean - expected_mean.translation()).norm(), 0.0, 0.01);
+  // The sampled spread is the first-order composed one (within sampling error, ~2% at 4000).
+  const Eigen::Matrix3d sampled = filter.poseCovariance();
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(sampled(d, d) / predicted_covariance(d, d), 1.0, 0.1) << d;
+}
+
+TEST(FastSlam, PendingHeadingUncertaintyIsSampledBeforeItOutgrowsTheLinearisation) {
+  FastSlamOptions options;
+  options.particles = 100;
+  FastSlam filter(options, Pose2(), Eigen::Matrix3d::Zero());
+  PoseIncrement turn;
+  turn.delta = Pose2(0.1, 0.0, 0.2);
+  turn.covariance = Eigen::Vector3d(1e-4, 1e-4, 0.03 * 0.03).asDiagonal();
+  filter.predict(turn);  // sigma 0.03 rad: pending
+  EXPECT_EQ(filter.particles()[0].world_from_body.vector(), Pose2().vector());
+  filter.predict(turn);  // sigma 0.042 rad: still pending
+  EXPECT_EQ(filter.particles()[0].world_from_body.vector(), Pose2().vector());
+  filter.predict(turn);  // sigma 0.052 rad > 0.05: sampled
+  EXPECT_NEAR(filter.particles()[0].world_from_body.theta(), 0.6, 0.3);
+  EXPECT_NE(filter.particles()[0].world_from_body.vector(), Pose2().vector());
+}
+
 TEST(FastSlam, KnownIdOutlierIsRejected) {
   FastSlamOptions options;
   options.association.method = AssociationMethod::kKnownIds;

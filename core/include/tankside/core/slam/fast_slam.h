@@ -17,10 +17,14 @@
 //  - low-variance resampling, only when the effective sample size drops below
 //    `resample_threshold` * particles;
 //  - every random draw comes from a stream of (seed, step, particle), so a run is identical for
-//    a seed whatever the thread count.
+//    a seed whatever the thread count;
+//  - controls are composed (to first order, as in the EKF) and sampled into the particles once,
+//    when a measurement or resampling needs them or the pending heading sigma reaches 0.05 rad:
+//    odometry at 67 Hz between sightings at 3 Hz does not cost a pass over the particles each.
 // World frame, metres and radians throughout.
 
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -71,8 +75,11 @@ class FastSlam : public SlamFilter {
   int landmarkCount() const override;  // of the best particle
   void fillSnapshot(Snapshot& snapshot) const override;
 
-  // Inspection and lower-level steps (tests, benchmarks).
+  // Inspection and lower-level steps (tests, benchmarks). The particles as last sampled:
+  // motion predicted since then is applied by the next correction, resampling or
+  // applyPendingMotion().
   const std::vector<Particle>& particles() const { return particles_; }
+  void applyPendingMotion();
   int bestParticle() const { return best_; }
   // ESS of the weights at the last weighting, before any resampling it caused.
   double effectiveSampleSize() const { return ess_; }
@@ -111,6 +118,9 @@ class FastSlam : public SlamFilter {
   double ess_ = 0.0;
   Pose2 mean_;
   Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
+  std::optional<PoseIncrement> pending_;  // composed motion not yet sampled
+  Pose2 sampled_mean_;                    // summary of the particles as sampled
+  Eigen::Matrix3d sampled_covariance_ = Eigen::Matrix3d::Zero();
 };
 
 }  // namespace tankside::core
