@@ -296,9 +296,11 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
   for (const auto& slots : dropped) {
     for (const int s : slots) dirty[static_cast<std::size_t>(s)] = 1;
   }
+  std::vector<int> dirty_slots;
   for (std::size_t s = 0; s < dirty.size(); ++s) {
-    if (dirty[s] != 0) index_.refresh(static_cast<int>(s), particles_);
+    if (dirty[s] != 0) dirty_slots.push_back(static_cast<int>(s));
   }
+  index_.refresh(dirty_slots, particles_);
 
   normaliseWeights();
   const int* best = decisions_.data() + static_cast<std::size_t>(best_) * m;

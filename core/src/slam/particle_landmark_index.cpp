@@ -18,6 +18,21 @@ void ParticleLandmarkIndex::refresh(int slot, const std::vector<Particle>& parti
   summaries_[static_cast<std::size_t>(slot)] = summary;
 }
 
+void ParticleLandmarkIndex::refresh(const std::vector<int>& slots, const std::vector<Particle>& particles) {
+  if (slots.empty()) return;
+  if (slots.back() >= slotCount()) summaries_.resize(static_cast<std::size_t>(slots.back()) + 1);
+  std::vector<Summary> fresh(slots.size());
+  for (const Particle& p : particles) {
+    p.landmarks.findSorted(slots.data(), slots.size(), [&](std::size_t i, const ParticleLandmark& landmark) {
+      Summary& summary = fresh[i];
+      summary.box.extend(landmark.mean_m);
+      summary.max_variance_m2 = std::max(summary.max_variance_m2, largestEigenvalue(landmark.covariance_m2));
+      ++summary.holders;
+    });
+  }
+  for (std::size_t i = 0; i < slots.size(); ++i) summaries_[static_cast<std::size_t>(slots[i])] = fresh[i];
+}
+
 std::vector<int> ParticleLandmarkIndex::near(const Eigen::AlignedBox2d& observed, double scale,
                                              double observation_variance_m2, double min_radius_m) const {
   std::vector<int> slots;

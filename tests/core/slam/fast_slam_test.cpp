@@ -14,6 +14,7 @@
 #include "tankside/core/params/parameter_registry.h"
 #include "tankside/core/slam/ekf_slam.h"
 #include "tankside/core/slam/fast_slam_parameters.h"
+#include "tankside/core/slam/particle_landmark_index.h"
 #include "tankside/core/slam/range_bearing_model.h"
 #include "tankside/core/slam/slam_parameters.h"
 
@@ -222,6 +223,31 @@ TEST(FastSlam, PendingHeadingUncertaintyIsSampledBeforeItOutgrowsTheLinearisatio
   filter.predict(turn);  // sigma 0.052 rad > 0.05: sampled
   EXPECT_NEAR(filter.particles()[0].world_from_body.theta(), 0.6, 0.3);
   EXPECT_NE(filter.particles()[0].world_from_body.vector(), Pose2().vector());
+}
+
+TEST(ParticleLandmarkIndex, RefreshingSeveralSlotsAtOnceEqualsOneByOne) {
+  std::vector<Particle> particles(6);
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    for (const int slot : {1, 4, 9, 30}) {
+      if ((slot + static_cast<int>(p)) % 3 == 0) continue;  // not every particle holds every slot
+      ParticleLandmark l;
+      l.mean_m = Eigen::Vector2d(slot + 0.1 * static_cast<double>(p), -0.2 * static_cast<double>(p));
+      l.covariance_m2 = Eigen::Vector2d(0.01 * (1 + p), 0.02).asDiagonal();
+      particles[p].landmarks.set(slot, l);
+    }
+  }
+  ParticleLandmarkIndex one_by_one;
+  ParticleLandmarkIndex at_once;
+  for (const int slot : {1, 4, 9, 30}) one_by_one.refresh(slot, particles);
+  at_once.refresh(std::vector<int>{1, 4, 9, 30}, particles);
+  ASSERT_EQ(at_once.slotCount(), one_by_one.slotCount());
+  for (int slot = 0; slot < at_once.slotCount(); ++slot) EXPECT_EQ(at_once.holders(slot), one_by_one.holders(slot));
+  EXPECT_GT(at_once.holders(4), 0);
+  for (const double x : {1.0, 4.2, 9.0, 30.1}) {
+    Eigen::AlignedBox2d seen(Eigen::Vector2d(x, -0.5), Eigen::Vector2d(x + 0.1, 0.0));
+    EXPECT_EQ(at_once.near(seen, 3.0, 0.01, 0.0), one_by_one.near(seen, 3.0, 0.01, 0.0)) << x;
+    EXPECT_FALSE(at_once.near(seen, 3.0, 0.01, 0.0).empty()) << x;
+  }
 }
 
 TEST(FastSlam, KnownIdOutlierIsRejected) {

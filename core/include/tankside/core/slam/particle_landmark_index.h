@@ -23,6 +23,8 @@ namespace tankside::core {
 class ParticleLandmarkIndex {
  public:
   void refresh(int slot, const std::vector<Particle>& particles);
+  // The same for several slots (ascending, no repeats), one tree descent per particle.
+  void refresh(const std::vector<int>& slots, const std::vector<Particle>& particles);
 
   // Slots (ascending) that some particle holds within
   // max(min_radius_m, scale * sqrt(max_variance(slot) + observation_variance_m2)) of `observed`.
