@@ -28,26 +28,37 @@ double nis(const Eigen::Vector2d& nu, const Eigen::Matrix2d& S) {
   return nu.dot(ldlt.solve(nu));
 }
 
-struct Pairwise {
-  std::vector<std::vector<double>> nis;  // [observation][slot]
-  std::vector<std::vector<Eigen::Vector2d>> nu;
+// NIS and innovation of every (observation, landmark) pair, in two flat arrays.
+class Pairwise {
+ public:
+  Pairwise(std::size_t observations, std::size_t landmarks)
+      : landmarks_(landmarks), nis_(observations * landmarks), nu_(observations * landmarks) {}
+  std::size_t landmarks() const { return landmarks_; }
+  double& nis(std::size_t i, std::size_t j) { return nis_[i * landmarks_ + j]; }
+  double nis(std::size_t i, std::size_t j) const { return nis_[i * landmarks_ + j]; }
+  Eigen::Vector2d& nu(std::size_t i, std::size_t j) { return nu_[i * landmarks_ + j]; }
+  const Eigen::Vector2d& nu(std::size_t i, std::size_t j) const { return nu_[i * landmarks_ + j]; }
+
+ private:
+  std::size_t landmarks_;
+  std::vector<double> nis_;
+  std::vector<Eigen::Vector2d> nu_;
 };
 
 Pairwise pairwise(const AssociationModel& model, const std::vector<Observation>& observations) {
-  Pairwise p;
   const int n = model.landmarkCount();
-  p.nis.assign(observations.size(), std::vector<double>(static_cast<std::size_t>(n)));
-  p.nu.assign(observations.size(), std::vector<Eigen::Vector2d>(static_cast<std::size_t>(n)));
+  Pairwise p(observations.size(), static_cast<std::size_t>(n));
   for (std::size_t i = 0; i < observations.size(); ++i) {
     for (int j = 0; j < n; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
       if (!model.canMatch(i, j)) {
-        p.nis[i][static_cast<std::size_t>(j)] = std::numeric_limits<double>::infinity();
-        p.nu[i][static_cast<std::size_t>(j)].setZero();
+        p.nis(i, jj) = std::numeric_limits<double>::infinity();
+        p.nu(i, jj).setZero();
         continue;
       }
       Eigen::Matrix2d S;
-      model.innovation(observations[i], j, &p.nu[i][static_cast<std::size_t>(j)], &S);
-      p.nis[i][static_cast<std::size_t>(j)] = nis(p.nu[i][static_cast<std::size_t>(j)], S);
+      model.innovation(observations[i], j, &p.nu(i, jj), &S);
+      p.nis(i, jj) = nis(p.nu(i, jj), S);
     }
   }
   return p;
@@ -55,7 +66,7 @@ Pairwise pairwise(const AssociationModel& model, const std::vector<Observation>&
 
 double smallestNis(const Pairwise& p, std::size_t i) {
   double best = std::numeric_limits<double>::infinity();
-  for (const double v : p.nis[i]) best = std::min(best, v);
+  for (std::size_t j = 0; j < p.landmarks(); ++j) best = std::min(best, p.nis(i, j));
   return best;
 }
 
@@ -67,8 +78,8 @@ class JointSearch {
     const double gate = gates.match();
     candidates_.resize(observations.size());
     for (std::size_t i = 0; i < observations.size(); ++i) {
-      for (std::size_t j = 0; j < p.nis[i].size(); ++j) {
-        if (p.nis[i][j] <= gate) candidates_[i].push_back(static_cast<int>(j));
+      for (std::size_t j = 0; j < p.landmarks(); ++j) {
+        if (p.nis(i, j) <= gate) candidates_[i].push_back(static_cast<int>(j));
       }
     }
     current_.assign(observations.size(), -1);
@@ -85,8 +96,8 @@ class JointSearch {
     const auto k = static_cast<Eigen::Index>(pairs.size());
     Eigen::VectorXd nu(2 * k);
     for (Eigen::Index a = 0; a < k; ++a) {
-      nu.segment<2>(2 * a) = p_.nu[static_cast<std::size_t>(pairs[static_cast<std::size_t>(a)].first)]
-                                  [static_cast<std::size_t>(pairs[static_cast<std::size_t>(a)].second)];
+      nu.segment<2>(2 * a) = p_.nu(static_cast<std::size_t>(pairs[static_cast<std::size_t>(a)].first),
+                                   static_cast<std::size_t>(pairs[static_cast<std::size_t>(a)].second));
     }
     const Eigen::MatrixXd S = model_.jointInnovationCovariance(observations_, pairs);
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
@@ -114,7 +125,7 @@ class JointSearch {
       if (used) continue;
       current_[i] = slot;
       const auto k = static_cast<std::size_t>(pairings + 1);
-      const double joint = independent_ ? nis_so_far + p_.nis[i][static_cast<std::size_t>(slot)]
+      const double joint = independent_ ? nis_so_far + p_.nis(i, static_cast<std::size_t>(slot))
                                         : jointNis(pairsOf(current_));
       if (joint <= gates_.joint(static_cast<int>(k))) search(i + 1, pairings + 1, joint);
       current_[i] = -1;
@@ -278,8 +289,8 @@ std::vector<int> associate(const AssociationModel& model, const std::vector<Obse
       int best_slot = -1;
       double best = std::numeric_limits<double>::infinity();
       for (int j = 0; j < n; ++j) {
-        if (p.nis[i][static_cast<std::size_t>(j)] < best) {
-          best = p.nis[i][static_cast<std::size_t>(j)];
+        if (p.nis(i, static_cast<std::size_t>(j)) < best) {
+          best = p.nis(i, static_cast<std::size_t>(j));
           best_slot = j;
         }
       }
@@ -294,7 +305,7 @@ std::vector<int> associate(const AssociationModel& model, const std::vector<Obse
       for (std::size_t k = i + 1; k < observations.size(); ++k) {
         if (result[i] >= 0 && result[i] == result[k]) {
           const auto slot = static_cast<std::size_t>(result[i]);
-          (p.nis[i][slot] <= p.nis[k][slot] ? result[k] : result[i]) = kRejected;
+          (p.nis(i, slot) <= p.nis(k, slot) ? result[k] : result[i]) = kRejected;
         }
       }
     }

@@ -256,7 +256,7 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
 
   // Association, per particle, on the landmarks that can be near a sighting.
   decisions_.assign(static_cast<std::size_t>(n) * m, kRejected);
-  const std::vector<std::vector<int>> candidates = candidateSlots(observations);
+  const AssociationCandidates candidates(candidateSlots(observations));
   if (m > 0) {
     forEachParticleChunk(n, options_.threads, [&](int begin, int end) {
       for (int p = begin; p < end; ++p) {

@@ -6,54 +6,35 @@
 
 namespace tankside::core {
 
-ParticleAssociationModel::ParticleAssociationModel(const Particle& particle, const std::vector<int>& candidate_slots,
-                                                   const std::unordered_map<int, int>& slot_of_id)
-    : particle_(particle), slot_of_id_(slot_of_id) {
-  slots_.reserve(candidate_slots.size());
-  landmarks_.reserve(candidate_slots.size());
-  for (const int slot : candidate_slots) {
-    if (const ParticleLandmark* landmark = particle.landmarks.find(slot)) {
-      slots_.push_back(slot);
-      landmarks_.push_back(landmark);
-    }
-  }
-}
-
-ParticleAssociationModel::ParticleAssociationModel(const Particle& particle,
-                                                   const std::vector<std::vector<int>>& candidates_per_observation,
-                                                   const std::unordered_map<int, int>& slot_of_id)
-    : particle_(particle), slot_of_id_(slot_of_id) {
-  std::vector<int> all;
-  for (const auto& list : candidates_per_observation) all.insert(all.end(), list.begin(), list.end());
-  std::sort(all.begin(), all.end());
-  all.erase(std::unique(all.begin(), all.end()), all.end());
-  slots_.reserve(all.size());
-  landmarks_.reserve(all.size());
-  particle.landmarks.findSorted(all.data(), all.size(), [&](std::size_t i, const ParticleLandmark& landmark) {
-    slots_.push_back(all[i]);
-    landmarks_.push_back(&landmark);
-  });
-  observations_ = candidates_per_observation.size();
-  allowed_.assign(observations_ * slots_.size(), 0);
-  for (std::size_t i = 0; i < observations_; ++i) {
-    const std::vector<int>& list = candidates_per_observation[i];
+AssociationCandidates::AssociationCandidates(const std::vector<std::vector<int>>& per_observation) {
+  for (const auto& list : per_observation) slots_.insert(slots_.end(), list.begin(), list.end());
+  std::sort(slots_.begin(), slots_.end());
+  slots_.erase(std::unique(slots_.begin(), slots_.end()), slots_.end());
+  allowed_.assign(per_observation.size() * slots_.size(), 0);
+  for (std::size_t i = 0; i < per_observation.size(); ++i) {
     std::size_t index = 0;
-    for (const int slot : list) {  // both ascending: one merge pass
+    for (const int slot : per_observation[i]) {  // both ascending: one merge pass
       while (index < slots_.size() && slots_[index] < slot) ++index;
       if (index < slots_.size() && slots_[index] == slot) allowed_[i * slots_.size() + index] = 1;
     }
   }
 }
 
-bool ParticleAssociationModel::canMatch(std::size_t observation, int index) const {
-  return observations_ == 0 || allowed_[observation * slots_.size() + static_cast<std::size_t>(index)] != 0;
+ParticleAssociationModel::ParticleAssociationModel(const Particle& particle, const AssociationCandidates& candidates,
+                                                   const std::unordered_map<int, int>& slot_of_id)
+    : particle_(particle), candidates_(candidates), slot_of_id_(slot_of_id) {
+  const std::vector<int>& slots = candidates.slots();
+  particle.landmarks.findSorted(slots.data(), slots.size(), [&](std::size_t i, const ParticleLandmark& landmark) {
+    held_.push_back(i);
+    landmarks_.push_back(&landmark);
+  });
 }
 
 int ParticleAssociationModel::slotOfId(int id) const {
   const auto it = slot_of_id_.find(id);
   if (it == slot_of_id_.end()) return -1;
-  for (std::size_t i = 0; i < slots_.size(); ++i) {
-    if (slots_[i] == it->second) return static_cast<int>(i);
+  for (std::size_t i = 0; i < held_.size(); ++i) {
+    if (filterSlot(static_cast<int>(i)) == it->second) return static_cast<int>(i);
   }
   return -1;
 }
