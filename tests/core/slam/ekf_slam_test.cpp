@@ -18,6 +18,26 @@ using testing::sighting;
 
 Eigen::Matrix3d smallCovariance() { return Eigen::Vector3d(1e-6, 1e-6, 1e-6).asDiagonal(); }
 
+// The textbook dense update of covariance P with one range-bearing sighting of noise Q whose
+// Jacobians are Hp (pose) and Hl (the landmark at state index `landmark_index`):
+// K = P H^T S^-1, P' = (I - K H) P (I - K H)^T + K Q K^T.
+struct DenseUpdate {
+  Eigen::MatrixXd K;
+  Eigen::MatrixXd P;
+};
+DenseUpdate denseUpdate(const Eigen::MatrixXd& P, const Eigen::Matrix<double, 2, 3>& Hp, const Eigen::Matrix2d& Hl,
+                        Eigen::Index landmark_index, const Eigen::Matrix2d& Q) {
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, P.rows());
+  H.leftCols<3>() = Hp;
+  H.block<2, 2>(0, landmark_index) = Hl;
+  const Eigen::MatrixXd S = H * P * H.transpose() + Q;
+  DenseUpdate u;
+  u.K = P * H.transpose() * S.inverse();
+  const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(P.rows(), P.cols()) - u.K * H;
+  u.P = I_KH * P * I_KH.transpose() + u.K * Q * u.K.transpose();
+  return u;
+}
+
 TEST(EkfSlam, SparseJosephUpdateEqualsTheTextbookDenseUpdate) {
   EkfSlamOptions options;
   EkfSlam ekf(options, Pose2(0.2, -0.1, 0.3), Eigen::Vector3d(0.04, 0.03, 0.01).asDiagonal());
@@ -34,18 +54,13 @@ TEST(EkfSlam, SparseJosephUpdateEqualsTheTextbookDenseUpdate) {
   for (int j = 0; j < ekf.landmarkCount(); ++j) x.segment<2>(3 + 2 * j) = ekf.landmarkPosition(j);
 
   const Observation obs = sighting(Pose2(0.7, 0.0, 0.4), Eigen::Vector2d(2, -2), 0.1, 0.02, rng);
-  // Dense reference: full H, K = P H^T S^-1, P' = (I - K H) P (I - K H)^T + K Q K^T.
+  // Dense reference: full H.
   Eigen::Matrix<double, 2, 3> Hp;
   Eigen::Matrix2d Hl;
   const Eigen::Vector2d predicted = predictRangeBearing(ekf.pose(), ekf.landmarkPosition(1), &Hp, &Hl);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, ekf.dimension());
-  H.leftCols<3>() = Hp;
-  H.block<2, 2>(0, 5) = Hl;
-  const Eigen::MatrixXd S = H * P * H.transpose() + obs.covariance;
-  const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(ekf.dimension(), ekf.dimension());
-  const Eigen::MatrixXd P_expected = (I - K * H) * P * (I - K * H).transpose() + K * obs.covariance * K.transpose();
-  Eigen::VectorXd x_expected = x + K * rangeBearingInnovation(obs.range_bearing, predicted);
+  const DenseUpdate dense = denseUpdate(P, Hp, Hl, 5, obs.covariance);
+  const Eigen::MatrixXd& P_expected = dense.P;
+  Eigen::VectorXd x_expected = x + dense.K * rangeBearingInnovation(obs.range_bearing, predicted);
 
   ekf.update(1, obs);
   EXPECT_TRUE(ekf.covariance().isApprox(P_expected, 1e-9)) << ekf.covariance() - P_expected;
@@ -190,16 +205,11 @@ TEST(EkfSlam, FirstEstimateUpdateLinearisesAtThePredictedPoseAndTheFirstLandmark
   Eigen::Matrix<double, 2, 3> Hp;
   Eigen::Matrix2d Hl;
   predictRangeBearing(predicted, first, &Hp, &Hl);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, ekf.dimension());
-  H.leftCols<3>() = Hp;
-  H.block<2, 2>(0, 3) = Hl;
-  const Eigen::MatrixXd S = H * P * H.transpose() + obs.covariance;
-  const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(ekf.dimension(), ekf.dimension());
-  const Eigen::MatrixXd P_expected = (I - K * H) * P * (I - K * H).transpose() + K * obs.covariance * K.transpose();
+  const DenseUpdate dense = denseUpdate(P, Hp, Hl, 3, obs.covariance);
+  const Eigen::MatrixXd& P_expected = dense.P;
   const Eigen::Vector2d nu =
       rangeBearingInnovation(obs.range_bearing, predictRangeBearing(ekf.pose(), ekf.landmarkPosition(0)));
-  const Eigen::Vector3d pose_expected = ekf.pose().vector() + (K * nu).head<3>();
+  const Eigen::Vector3d pose_expected = ekf.pose().vector() + (dense.K * nu).head<3>();
   ekf.update(0, obs);
   EXPECT_TRUE(ekf.covariance().isApprox(P_expected, 1e-9)) << ekf.covariance() - P_expected;
   EXPECT_TRUE(ekf.pose().vector().isApprox(pose_expected, 1e-9));
