@@ -196,8 +196,8 @@ int FastSlam::slotForNewLandmark(const Observation& o) {
 }
 
 void FastSlam::applyObservations(Particle& particle, const std::vector<Observation>& observations,
-                                 const int* decisions, const std::vector<int>& new_slots, Stamp stamp,
-                                 std::vector<int>& dropped) const {
+                                 const int* decisions, const ParticleLandmark* const* matched,
+                                 const std::vector<int>& new_slots, Stamp stamp, std::vector<int>& dropped) const {
   double log_weight = 0.0;
   for (std::size_t i = 0; i < observations.size(); ++i) {
     const Observation& o = observations[i];
@@ -206,7 +206,13 @@ void FastSlam::applyObservations(Particle& particle, const std::vector<Observati
       continue;
     }
     const int slot = decisions[i] >= 0 ? decisions[i] : new_slots[i];
-    if (const ParticleLandmark* existing = particle.landmarks.find(slot)) {
+    // The landmark association found, unless an earlier sighting of this set changed it.
+    bool changed = false;
+    for (std::size_t k = 0; k < i && !changed; ++k) {
+      changed = (decisions[k] >= 0 ? decisions[k] : new_slots[k]) == slot && decisions[k] != kRejected;
+    }
+    const ParticleLandmark* existing = matched[i] != nullptr && !changed ? matched[i] : particle.landmarks.find(slot);
+    if (existing != nullptr) {
       // A match (or a set that names one new known id twice: the second is a match).
       ParticleLandmark landmark = *existing;
       const LandmarkInnovation innovation = landmarkInnovation(particle.world_from_body, landmark, o);
@@ -256,6 +262,7 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
 
   // Association, per particle, on the landmarks that can be near a sighting.
   decisions_.assign(static_cast<std::size_t>(n) * m, kRejected);
+  matched_.assign(static_cast<std::size_t>(n) * m, nullptr);
   const AssociationCandidates candidates(candidateSlots(observations));
   if (m > 0) {
     forEachParticleChunk(n, options_.threads, [&](int begin, int end) {
@@ -264,6 +271,7 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
         const std::vector<int> decided = associate(model, observations, options_.association, gates_);
         for (std::size_t i = 0; i < m; ++i) {
           decisions_[static_cast<std::size_t>(p) * m + i] = decided[i] >= 0 ? model.filterSlot(decided[i]) : decided[i];
+          matched_[static_cast<std::size_t>(p) * m + i] = decided[i] >= 0 ? model.landmarkAt(decided[i]) : nullptr;
         }
       }
     });
@@ -281,8 +289,9 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
   }
   forEachParticleChunk(n, options_.threads, [&](int begin, int end) {
     for (int p = begin; p < end; ++p) {
-      applyObservations(particles_[static_cast<std::size_t>(p)], observations, decisions_.data() + static_cast<std::size_t>(p) * m,
-                        new_slots, stamp, dropped[static_cast<std::size_t>(p)]);
+      const std::size_t row = static_cast<std::size_t>(p) * m;
+      applyObservations(particles_[static_cast<std::size_t>(p)], observations, decisions_.data() + row,
+                        matched_.data() + row, new_slots, stamp, dropped[static_cast<std::size_t>(p)]);
     }
   });
 

@@ -250,6 +250,30 @@ TEST(ParticleLandmarkIndex, RefreshingSeveralSlotsAtOnceEqualsOneByOne) {
   }
 }
 
+TEST(FastSlam, TwoSightingsOfOneLandmarkInASetActLikeTwoSetsInARow) {
+  FastSlamOptions options = loopOptions(AssociationMethod::kKnownIds, 50);
+  FastSlam together(options, Pose2(), Eigen::Vector3d(1e-3, 1e-3, 1e-4).asDiagonal());
+  FastSlam apart(options, Pose2(), Eigen::Vector3d(1e-3, 1e-3, 1e-4).asDiagonal());
+  std::mt19937 rng(21);
+  const Observation first = sighting(Pose2(), {2.0, 1.0}, 0.05, 0.01, rng, 7);
+  const Observation second = sighting(Pose2(), {2.0, 1.0}, 0.05, 0.01, rng, 7);
+  const Observation third = sighting(Pose2(), {2.0, 1.0}, 0.05, 0.01, rng, 7);
+  together.correct({first}, Stamp::fromSeconds(0));
+  apart.correct({first}, Stamp::fromSeconds(0));
+  together.correct({second, third}, Stamp::fromSeconds(1));
+  apart.correct({second}, Stamp::fromSeconds(1));
+  apart.correct({third}, Stamp::fromSeconds(1));
+  for (std::size_t p = 0; p < together.particles().size(); ++p) {
+    const ParticleLandmark* a = together.particles()[p].landmarks.find(0);
+    const ParticleLandmark* b = apart.particles()[p].landmarks.find(0);
+    ASSERT_NE(a, nullptr);
+    ASSERT_NE(b, nullptr);
+    EXPECT_TRUE(a->mean_m.isApprox(b->mean_m, 1e-12)) << p;
+    EXPECT_TRUE(a->covariance_m2.isApprox(b->covariance_m2, 1e-12)) << p;
+    EXPECT_EQ(a->record.sightings, 3);
+  }
+}
+
 TEST(FastSlam, KnownIdOutlierIsRejected) {
   FastSlamOptions options;
   options.association.method = AssociationMethod::kKnownIds;

@@ -93,8 +93,10 @@ class FastSlam : public SlamFilter {
   // Per observation, the slots (ascending) that can be inside its gate in some particle.
   std::vector<std::vector<int>> candidateSlots(const std::vector<Observation>& observations) const;
   int slotForNewLandmark(const Observation& observation);
+  // `matched`: per observation the landmark association found in this particle (or null).
   void applyObservations(Particle& particle, const std::vector<Observation>& observations, const int* decisions,
-                         const std::vector<int>& new_slots, Stamp stamp, std::vector<int>& dropped) const;
+                         const ParticleLandmark* const* matched, const std::vector<int>& new_slots, Stamp stamp,
+                         std::vector<int>& dropped) const;
   void ageLandmarks(Particle& particle, Stamp stamp, std::vector<int>& dropped) const;
   double unmatchedLogLikelihood(const Observation& observation) const;
   void normaliseWeights();      // log-sum-exp, ESS, best particle
@@ -111,6 +113,7 @@ class FastSlam : public SlamFilter {
   std::unordered_map<int, int> slot_of_id_;    // known ids -> filter slot
   ParticleLandmarkIndex index_;
   std::vector<int> decisions_;                 // particles x observations, scratch
+  std::vector<const ParticleLandmark*> matched_;  // the landmarks decisions_ name, scratch
   std::uint64_t step_ = 0;                     // counts random-stream uses
   std::uint64_t resamplings_ = 0;
   int next_id_ = 0;

@@ -44,6 +44,9 @@ class ParticleAssociationModel : public AssociationModel {
   // The filter slot behind an association index.
   int filterSlot(int index) const { return candidates_.slots()[held_[static_cast<std::size_t>(index)]]; }
 
+  // The particle's landmark behind an association index (valid while the particle's map is).
+  const ParticleLandmark* landmarkAt(int index) const { return landmarks_[static_cast<std::size_t>(index)]; }
+
   int landmarkCount() const override { return static_cast<int>(held_.size()); }
   int slotOfId(int id) const override;
   void innovation(const Observation& obs, int index, Eigen::Vector2d* nu, Eigen::Matrix2d* S) const override;
