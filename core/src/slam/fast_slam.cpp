@@ -17,6 +17,11 @@ namespace tankside::core {
 
 namespace {
 
+// Motion is sampled into the particles only when a measurement needs them (or this much
+// heading uncertainty has piled up, beyond which composing increments to first order would
+// misrepresent the spread); between measurements odometry at a high rate costs O(1).
+constexpr double kMaxPendingHeadingSigma = 0.05;  // rad
+
 // The resampling draw has its own stream, apart from every particle's.
 constexpr std::uint64_t kResampleStream = ~0ULL;
 
@@ -52,11 +57,10 @@ void FastSlamOptions::check() const {
 }
 
 FastSlam::FastSlam(const FastSlamOptions& options, const Pose2& initial_pose, const Eigen::Matrix3d& initial_covariance)
-    : options_(options) {
-  options_.check();
+    : options_(options), gates_((options.check(), options.association)) {
   if (!initial_covariance.allFinite()) throw std::invalid_argument("initial pose covariance is not finite");
   known_ids_ = options_.association.method == AssociationMethod::kKnownIds;
-  candidate_scale_ = kCandidateSafety * std::sqrt(chiSquareQuantile(options_.association.new_landmark_probability, 2));
+  candidate_scale_ = kCandidateSafety * std::sqrt(gates_.newLandmark());
   const Eigen::Matrix3d root = covarianceSqrt(initial_covariance);
   const auto n = static_cast<std::size_t>(options_.particles);
   particles_.resize(n);
@@ -73,6 +77,33 @@ FastSlam::FastSlam(const FastSlamOptions& options, const Pose2& initial_pose, co
 }
 
 void FastSlam::predict(const PoseIncrement& increment) {
+  if (!pending_) {
+    pending_ = increment;
+  } else {
+    // Composed to first order, as the EKF propagates it: exact for the mean, and for the
+    // covariance as long as the pending heading uncertainty is small (checked below).
+    Eigen::Matrix3d J_pending;
+    Eigen::Matrix3d J_increment;
+    const Pose2 composed = pending_->delta.compose(increment.delta, &J_pending, &J_increment);
+    pending_->covariance = J_pending * pending_->covariance * J_pending.transpose() +
+                           J_increment * increment.covariance * J_increment.transpose();
+    pending_->delta = composed;
+  }
+  if (pending_->covariance(2, 2) > kMaxPendingHeadingSigma * kMaxPendingHeadingSigma) {
+    applyPendingMotion();
+    return;
+  }
+  // Until the particles are moved, the summary is the sampled set's moved by the motion.
+  Eigen::Matrix3d G;
+  Eigen::Matrix3d V;
+  mean_ = sampled_mean_.compose(pending_->delta, &G, &V);
+  covariance_ = G * sampled_covariance_ * G.transpose() + V * pending_->covariance * V.transpose();
+}
+
+void FastSlam::applyPendingMotion() {
+  if (!pending_) return;
+  const PoseIncrement increment = *pending_;
+  pending_.reset();
   const Eigen::Matrix3d root = covarianceSqrt(increment.covariance);
   const std::uint64_t step = step_++;
   const Pose2& delta = increment.delta;
@@ -90,6 +121,7 @@ void FastSlam::predict(const PoseIncrement& increment) {
 void FastSlam::predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,
                                           const Eigen::Matrix2d& translation_covariance_m2, double heading_rad,
                                           double heading_sigma_rad) {
+  applyPendingMotion();
   if (!(heading_sigma_rad >= 0.0) || !std::isfinite(heading_rad)) {
     throw std::invalid_argument("heading " + std::to_string(heading_rad) + " / sigma " +
                                 std::to_string(heading_sigma_rad) + " must be finite, sigma >= 0");
@@ -111,6 +143,7 @@ void FastSlam::predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,
 
 void FastSlam::correctHeading(double heading_rad, double sigma_rad) {
   if (!(sigma_rad > 0.0) || !std::isfinite(heading_rad)) throw std::invalid_argument("heading sigma must be > 0");
+  applyPendingMotion();
   for (Particle& particle : particles_) {
     const double z = wrapAngle(heading_rad - particle.world_from_body.theta()) / sigma_rad;
     particle.log_weight += -0.5 * z * z;
@@ -124,32 +157,28 @@ double FastSlam::unmatchedLogLikelihood(const Observation& o) const {
   return -0.5 * options_.new_landmark_nis - 0.5 * std::log(4.0 * kPi * kPi * det);
 }
 
-std::vector<int> FastSlam::candidateSlots(const std::vector<Observation>& observations) const {
-  std::vector<int> slots;
-  if (known_ids_) {
-    for (const Observation& o : observations) {
+std::vector<std::vector<int>> FastSlam::candidateSlots(const std::vector<Observation>& observations) const {
+  std::vector<std::vector<int>> slots(observations.size());
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    const Observation& o = observations[i];
+    if (known_ids_) {
       if (!o.known_id) continue;
       const auto it = slot_of_id_.find(*o.known_id);
-      if (it != slot_of_id_.end()) slots.push_back(it->second);
+      if (it != slot_of_id_.end()) slots[i].push_back(it->second);
+      continue;
     }
-  } else {
     const double min_radius_m =
         options_.association.method == AssociationMethod::kNearest ? options_.association.gate_m : 0.0;
-    for (const Observation& o : observations) {
-      Eigen::AlignedBox2d observed;
-      for (const Particle& particle : particles_) {
-        observed.extend(landmarkFromRangeBearing(particle.world_from_body, o.range_bearing));
-      }
-      // The spread of a sighting in the world does not depend on the heading it is seen from.
-      Eigen::Matrix2d Fz;
-      landmarkFromRangeBearing(Pose2(), o.range_bearing, nullptr, &Fz);
-      const double variance_m2 = largestEigenvalue(Fz * o.covariance * Fz.transpose());
-      const std::vector<int> near = index_.near(observed, candidate_scale_, variance_m2, min_radius_m);
-      slots.insert(slots.end(), near.begin(), near.end());
+    Eigen::AlignedBox2d observed;
+    for (const Particle& particle : particles_) {
+      observed.extend(landmarkFromRangeBearing(particle.world_from_body, o.range_bearing));
     }
+    // The spread of a sighting in the world does not depend on the heading it is seen from.
+    Eigen::Matrix2d Fz;
+    landmarkFromRangeBearing(Pose2(), o.range_bearing, nullptr, &Fz);
+    const double variance_m2 = largestEigenvalue(Fz * o.covariance * Fz.transpose());
+    slots[i] = index_.near(observed, candidate_scale_, variance_m2, min_radius_m);  // ascending
   }
-  std::sort(slots.begin(), slots.end());
-  slots.erase(std::unique(slots.begin(), slots.end()), slots.end());
   return slots;
 }
 
@@ -167,8 +196,8 @@ int FastSlam::slotForNewLandmark(const Observation& o) {
 }
 
 void FastSlam::applyObservations(Particle& particle, const std::vector<Observation>& observations,
-                                 const int* decisions, const std::vector<int>& new_slots, Stamp stamp,
-                                 std::vector<int>& dropped) const {
+                                 const int* decisions, const ParticleLandmark* const* matched,
+                                 const std::vector<int>& new_slots, Stamp stamp, std::vector<int>& dropped) const {
   double log_weight = 0.0;
   for (std::size_t i = 0; i < observations.size(); ++i) {
     const Observation& o = observations[i];
@@ -177,7 +206,13 @@ void FastSlam::applyObservations(Particle& particle, const std::vector<Observati
       continue;
     }
     const int slot = decisions[i] >= 0 ? decisions[i] : new_slots[i];
-    if (const ParticleLandmark* existing = particle.landmarks.find(slot)) {
+    // The landmark association found, unless an earlier sighting of this set changed it.
+    bool changed = false;
+    for (std::size_t k = 0; k < i && !changed; ++k) {
+      changed = (decisions[k] >= 0 ? decisions[k] : new_slots[k]) == slot && decisions[k] != kRejected;
+    }
+    const ParticleLandmark* existing = matched[i] != nullptr && !changed ? matched[i] : particle.landmarks.find(slot);
+    if (existing != nullptr) {
       // A match (or a set that names one new known id twice: the second is a match).
       ParticleLandmark landmark = *existing;
       const LandmarkInnovation innovation = landmarkInnovation(particle.world_from_body, landmark, o);
@@ -218,6 +253,7 @@ void FastSlam::ageLandmarks(Particle& particle, Stamp stamp, std::vector<int>& d
 
 CorrectionReport FastSlam::correct(const std::vector<Observation>& observations, Stamp stamp) {
   for (const Observation& o : observations) requirePositive(o);
+  applyPendingMotion();
   const int n = options_.particles;
   const std::size_t m = observations.size();
   CorrectionReport report;
@@ -226,14 +262,16 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
 
   // Association, per particle, on the landmarks that can be near a sighting.
   decisions_.assign(static_cast<std::size_t>(n) * m, kRejected);
-  const std::vector<int> candidates = m > 0 ? candidateSlots(observations) : std::vector<int>{};
+  matched_.assign(static_cast<std::size_t>(n) * m, nullptr);
+  const AssociationCandidates candidates(candidateSlots(observations));
   if (m > 0) {
     forEachParticleChunk(n, options_.threads, [&](int begin, int end) {
       for (int p = begin; p < end; ++p) {
         const ParticleAssociationModel model(particles_[static_cast<std::size_t>(p)], candidates, slot_of_id_);
-        const std::vector<int> decided = associate(model, observations, options_.association);
+        const std::vector<int> decided = associate(model, observations, options_.association, gates_);
         for (std::size_t i = 0; i < m; ++i) {
           decisions_[static_cast<std::size_t>(p) * m + i] = decided[i] >= 0 ? model.filterSlot(decided[i]) : decided[i];
+          matched_[static_cast<std::size_t>(p) * m + i] = decided[i] >= 0 ? model.landmarkAt(decided[i]) : nullptr;
         }
       }
     });
@@ -251,8 +289,9 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
   }
   forEachParticleChunk(n, options_.threads, [&](int begin, int end) {
     for (int p = begin; p < end; ++p) {
-      applyObservations(particles_[static_cast<std::size_t>(p)], observations, decisions_.data() + static_cast<std::size_t>(p) * m,
-                        new_slots, stamp, dropped[static_cast<std::size_t>(p)]);
+      const std::size_t row = static_cast<std::size_t>(p) * m;
+      applyObservations(particles_[static_cast<std::size_t>(p)], observations, decisions_.data() + row,
+                        matched_.data() + row, new_slots, stamp, dropped[static_cast<std::size_t>(p)]);
     }
   });
 
@@ -266,9 +305,11 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
   for (const auto& slots : dropped) {
     for (const int s : slots) dirty[static_cast<std::size_t>(s)] = 1;
   }
+  std::vector<int> dirty_slots;
   for (std::size_t s = 0; s < dirty.size(); ++s) {
-    if (dirty[s] != 0) index_.refresh(static_cast<int>(s), particles_);
+    if (dirty[s] != 0) dirty_slots.push_back(static_cast<int>(s));
   }
+  index_.refresh(dirty_slots, particles_);
 
   normaliseWeights();
   const int* best = decisions_.data() + static_cast<std::size_t>(best_) * m;
@@ -304,6 +345,7 @@ void FastSlam::resampleIfDegenerate() {
 }
 
 void FastSlam::resample() {
+  applyPendingMotion();
   ParticleRandom random(options_.seed, step_++, kResampleStream);
   const std::vector<int> ancestors = lowVarianceResample(logWeights(), random.uniform());
   std::vector<Particle> next;
@@ -348,6 +390,8 @@ void FastSlam::updateSummary() {
   }
   mean_ = Pose2(x, y, heading);
   covariance_ = 0.5 * (covariance + covariance.transpose());
+  sampled_mean_ = mean_;
+  sampled_covariance_ = covariance_;
 }
 
 int FastSlam::landmarkCount() const { return particles_[static_cast<std::size_t>(best_)].landmarks.size(); }
@@ -364,7 +408,9 @@ void FastSlam::fillSnapshot(Snapshot& snapshot) const {
   });
   snapshot.particles.clear();
   snapshot.particles.reserve(particles_.size());
-  for (const Particle& p : particles_) snapshot.particles.push_back({p.world_from_body, std::exp(p.log_weight)});
+  // Motion not yet sampled moves every particle by its mean.
+  const Pose2 pending = pending_ ? pending_->delta : Pose2();
+  for (const Particle& p : particles_) snapshot.particles.push_back({p.world_from_body * pending, std::exp(p.log_weight)});
   snapshot.diagnostics.effective_sample_size = ess_;
 }
 

@@ -14,6 +14,7 @@
 #include "tankside/core/params/parameter_registry.h"
 #include "tankside/core/slam/ekf_slam.h"
 #include "tankside/core/slam/fast_slam_parameters.h"
+#include "tankside/core/slam/particle_landmark_index.h"
 #include "tankside/core/slam/range_bearing_model.h"
 #include "tankside/core/slam/slam_parameters.h"
 
@@ -179,6 +180,97 @@ TEST(FastSlam, IdenticalResultsWithOneAndSeveralThreads) {
     }
     EXPECT_EQ(one.resamplings(), four.resamplings());
     EXPECT_GT(one.resamplings(), 0u);
+  }
+}
+
+TEST(FastSlam, MotionBetweenMeasurementsIsSampledOnceWithTheComposedSpread) {
+  FastSlamOptions options;
+  options.particles = 4000;
+  FastSlam filter(options, Pose2(1.0, 2.0, 0.3), Eigen::Matrix3d::Zero());
+  // 50 small straight steps: little heading noise piles up, so nothing is sampled yet.
+  OdometryNoise noise;
+  noise.rotation_per_sqrt_m = 0.01;
+  noise.rotation_per_sqrt_s = 0.001;
+  const PoseIncrement step = incrementFromDelta(Pose2(0.02, 0.0, 0.0), 0.02, noise);
+  Pose2 expected_mean(1.0, 2.0, 0.3);
+  for (int k = 0; k < 50; ++k) {
+    filter.predict(step);
+    expected_mean = expected_mean * step.delta;
+  }
+  for (const Particle& p : filter.particles()) ASSERT_EQ(p.world_from_body.vector(), Pose2(1.0, 2.0, 0.3).vector());
+  EXPECT_TRUE(filter.pose().vector().isApprox(expected_mean.vector(), 1e-12));  // the summary moved
+  const Eigen::Matrix3d predicted_covariance = filter.poseCovariance();
+  filter.applyPendingMotion();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Particle& p : filter.particles()) mean += p.world_from_body.translation() / options.particles;
+  EXPECT_NEAR((mean - expected_mean.translation()).norm(), 0.0, 0.01);
+  // The sampled spread is the first-order composed one (within sampling error, ~2% at 4000).
+  const Eigen::Matrix3d sampled = filter.poseCovariance();
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(sampled(d, d) / predicted_covariance(d, d), 1.0, 0.1) << d;
+}
+
+TEST(FastSlam, PendingHeadingUncertaintyIsSampledBeforeItOutgrowsTheLinearisation) {
+  FastSlamOptions options;
+  options.particles = 100;
+  FastSlam filter(options, Pose2(), Eigen::Matrix3d::Zero());
+  PoseIncrement turn;
+  turn.delta = Pose2(0.1, 0.0, 0.2);
+  turn.covariance = Eigen::Vector3d(1e-4, 1e-4, 0.03 * 0.03).asDiagonal();
+  filter.predict(turn);  // sigma 0.03 rad: pending
+  EXPECT_EQ(filter.particles()[0].world_from_body.vector(), Pose2().vector());
+  filter.predict(turn);  // sigma 0.042 rad: still pending
+  EXPECT_EQ(filter.particles()[0].world_from_body.vector(), Pose2().vector());
+  filter.predict(turn);  // sigma 0.052 rad > 0.05: sampled
+  EXPECT_NEAR(filter.particles()[0].world_from_body.theta(), 0.6, 0.3);
+  EXPECT_NE(filter.particles()[0].world_from_body.vector(), Pose2().vector());
+}
+
+TEST(ParticleLandmarkIndex, RefreshingSeveralSlotsAtOnceEqualsOneByOne) {
+  std::vector<Particle> particles(6);
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    for (const int slot : {1, 4, 9, 30}) {
+      if ((slot + static_cast<int>(p)) % 3 == 0) continue;  // not every particle holds every slot
+      ParticleLandmark l;
+      l.mean_m = Eigen::Vector2d(slot + 0.1 * static_cast<double>(p), -0.2 * static_cast<double>(p));
+      l.covariance_m2 = Eigen::Vector2d(0.01 * (1 + p), 0.02).asDiagonal();
+      particles[p].landmarks.set(slot, l);
+    }
+  }
+  ParticleLandmarkIndex one_by_one;
+  ParticleLandmarkIndex at_once;
+  for (const int slot : {1, 4, 9, 30}) one_by_one.refresh(slot, particles);
+  at_once.refresh(std::vector<int>{1, 4, 9, 30}, particles);
+  ASSERT_EQ(at_once.slotCount(), one_by_one.slotCount());
+  for (int slot = 0; slot < at_once.slotCount(); ++slot) EXPECT_EQ(at_once.holders(slot), one_by_one.holders(slot));
+  EXPECT_GT(at_once.holders(4), 0);
+  for (const double x : {1.0, 4.2, 9.0, 30.1}) {
+    Eigen::AlignedBox2d seen(Eigen::Vector2d(x, -0.5), Eigen::Vector2d(x + 0.1, 0.0));
+    EXPECT_EQ(at_once.near(seen, 3.0, 0.01, 0.0), one_by_one.near(seen, 3.0, 0.01, 0.0)) << x;
+    EXPECT_FALSE(at_once.near(seen, 3.0, 0.01, 0.0).empty()) << x;
+  }
+}
+
+TEST(FastSlam, TwoSightingsOfOneLandmarkInASetActLikeTwoSetsInARow) {
+  FastSlamOptions options = loopOptions(AssociationMethod::kKnownIds, 50);
+  FastSlam together(options, Pose2(), Eigen::Vector3d(1e-3, 1e-3, 1e-4).asDiagonal());
+  FastSlam apart(options, Pose2(), Eigen::Vector3d(1e-3, 1e-3, 1e-4).asDiagonal());
+  std::mt19937 rng(21);
+  const Observation first = sighting(Pose2(), {2.0, 1.0}, 0.05, 0.01, rng, 7);
+  const Observation second = sighting(Pose2(), {2.0, 1.0}, 0.05, 0.01, rng, 7);
+  const Observation third = sighting(Pose2(), {2.0, 1.0}, 0.05, 0.01, rng, 7);
+  together.correct({first}, Stamp::fromSeconds(0));
+  apart.correct({first}, Stamp::fromSeconds(0));
+  together.correct({second, third}, Stamp::fromSeconds(1));
+  apart.correct({second}, Stamp::fromSeconds(1));
+  apart.correct({third}, Stamp::fromSeconds(1));
+  for (std::size_t p = 0; p < together.particles().size(); ++p) {
+    const ParticleLandmark* a = together.particles()[p].landmarks.find(0);
+    const ParticleLandmark* b = apart.particles()[p].landmarks.find(0);
+    ASSERT_NE(a, nullptr);
+    ASSERT_NE(b, nullptr);
+    EXPECT_TRUE(a->mean_m.isApprox(b->mean_m, 1e-12)) << p;
+    EXPECT_TRUE(a->covariance_m2.isApprox(b->covariance_m2, 1e-12)) << p;
+    EXPECT_EQ(a->record.sightings, 3);
   }
 }
 

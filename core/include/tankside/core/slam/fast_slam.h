@@ -7,18 +7,24 @@
 // Done the way that scales and reproduces:
 //  - landmark maps are persistent trees shared between particles (log-N FastSLAM): resampling
 //    copies root pointers, an update copies one root-to-leaf path;
-//  - association runs per particle with the same associate() as the EKF, on the few landmarks
-//    that can be near an observation (ParticleLandmarkIndex);
+//  - association runs per particle with the same associate() as the EKF, each observation
+//    against the few landmarks that can be near it (ParticleLandmarkIndex), with the gates
+//    computed once; given the particle's pose its landmarks are independent, so the joint
+//    compatibility of a pairing set is the sum of its NIS and needs no joint covariance;
 //  - an observation matched to no landmark (new or rejected) weighs as much as a match at NIS
 //    `new_landmark_nis` with the observation's own covariance, so calling a sighting new is
 //    neither free nor forbidden;
 //  - low-variance resampling, only when the effective sample size drops below
 //    `resample_threshold` * particles;
 //  - every random draw comes from a stream of (seed, step, particle), so a run is identical for
-//    a seed whatever the thread count.
+//    a seed whatever the thread count;
+//  - controls are composed (to first order, as in the EKF) and sampled into the particles once,
+//    when a measurement or resampling needs them or the pending heading sigma reaches 0.05 rad:
+//    odometry at 67 Hz between sightings at 3 Hz does not cost a pass over the particles each.
 // World frame, metres and radians throughout.
 
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -69,8 +75,11 @@ class FastSlam : public SlamFilter {
   int landmarkCount() const override;  // of the best particle
   void fillSnapshot(Snapshot& snapshot) const override;
 
-  // Inspection and lower-level steps (tests, benchmarks).
+  // Inspection and lower-level steps (tests, benchmarks). The particles as last sampled:
+  // motion predicted since then is applied by the next correction, resampling or
+  // applyPendingMotion().
   const std::vector<Particle>& particles() const { return particles_; }
+  void applyPendingMotion();
   int bestParticle() const { return best_; }
   // ESS of the weights at the last weighting, before any resampling it caused.
   double effectiveSampleSize() const { return ess_; }
@@ -81,10 +90,13 @@ class FastSlam : public SlamFilter {
   int slotId(int slot) const { return slot_ids_[static_cast<std::size_t>(slot)]; }
 
  private:
-  std::vector<int> candidateSlots(const std::vector<Observation>& observations) const;
+  // Per observation, the slots (ascending) that can be inside its gate in some particle.
+  std::vector<std::vector<int>> candidateSlots(const std::vector<Observation>& observations) const;
   int slotForNewLandmark(const Observation& observation);
+  // `matched`: per observation the landmark association found in this particle (or null).
   void applyObservations(Particle& particle, const std::vector<Observation>& observations, const int* decisions,
-                         const std::vector<int>& new_slots, Stamp stamp, std::vector<int>& dropped) const;
+                         const ParticleLandmark* const* matched, const std::vector<int>& new_slots, Stamp stamp,
+                         std::vector<int>& dropped) const;
   void ageLandmarks(Particle& particle, Stamp stamp, std::vector<int>& dropped) const;
   double unmatchedLogLikelihood(const Observation& observation) const;
   void normaliseWeights();      // log-sum-exp, ESS, best particle
@@ -93,6 +105,7 @@ class FastSlam : public SlamFilter {
   std::vector<double> logWeights() const;
 
   FastSlamOptions options_;
+  AssociationGates gates_;
   bool known_ids_ = false;
   double candidate_scale_ = 0.0;  // radius of the candidate search in standard deviations
   std::vector<Particle> particles_;
@@ -100,6 +113,7 @@ class FastSlam : public SlamFilter {
   std::unordered_map<int, int> slot_of_id_;    // known ids -> filter slot
   ParticleLandmarkIndex index_;
   std::vector<int> decisions_;                 // particles x observations, scratch
+  std::vector<const ParticleLandmark*> matched_;  // the landmarks decisions_ name, scratch
   std::uint64_t step_ = 0;                     // counts random-stream uses
   std::uint64_t resamplings_ = 0;
   int next_id_ = 0;
@@ -107,6 +121,9 @@ class FastSlam : public SlamFilter {
   double ess_ = 0.0;
   Pose2 mean_;
   Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
+  std::optional<PoseIncrement> pending_;  // composed motion not yet sampled
+  Pose2 sampled_mean_;                    // summary of the particles as sampled
+  Eigen::Matrix3d sampled_covariance_ = Eigen::Matrix3d::Zero();
 };
 
 }  // namespace tankside::core
