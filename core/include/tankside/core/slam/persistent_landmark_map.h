@@ -9,7 +9,7 @@
 // after construction, which also makes concurrent reads and copies from several threads safe
 // (shared_ptr's reference counts are atomic).
 //
-// Absent slots cost nothing: an empty subtree is a null pointer.
+// Absent sorted_slots cost nothing: an empty subtree is a null pointer.
 
 #include <cstddef>
 #include <memory>
@@ -24,7 +24,7 @@ class PersistentLandmarkMap {
  public:
   PersistentLandmarkMap() = default;
 
-  int size() const { return size_; }  // slots holding a value
+  int size() const { return size_; }  // sorted_slots holding a value
   bool empty() const { return size_ == 0; }
   int depth() const { return depth_; }
   long long capacity() const { return 1LL << depth_; }
@@ -40,15 +40,15 @@ class PersistentLandmarkMap {
   }
   bool contains(int slot) const { return find(slot) != nullptr; }
 
-  // find() for each of `slots` (ascending, no repeats), in one descent that shares the path
-  // down to where the slots part: f(i, value) for every slots[i] present.
+  // find() for each of `sorted_slots` (ascending, no repeats), in one descent that shares the path
+  // down to where the sorted_slots part: f(i, value) for every sorted_slots[i] present.
   template <typename F>
-  void findSorted(const int* slots, std::size_t count, F&& f) const {
+  void findSorted(const int* sorted_slots, std::size_t count, F&& f) const {
     std::size_t begin = 0;
-    while (begin < count && slots[begin] < 0) ++begin;
+    while (begin < count && sorted_slots[begin] < 0) ++begin;
     std::size_t end = begin;
-    while (end < count && slots[end] < capacity()) ++end;
-    if (begin < end) findRange(root_.get(), depth_, 0, slots, begin, end, f);
+    while (end < count && sorted_slots[end] < capacity()) ++end;
+    if (begin < end) findRange(root_.get(), depth_, 0, sorted_slots, begin, end, f);
   }
 
   // Stores `value` in `slot` (inserting or replacing); grows the tree when the slot is beyond
@@ -134,7 +134,7 @@ class PersistentLandmarkMap {
   }
 
   template <typename F>
-  static void findRange(const Node* node, int level, int first_slot, const int* slots, std::size_t begin,
+  static void findRange(const Node* node, int level, int first_slot, const int* sorted_slots, std::size_t begin,
                         std::size_t end, F& f) {
     if (node == nullptr) return;
     if (level == 0) {
@@ -143,9 +143,9 @@ class PersistentLandmarkMap {
     }
     const int middle = first_slot + (1 << (level - 1));
     std::size_t split = begin;
-    while (split < end && slots[split] < middle) ++split;
-    if (begin < split) findRange(node->child[0].get(), level - 1, first_slot, slots, begin, split, f);
-    if (split < end) findRange(node->child[1].get(), level - 1, middle, slots, split, end, f);
+    while (split < end && sorted_slots[split] < middle) ++split;
+    if (begin < split) findRange(node->child[0].get(), level - 1, first_slot, sorted_slots, begin, split, f);
+    if (split < end) findRange(node->child[1].get(), level - 1, middle, sorted_slots, split, end, f);
   }
 
   template <typename F>
