@@ -2,10 +2,9 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
-
-#include <nlohmann/json.hpp>
 
 #include "command_line.h"
 #include "parameter_arguments.h"
@@ -43,7 +42,8 @@ constexpr const char* kUsage =
 double pathLength(const std::vector<core::TruthSample>& truth) {
   double length = 0.0;
   for (std::size_t k = 1; k < truth.size(); ++k) {
-    length += (truth[k].world_from_body.translation() - truth[k - 1].world_from_body.translation()).norm();
+    length += (truth[k].world_from_body.translation() - truth[k - 1].world_from_body.translation())
+                  .norm();
   }
   return length;
 }
@@ -53,7 +53,8 @@ std::string reasonKind(const std::string& reason) { return reason.substr(0, reas
 
 }  // namespace
 
-int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out,
+                         std::ostream& err) {
   std::vector<OptionSpec> options = parameterOptions();
   options.push_back({"--trajectory", true, false});
   options.push_back({"--init-from-truth", false, false});
@@ -82,12 +83,13 @@ int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out
     return kExitBadInput;
   }
   if (reader->channelByTopic(core::log::kDownwardImageTopic) == nullptr) {
-    err << "tankside-cli deadreckon: " << path << ": the log has no " << core::log::kDownwardImageTopic
-        << " channel\n";
+    err << "tankside-cli deadreckon: " << path << ": the log has no "
+        << core::log::kDownwardImageTopic << " channel\n";
     return kExitBadInput;
   }
   core::log::McapReadOptions read_options;
-  read_options.topics = {core::log::kDownwardImageTopic, core::log::kHeadingTopic, core::log::kTruthPoseTopic};
+  read_options.topics = {core::log::kDownwardImageTopic, core::log::kHeadingTopic,
+                         core::log::kTruthPoseTopic};
 
   nlohmann::json notes = nlohmann::json::array();
   std::optional<core::SlamRunner> runner;
@@ -139,17 +141,22 @@ int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out
     runner.emplace(run_options, core::Pose2(), false);
     for (const auto& e : waiting) feed(e);
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   for (const auto& p : report.problems) notes.push_back(p.toString());
 
   const core::VoCounts& counts = stage.counts();
   if (counts.frames == 0) notes.push_back("the log has no downward frames: the pose never moved");
-  if (runner->counts().headings == 0) notes.push_back("the log has no compass headings: the heading stayed at the start");
-  if (bad_frames > 1) notes.push_back(std::to_string(bad_frames) + " downward frames could not be used");
+  if (runner->counts().headings == 0)
+    notes.push_back("the log has no compass headings: the heading stayed at the start");
+  if (bad_frames > 1)
+    notes.push_back(std::to_string(bad_frames) + " downward frames could not be used");
   if (runner->truth().empty()) notes.push_back("the log has no truth: accuracy metrics are null");
 
-  const core::TrajectoryMetrics metrics = core::evaluateTrajectory(runner->trajectory(), runner->truth());
-  if (const auto csv = command_line.value("--trajectory")) writeTrajectory(*csv, runner->trajectory());
+  const core::TrajectoryMetrics metrics =
+      core::evaluateTrajectory(runner->trajectory(), runner->truth());
+  if (const auto csv = command_line.value("--trajectory"))
+    writeTrajectory(*csv, runner->trajectory());
 
   nlohmann::json result;
   result["filter"] = run_options.filter;
@@ -158,18 +165,20 @@ int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out
   result["runtime_s"] = runner->filterSeconds();
   addTrajectoryMetrics(metrics, result);
   const double distance_m = pathLength(runner->truth());
-  result["distance_m"] = runner->truth().empty() ? nlohmann::json(nullptr) : nlohmann::json(distance_m);
+  result["distance_m"] =
+      runner->truth().empty() ? nlohmann::json(nullptr) : nlohmann::json(distance_m);
   result["final_error_fraction"] = metrics.final_error_m && distance_m > 0.0
                                        ? nlohmann::json(*metrics.final_error_m / distance_m)
                                        : nlohmann::json(nullptr);
   result["wall_time_s"] = wall_s;
-  result["vo"] = {{"method", core::voMethodName(vo_options.method)},
-                  {"frames", counts.frames},
-                  {"increments", counts.increments},
-                  {"rejected", counts.rejected},
-                  {"references_dropped", counts.references_dropped},
-                  {"reasons", reasons},
-                  {"mean_ms", counts.frames > 0 ? vo_ms / static_cast<double>(counts.frames) : 0.0}};
+  result["vo"] = {
+      {"method", core::voMethodName(vo_options.method)},
+      {"frames", counts.frames},
+      {"increments", counts.increments},
+      {"rejected", counts.rejected},
+      {"references_dropped", counts.references_dropped},
+      {"reasons", reasons},
+      {"mean_ms", counts.frames > 0 ? vo_ms / static_cast<double>(counts.frames) : 0.0}};
   result["notes"] = notes;
   out << result.dump() << "\n";
   for (const auto& n : notes) err << "tankside-cli deadreckon: " << n.get<std::string>() << "\n";

@@ -2,9 +2,8 @@
 
 #include <chrono>
 #include <filesystem>
-#include <stdexcept>
-
 #include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
 
 #include "tankside/core/vo/prepared_frame.h"
 
@@ -14,29 +13,34 @@ namespace {
 
 cv::Mat readImage(const std::string& path) {
   std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) throw std::runtime_error(path + ": no such file");
+  if (!std::filesystem::is_regular_file(path, error))
+    throw std::runtime_error(path + ": no such file");
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     throw std::runtime_error(path + ": cannot read as an image (" + e.what() + ")");
   }
-  if (image.empty()) throw std::runtime_error(path + ": cannot read as an image (not a format OpenCV reads)");
+  if (image.empty())
+    throw std::runtime_error(path + ": cannot read as an image (not a format OpenCV reads)");
   if (image.depth() != CV_8U) throw std::runtime_error(path + ": only 8-bit images are used");
   return image;
 }
 
-std::string sizeText(const cv::Mat& image) { return std::to_string(image.cols) + "x" + std::to_string(image.rows); }
+std::string sizeText(const cv::Mat& image) {
+  return std::to_string(image.cols) + "x" + std::to_string(image.rows);
+}
 
 }  // namespace
 
-FramePairMeasurement measureFramePair(const std::string& previous_path, const std::string& current_path,
+FramePairMeasurement measureFramePair(const std::string& previous_path,
+                                      const std::string& current_path,
                                       const core::VoOptions& options) {
   const cv::Mat previous = readImage(previous_path);
   const cv::Mat current = readImage(current_path);
   if (previous.size() != current.size()) {
-    throw std::runtime_error("the images differ in size: " + previous_path + " is " + sizeText(previous) + ", " +
-                             current_path + " is " + sizeText(current));
+    throw std::runtime_error("the images differ in size: " + previous_path + " is " +
+                             sizeText(previous) + ", " + current_path + " is " + sizeText(current));
   }
   const auto started = std::chrono::steady_clock::now();
   FramePairMeasurement measurement;
@@ -54,19 +58,20 @@ FramePairMeasurement measureFramePair(const std::string& previous_path, const st
 }
 
 nlohmann::json measurementJson(const FramePairMeasurement& m, const core::VoOptions& options) {
-  nlohmann::json result = {{"du_px", m.shift.du_px},
-                           {"dv_px", m.shift.dv_px},
-                           {"dx_m", m.motion.delta_m.x()},
-                           {"dy_m", m.motion.delta_m.y()},
-                           {"score", m.shift.score},
-                           {"valid", m.shift.valid},
-                           {"elapsed_ms", m.elapsed_ms},
-                           {"method", core::voMethodName(options.method)},
-                           {"dtheta_rad", m.shift.dtheta_rad},
-                           {"peak_ratio", m.shift.peak_ratio},
-                           {"texture_dn", m.shift.texture_dn},
-                           {"covariance_px2",
-                            {m.shift.covariance_px2(0, 0), m.shift.covariance_px2(0, 1), m.shift.covariance_px2(1, 1)}}};
+  nlohmann::json result = {
+      {"du_px", m.shift.du_px},
+      {"dv_px", m.shift.dv_px},
+      {"dx_m", m.motion.delta_m.x()},
+      {"dy_m", m.motion.delta_m.y()},
+      {"score", m.shift.score},
+      {"valid", m.shift.valid},
+      {"elapsed_ms", m.elapsed_ms},
+      {"method", core::voMethodName(options.method)},
+      {"dtheta_rad", m.shift.dtheta_rad},
+      {"peak_ratio", m.shift.peak_ratio},
+      {"texture_dn", m.shift.texture_dn},
+      {"covariance_px2",
+       {m.shift.covariance_px2(0, 0), m.shift.covariance_px2(0, 1), m.shift.covariance_px2(1, 1)}}};
   if (!m.shift.valid) result["reason"] = m.shift.reason;
   return result;
 }

@@ -2,9 +2,8 @@
 // Two downward images read from files and matched by the visual odometry: what `vo` and
 // `vo-scale` share.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "tankside/core/vo/body_motion.h"
 #include "tankside/core/vo/shift_estimator.h"
@@ -20,10 +19,12 @@ struct FramePairMeasurement {
 
 // Throws std::runtime_error naming the file when an image cannot be read or is not 8-bit,
 // or when the two differ in size.
-FramePairMeasurement measureFramePair(const std::string& previous_path, const std::string& current_path,
+FramePairMeasurement measureFramePair(const std::string& previous_path,
+                                      const std::string& current_path,
                                       const core::VoOptions& options);
 
 // {"du_px","dv_px","dx_m","dy_m","score","valid","elapsed_ms", "reason" when not valid, ...}
-nlohmann::json measurementJson(const FramePairMeasurement& measurement, const core::VoOptions& options);
+nlohmann::json measurementJson(const FramePairMeasurement& measurement,
+                               const core::VoOptions& options);
 
 }  // namespace tankside::cli

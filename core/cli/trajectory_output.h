@@ -2,11 +2,10 @@
 // Trajectory output shared by the commands that estimate one (`slam`, `deadreckon`): the
 // trajectory CSV of formats.md and the accuracy metrics in their JSON result.
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "tankside/core/eval/trajectory_metrics.h"
 

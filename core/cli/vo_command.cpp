@@ -12,9 +12,11 @@ namespace tankside::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: tankside-cli vo PREVIOUS_IMAGE CURRENT_IMAGE [--params P.yaml]... [--set key=value]...\n\n"
+    "usage: tankside-cli vo PREVIOUS_IMAGE CURRENT_IMAGE [--params P.yaml]... [--set "
+    "key=value]...\n\n"
     "Visual odometry between two downward-camera frames (seed paper section 4). Prints\n"
-    "{\"du_px\",\"dv_px\",\"dx_m\",\"dy_m\",\"score\",\"valid\",\"elapsed_ms\",\"method\",\"dtheta_rad\",\n"
+    "{\"du_px\",\"dv_px\",\"dx_m\",\"dy_m\",\"score\",\"valid\",\"elapsed_ms\",\"method\",\"dtheta_"
+    "rad\",\n"
     " \"peak_ratio\",\"texture_dn\",\"covariance_px2\":[uu,uv,vv], \"reason\" when not valid}.\n"
     "du/dv: a floor point at pixel (u, v) of PREVIOUS is at (u + du, v + dv) in CURRENT, full\n"
     "resolution, +u right, +v down, sub-pixel; dx/dy: the vehicle's body-frame motion from\n"

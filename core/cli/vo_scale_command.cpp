@@ -18,7 +18,8 @@ constexpr const char* kUsage =
     "                             [--params P.yaml]... [--set key=value]...\n\n"
     "Calibrates the visual odometry's scale c (seed paper eq. 14) as the paper does: two\n"
     "downward frames taken D metres apart along a straight line over the floor give\n"
-    "c = D / |(du, dv)|. Prints {\"scale_m_per_px\",\"shift_px\",\"du_px\",\"dv_px\",\"distance_m\",\n"
+    "c = D / |(du, dv)|. Prints "
+    "{\"scale_m_per_px\",\"shift_px\",\"du_px\",\"dv_px\",\"distance_m\",\n"
     "\"score\",\"preset\"}. --out writes a preset with vo.scale_m_per_px set (and any other\n"
     "parameter given that differs from its default). Move the camera at least a few tens of\n"
     "pixels for a precise scale, and less than the template can follow (about a quarter of the\n"
@@ -38,7 +39,8 @@ int runVoScaleCommand(const std::vector<std::string>& args, std::ostream& out, s
   }
   command_line.requirePositionals(2, 2, "IMAGE_BEFORE and IMAGE_AFTER");
   const auto distance_text = command_line.value("--distance-m");
-  if (!distance_text) throw UsageError("vo-scale: --distance-m D (metres between the two frames) is required");
+  if (!distance_text)
+    throw UsageError("vo-scale: --distance-m D (metres between the two frames) is required");
   double distance_m = 0.0;
   try {
     std::size_t used = 0;
@@ -48,7 +50,8 @@ int runVoScaleCommand(const std::vector<std::string>& args, std::ostream& out, s
     throw UsageError("vo-scale: --distance-m '" + *distance_text + "' is not a number");
   }
   if (!(distance_m > 0.0) || !std::isfinite(distance_m)) {
-    throw UsageError("vo-scale: --distance-m must be a positive number of metres, not " + *distance_text);
+    throw UsageError("vo-scale: --distance-m must be a positive number of metres, not " +
+                     *distance_text);
   }
 
   core::ParameterRegistry registry;

@@ -12,11 +12,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <string>
-#include <vector>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
 
 #include "tankside/core/vo/prepared_frame.h"
 #include "tankside/core/vo/shift_estimator.h"
@@ -89,13 +88,13 @@ Row measurePhaseCorrelation(const std::vector<ShiftPair>& pairs) {
 }
 
 void print(const std::string& data, const std::string& method, const Row& row) {
-  std::printf("%-22s %-15s %6d %7.1f%% %10.4f %10.4f %8d\n", data.c_str(), method.c_str(), row.pairs,
-              row.pairs > 0 ? 100.0 * row.valid / row.pairs : 0.0, percentile(row.errors_px, 0.5),
-              percentile(row.errors_px, 0.9), row.wrong);
+  std::printf("%-22s %-15s %6d %7.1f%% %10.4f %10.4f %8d\n", data.c_str(), method.c_str(),
+              row.pairs, row.pairs > 0 ? 100.0 * row.valid / row.pairs : 0.0,
+              percentile(row.errors_px, 0.5), percentile(row.errors_px, 0.9), row.wrong);
 }
 
-void measure(const std::string& data, const std::vector<ShiftPair>& pairs, std::vector<Row>& all_refined,
-             std::vector<Row>& all_paper) {
+void measure(const std::string& data, const std::vector<ShiftPair>& pairs,
+             std::vector<Row>& all_refined, std::vector<Row>& all_paper) {
   const Row refined = measureVo(pairs, VoMethod::kRefined);
   const Row paper = measureVo(pairs, VoMethod::kPaper);
   print(data, "refined", refined);
@@ -142,9 +141,11 @@ int main(int argc, char** argv) {
       photos.push_back(arg);
     }
   }
-  std::printf("pairs: motion up to 15%% of the frame, rotation up to 1 degree; error = |shift - truth|, px\n");
-  std::printf("%-22s %-15s %6s %8s %10s %10s %8s\n", "data", "method", "pairs", "valid", "median_px",
-              "p90_px", ">1px");
+  std::printf(
+      "pairs: motion up to 15%% of the frame, rotation up to 1 degree; error = |shift - truth|, "
+      "px\n");
+  std::printf("%-22s %-15s %6s %8s %10s %10s %8s\n", "data", "method", "pairs", "valid",
+              "median_px", "p90_px", ">1px");
   std::vector<Row> refined;
   std::vector<Row> paper;
   measure("simulator-floor", tankside::test::simulatorFloorPairs(count, seed), refined, paper);
@@ -155,7 +156,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     const std::string name = std::filesystem::path(photos[k]).stem().string();
-    measure("photo:" + name, tankside::test::photographPairs(photo, count, seed + 100 + k, {320, 240}), refined,
+    measure("photo:" + name,
+            tankside::test::photographPairs(photo, count, seed + 100 + k, {320, 240}), refined,
             paper);
   }
   print("all", "refined", merged(refined));

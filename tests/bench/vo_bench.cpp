@@ -8,13 +8,13 @@
 // the already converted previous one. Each benchmark also reports its accuracy on the same
 // pairs (counters median_error_px, p90_error_px, valid_fraction), measured once, untimed.
 
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
-#include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "tankside/core/vo/prepared_frame.h"
 #include "tankside/core/vo/shift_estimator.h"
@@ -26,7 +26,8 @@ using tankside::core::VoMethod;
 using tankside::core::VoOptions;
 
 const std::vector<tankside::test::ShiftPair>& pairs() {
-  static const std::vector<tankside::test::ShiftPair> kPairs = tankside::test::simulatorFloorPairs(24, 7);
+  static const std::vector<tankside::test::ShiftPair> kPairs =
+      tankside::test::simulatorFloorPairs(24, 7);
   return kPairs;
 }
 
@@ -39,11 +40,13 @@ void report(benchmark::State& state, Accuracy accuracy) {
   std::sort(accuracy.errors_px.begin(), accuracy.errors_px.end());
   const auto at = [&](double q) {
     if (accuracy.errors_px.empty()) return -1.0;
-    return accuracy.errors_px[static_cast<std::size_t>(q * static_cast<double>(accuracy.errors_px.size() - 1))];
+    return accuracy.errors_px[static_cast<std::size_t>(
+        q * static_cast<double>(accuracy.errors_px.size() - 1))];
   };
   state.counters["median_error_px"] = at(0.5);
   state.counters["p90_error_px"] = at(0.9);
-  state.counters["valid_fraction"] = static_cast<double>(accuracy.valid) / static_cast<double>(pairs().size());
+  state.counters["valid_fraction"] =
+      static_cast<double>(accuracy.valid) / static_cast<double>(pairs().size());
 }
 
 void visualOdometryPerFrame(benchmark::State& state, VoMethod method) {
@@ -54,8 +57,8 @@ void visualOdometryPerFrame(benchmark::State& state, VoMethod method) {
   Accuracy accuracy;
   for (const auto& pair : pairs()) {
     previous.push_back(tankside::core::prepareFrame(pair.previous, options));
-    const auto e = tankside::core::estimateShift(previous.back(), tankside::core::prepareFrame(pair.current, options),
-                                                 options);
+    const auto e = tankside::core::estimateShift(
+        previous.back(), tankside::core::prepareFrame(pair.current, options), options);
     if (!e.valid) continue;
     ++accuracy.valid;
     accuracy.errors_px.push_back(std::hypot(e.du_px - pair.du_px, e.dv_px - pair.dv_px));
@@ -69,8 +72,12 @@ void visualOdometryPerFrame(benchmark::State& state, VoMethod method) {
   report(state, accuracy);
 }
 
-void BM_VoRefinedPerFrame(benchmark::State& state) { visualOdometryPerFrame(state, VoMethod::kRefined); }
-void BM_VoPaperPerFrame(benchmark::State& state) { visualOdometryPerFrame(state, VoMethod::kPaper); }
+void BM_VoRefinedPerFrame(benchmark::State& state) {
+  visualOdometryPerFrame(state, VoMethod::kRefined);
+}
+void BM_VoPaperPerFrame(benchmark::State& state) {
+  visualOdometryPerFrame(state, VoMethod::kPaper);
+}
 
 cv::Mat floatGrey(const cv::Mat& bgr) {
   cv::Mat grey;
@@ -95,7 +102,8 @@ void BM_PhaseCorrelatePerFrame(benchmark::State& state) {
   }
   std::size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(cv::phaseCorrelate(previous[k], floatGrey(pairs()[k].current), window));
+    benchmark::DoNotOptimize(
+        cv::phaseCorrelate(previous[k], floatGrey(pairs()[k].current), window));
     k = (k + 1) % pairs().size();
   }
   report(state, accuracy);

@@ -1,10 +1,10 @@
 // tankside-cli vo, vo-scale and deadreckon: results, and every way they refuse bad input.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -21,7 +21,8 @@ class VoCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("tankside_vo_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("tankside_vo_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     pair_ = test::simulatorFloorPairs(1, 21, {0.05, 0.5}).front();
@@ -51,14 +52,16 @@ TEST_F(VoCliTest, PrintsTheShiftAndBodyMotionOfAPair) {
 }
 
 TEST_F(VoCliTest, ParametersChangeTheMethodAndScale) {
-  const Result r = run({"vo", path("previous.png"), path("current.png"), "--set", "vo.method=paper", "--set",
-                        "vo.scale_m_per_px=0.002"});
+  const Result r = run({"vo", path("previous.png"), path("current.png"), "--set", "vo.method=paper",
+                        "--set", "vo.scale_m_per_px=0.002"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto json = nlohmann::json::parse(r.out);
   EXPECT_EQ(json.at("method"), "paper");
   EXPECT_EQ(std::fmod(json.at("du_px").get<double>(), 4.0), 0.0);
   EXPECT_NEAR(json.at("dx_m").get<double>(), 0.002 * json.at("dv_px").get<double>(), 1e-12);
-  EXPECT_EQ(run({"vo", path("previous.png"), path("current.png"), "--set", "vo.resample_factor=99"}).code, 1);
+  EXPECT_EQ(
+      run({"vo", path("previous.png"), path("current.png"), "--set", "vo.resample_factor=99"}).code,
+      1);
 }
 
 TEST_F(VoCliTest, ATexturelessPairIsReportedInvalidWithItsReason) {
@@ -99,8 +102,10 @@ TEST_F(VoCliTest, BadUsageExitsTwo) {
   EXPECT_EQ(run({"vo", path("previous.png")}).code, 2);
   EXPECT_EQ(run({"vo", path("previous.png"), path("current.png"), "--frobnicate"}).code, 2);
   EXPECT_EQ(run({"vo-scale", path("previous.png"), path("current.png")}).code, 2);
-  EXPECT_EQ(run({"vo-scale", "--distance-m", "-1", path("previous.png"), path("current.png")}).code, 2);
-  EXPECT_EQ(run({"vo-scale", "--distance-m", "abc", path("previous.png"), path("current.png")}).code, 2);
+  EXPECT_EQ(run({"vo-scale", "--distance-m", "-1", path("previous.png"), path("current.png")}).code,
+            2);
+  EXPECT_EQ(
+      run({"vo-scale", "--distance-m", "abc", path("previous.png"), path("current.png")}).code, 2);
   EXPECT_EQ(run({"deadreckon"}).code, 2);
   EXPECT_EQ(run({"vo", "--help"}).code, 0);
   EXPECT_EQ(run({"vo-scale", "--help"}).code, 0);
@@ -111,8 +116,8 @@ TEST_F(VoCliTest, VoScaleMeasuresTheScaleAndWritesAPreset) {
   // The vehicle moved by the pair's true shift at 1 mm per pixel: that distance in metres.
   const double shift_px = std::hypot(pair_.du_px, pair_.dv_px);
   const double distance_m = 0.0025 * shift_px;  // as if each pixel were 2.5 mm
-  const Result r = run({"vo-scale", "--distance-m", std::to_string(distance_m), path("previous.png"),
-                        path("current.png"), "--out", path("scale.yaml")});
+  const Result r = run({"vo-scale", "--distance-m", std::to_string(distance_m),
+                        path("previous.png"), path("current.png"), "--out", path("scale.yaml")});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto json = nlohmann::json::parse(r.out);
   EXPECT_NEAR(json.at("scale_m_per_px").get<double>(), 0.0025, 0.0025 * 0.005);
@@ -130,14 +135,15 @@ TEST_F(VoCliTest, VoScaleMeasuresTheScaleAndWritesAPreset) {
 }
 
 TEST_F(VoCliTest, DeadreckonIntegratesASimulatedTrialWithSlamsMetrics) {
-  const Result sim = run({"sim", "--scenario", "paper-room", "--duration", "4", "--seed", "3", "--set",
-                          "sim.forward.enabled=false", "--out", path("trial.mcap")});
+  const Result sim = run({"sim", "--scenario", "paper-room", "--duration", "4", "--seed", "3",
+                          "--set", "sim.forward.enabled=false", "--out", path("trial.mcap")});
   ASSERT_EQ(sim.code, 0) << sim.err;
-  const Result r = run({"deadreckon", path("trial.mcap"), "--init-from-truth", "--trajectory", path("t.csv")});
+  const Result r =
+      run({"deadreckon", path("trial.mcap"), "--init-from-truth", "--trajectory", path("t.csv")});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto json = nlohmann::json::parse(r.out);
-  for (const char* key : {"filter", "steps", "runtime_s", "ate_rmse_m", "rmse_unaligned_m", "max_error_m",
-                          "final_error_m", "nees_mean"}) {
+  for (const char* key : {"filter", "steps", "runtime_s", "ate_rmse_m", "rmse_unaligned_m",
+                          "max_error_m", "final_error_m", "nees_mean"}) {
     EXPECT_TRUE(json.contains(key)) << key;
   }
   EXPECT_EQ(json.at("filter"), "deadreckon");

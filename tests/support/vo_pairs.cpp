@@ -1,9 +1,8 @@
 #include "vo_pairs.h"
 
 #include <cmath>
-#include <random>
-
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "tankside/core/model/pose2.h"
 #include "tankside/core/sim/downward_camera_renderer.h"
@@ -25,8 +24,9 @@ cv::Mat cut(const cv::Mat& photo, cv::Size size, double angle_rad, const cv::Poi
   const double s = std::sin(angle_rad);
   const cv::Point2d frame_centre(0.5 * (size.width - 1), 0.5 * (size.height - 1));
   const cv::Point2d photo_centre(0.5 * (photo.cols - 1), 0.5 * (photo.rows - 1));
-  const cv::Point2d t = photo_centre + offset - cv::Point2d(c * frame_centre.x - s * frame_centre.y,
-                                                            s * frame_centre.x + c * frame_centre.y);
+  const cv::Point2d t =
+      photo_centre + offset -
+      cv::Point2d(c * frame_centre.x - s * frame_centre.y, s * frame_centre.x + c * frame_centre.y);
   const cv::Matx23d photo_from_frame(c, -s, t.x, s, c, t.y);
   cv::Mat frame;
   cv::warpAffine(photo, frame, photo_from_frame, size, cv::INTER_CUBIC | cv::WARP_INVERSE_MAP,
@@ -40,7 +40,8 @@ cv::Mat hotspot(cv::Size size, const cv::Point2d& centre, double sigma_px, doubl
   for (int v = 0; v < size.height; ++v) {
     for (int u = 0; u < size.width; ++u) {
       const double r2 = (u - centre.x) * (u - centre.x) + (v - centre.y) * (v - centre.y);
-      gain.at<float>(v, u) = static_cast<float>(1.0 + strength * std::exp(-0.5 * r2 / (sigma_px * sigma_px)));
+      gain.at<float>(v, u) =
+          static_cast<float>(1.0 + strength * std::exp(-0.5 * r2 / (sigma_px * sigma_px)));
     }
   }
   return gain;
@@ -58,7 +59,8 @@ cv::Mat finish(cv::Mat frame, double noise_dn, std::mt19937_64& rng) {
 
 }  // namespace
 
-std::vector<ShiftPair> simulatorFloorPairs(int count, std::uint64_t seed, const PairRanges& ranges) {
+std::vector<ShiftPair> simulatorFloorPairs(int count, std::uint64_t seed,
+                                           const PairRanges& ranges) {
   const core::FloorTexture floor(core::FloorTextureOptions{}, {0.0, 0.0}, {3.0, 3.0}, seed);
   const core::DownwardCameraOptions options;
   core::DownwardCameraRenderer renderer(options, floor, seed + 1);
@@ -107,9 +109,11 @@ std::vector<ShiftPair> photographPairs(const cv::Mat& photo_grey, int count, std
     const double total = angle - pair.dtheta_rad;
     const double cd = std::cos(-pair.dtheta_rad);
     const double sd = std::sin(-pair.dtheta_rad);
-    const cv::Point2d moved(-(cd * pair.du_px - sd * pair.dv_px), -(sd * pair.du_px + cd * pair.dv_px));
+    const cv::Point2d moved(-(cd * pair.du_px - sd * pair.dv_px),
+                            -(sd * pair.du_px + cd * pair.dv_px));
     // q(centre) = centre + moved; its photo offset = R(angle) moved + start.
-    const cv::Point2d offset(c * moved.x - s * moved.y + start.x, s * moved.x + c * moved.y + start.y);
+    const cv::Point2d offset(c * moved.x - s * moved.y + start.x,
+                             s * moved.x + c * moved.y + start.y);
     cv::Mat current = cut(photo_grey, size, total, offset);
 
     const double contrast = uniform(rng, 0.6, 1.4);

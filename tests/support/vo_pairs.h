@@ -7,10 +7,9 @@
 // centre + (du, dv) in the current frame; full-resolution pixels, +u right, +v down.
 
 #include <cstdint>
+#include <opencv2/core/mat.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core/mat.hpp>
 
 namespace tankside::test {
 
@@ -29,7 +28,8 @@ struct PairRanges {
 
 // 640x480 BGR frames of a simulated concrete floor (DownwardCameraRenderer defaults: noise,
 // vignetting), the vehicle moved by a random translation and turn within `ranges`.
-std::vector<ShiftPair> simulatorFloorPairs(int count, std::uint64_t seed, const PairRanges& ranges = {});
+std::vector<ShiftPair> simulatorFloorPairs(int count, std::uint64_t seed,
+                                           const PairRanges& ranges = {});
 
 // Frames of `size` cut from an 8-bit grey photograph, warped by a random motion within
 // `ranges`; the current frame's gain and offset change, both frames get sensor noise and a

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
 #include <opencv2/core.hpp>
 
 namespace tankside::core {
@@ -77,8 +76,9 @@ CorrelationPeaks findCorrelationPeaks(const cv::Mat& surface, int lobe_radius_px
     if (value == kTaken) break;
     result.peaks.push_back(describePeak(surface, location));
     const int lobe = lobeHalfWidth(surface, location, lobe_radius_px);
-    const cv::Rect box = cv::Rect(location.x - lobe, location.y - lobe, 2 * lobe + 1, 2 * lobe + 1) &
-                         cv::Rect(0, 0, surface.cols, surface.rows);
+    const cv::Rect box =
+        cv::Rect(location.x - lobe, location.y - lobe, 2 * lobe + 1, 2 * lobe + 1) &
+        cv::Rect(0, 0, surface.cols, surface.rows);
     remaining(box).setTo(kTaken);
   }
   return result;

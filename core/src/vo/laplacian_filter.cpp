@@ -1,9 +1,8 @@
 #include "tankside/core/vo/laplacian_filter.h"
 
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <opencv2/imgproc.hpp>
 
 namespace tankside::core {
 
@@ -39,8 +38,8 @@ cv::Mat laplacianOfTableOne(const cv::Mat& grey) {
   CV_Assert(grey.type() == CV_8UC1);
   // 49 * 255 fits 16 bits: the unnormalised box sum stays in integers, exactly.
   cv::Mat box;
-  cv::boxFilter(grey, box, CV_16U, cv::Size(kLaplacianKernelSize, kLaplacianKernelSize), cv::Point(-1, -1),
-                false, cv::BORDER_REFLECT_101);
+  cv::boxFilter(grey, box, CV_16U, cv::Size(kLaplacianKernelSize, kLaplacianKernelSize),
+                cv::Point(-1, -1), false, cv::BORDER_REFLECT_101);
   cv::Mat filtered(grey.size(), CV_32F);
   constexpr int kCentreWeight = kLaplacianKernelSize * kLaplacianKernelSize;
   for (int v = 0; v < grey.rows; ++v) {

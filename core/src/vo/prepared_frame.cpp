@@ -1,9 +1,8 @@
 #include "tankside/core/vo/prepared_frame.h"
 
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <opencv2/imgproc.hpp>
 
 #include "tankside/core/vo/laplacian_filter.h"
 
@@ -20,10 +19,10 @@ PreparedFrame prepareFrame(const cv::Mat& image, const VoOptions& options) {
   const cv::Mat grey = toGrey(image);
   const int factor = options.resample_factor;
   if (grey.cols / factor < kMinResampledSide || grey.rows / factor < kMinResampledSide) {
-    throw std::invalid_argument("visual odometry: a " + std::to_string(grey.cols) + "x" +
-                                std::to_string(grey.rows) + " image is too small for resample factor " +
-                                std::to_string(factor) + " (needs " +
-                                std::to_string(kMinResampledSide * factor) + " px a side)");
+    throw std::invalid_argument(
+        "visual odometry: a " + std::to_string(grey.cols) + "x" + std::to_string(grey.rows) +
+        " image is too small for resample factor " + std::to_string(factor) + " (needs " +
+        std::to_string(kMinResampledSide * factor) + " px a side)");
   }
   PreparedFrame frame;
   frame.size = grey.size();

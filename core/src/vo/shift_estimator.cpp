@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
-
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "tankside/core/vo/correlation_peak.h"
 #include "tankside/core/vo/warp_refinement.h"
@@ -27,9 +26,12 @@ std::string formatNumber(double value) {
 
 // The template's top-left corner in the resampled previous frame: centred, or (refined
 // method) offset against the predicted motion so that it is seen near the current centre.
-cv::Rect templateRect(const cv::Size& resampled, double fraction, const Eigen::Vector2d& offset_px) {
-  const int width = std::clamp(static_cast<int>(std::lround(fraction * resampled.width)), 4, resampled.width);
-  const int height = std::clamp(static_cast<int>(std::lround(fraction * resampled.height)), 4, resampled.height);
+cv::Rect templateRect(const cv::Size& resampled, double fraction,
+                      const Eigen::Vector2d& offset_px) {
+  const int width =
+      std::clamp(static_cast<int>(std::lround(fraction * resampled.width)), 4, resampled.width);
+  const int height =
+      std::clamp(static_cast<int>(std::lround(fraction * resampled.height)), 4, resampled.height);
   const double x = 0.5 * (resampled.width - width) + offset_px.x();
   const double y = 0.5 * (resampled.height - height) + offset_px.y();
   const int left = std::clamp(static_cast<int>(std::lround(x)), 0, resampled.width - width);
@@ -48,19 +50,21 @@ ShiftEstimate invalid(ShiftEstimate estimate, std::string reason) {
 ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& current,
                             const VoOptions& options, const Eigen::Vector2d& predicted_px) {
   if (previous.size != current.size) {
-    throw std::invalid_argument("visual odometry: frames differ in size (" +
-                                std::to_string(previous.size.width) + "x" + std::to_string(previous.size.height) +
-                                " then " + std::to_string(current.size.width) + "x" +
-                                std::to_string(current.size.height) + ")");
+    throw std::invalid_argument(
+        "visual odometry: frames differ in size (" + std::to_string(previous.size.width) + "x" +
+        std::to_string(previous.size.height) + " then " + std::to_string(current.size.width) + "x" +
+        std::to_string(current.size.height) + ")");
   }
   if (previous.resample_factor != current.resample_factor ||
       previous.resample_factor != options.resample_factor) {
-    throw std::invalid_argument("visual odometry: frames were prepared with another resample factor");
+    throw std::invalid_argument(
+        "visual odometry: frames were prepared with another resample factor");
   }
   const bool refined = options.method == VoMethod::kRefined;
   const int factor = options.resample_factor;
-  const Eigen::Vector2d offset =
-      refined && options.predict_template ? Eigen::Vector2d(-predicted_px / factor) : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d offset = refined && options.predict_template
+                                     ? Eigen::Vector2d(-predicted_px / factor)
+                                     : Eigen::Vector2d::Zero();
   const cv::Rect rect = templateRect(previous.resampled.size(), options.template_fraction, offset);
   const cv::Mat templ = previous.resampled(rect);
 
@@ -104,7 +108,8 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   // Full-resolution alignment of the same template region from the resampled peak, and from
   // each competing peak that comes close to it: on a periodic floor the resampled surface
   // cannot tell the periods apart, the full-resolution correlation usually can.
-  const cv::Rect region(rect.x * factor, rect.y * factor, rect.width * factor, rect.height * factor);
+  const cv::Rect region(rect.x * factor, rect.y * factor, rect.width * factor,
+                        rect.height * factor);
   WarpRefinementOptions refine;
   refine.stride_px = options.refine_stride_px;
   refine.max_iterations = options.max_refine_iterations;
@@ -123,7 +128,8 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     candidate.initial.translation_px = factor * (coarseShift(peak) + peak.subpixel_offset);
     // A sparse pass brings the warp to a tenth of a pixel at a quarter of the cost; the
     // full pass then only has to polish it.
-    const WarpRefinement sparse = refineWarp(previous.smoothed, current.smoothed, region, candidate.initial, sparse_pass);
+    const WarpRefinement sparse =
+        refineWarp(previous.smoothed, current.smoothed, region, candidate.initial, sparse_pass);
     const RigidWarp start = sparse.converged ? sparse.warp : candidate.initial;
     candidate.refinement = refineWarp(previous.smoothed, current.smoothed, region, start, refine);
     candidates.push_back(candidate);
@@ -146,18 +152,22 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   if (chosen == nullptr) {
     const WarpRefinement& first = candidates.front().refinement;
     if (!first.converged) {
-      return invalid(estimate, "sub-pixel alignment did not converge in " + std::to_string(first.iterations) +
-                                   " iterations");
+      return invalid(estimate, "sub-pixel alignment did not converge in " +
+                                   std::to_string(first.iterations) + " iterations");
     }
-    return invalid(estimate, "sub-pixel alignment moved " +
-                                 formatNumber((first.warp.translation_px - candidates.front().initial.translation_px).norm()) +
-                                 " px from the correlation peak");
+    return invalid(
+        estimate,
+        "sub-pixel alignment moved " +
+            formatNumber(
+                (first.warp.translation_px - candidates.front().initial.translation_px).norm()) +
+            " px from the correlation peak");
   }
   const WarpRefinement& refinement = chosen->refinement;
   // The resampled peak's height depends on where the motion falls between resampled pixels;
   // the aligned full-resolution correlation does not, so it is the one that is judged.
   estimate.score = refinement.score;
-  if (rival != nullptr) estimate.peak_ratio = std::max(0.0, rival->refinement.score) / refinement.score;
+  if (rival != nullptr)
+    estimate.peak_ratio = std::max(0.0, rival->refinement.score) / refinement.score;
   const Eigen::Vector2d centre(0.5 * (previous.size.width - 1), 0.5 * (previous.size.height - 1));
   const Eigen::Vector2d shift = refinement.map(centre) - centre;
   estimate.du_px = shift.x();
@@ -177,8 +187,9 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   const double c = std::cos(refinement.warp.rotation_rad);
   const double s = std::sin(refinement.warp.rotation_rad);
   jacobian << 1.0, 0.0, -s * arm.x() - c * arm.y(), 0.0, 1.0, c * arm.x() - s * arm.y();
-  estimate.covariance_px2 = jacobian * refinement.covariance * jacobian.transpose() +
-                            Eigen::Matrix2d::Identity() * (options.min_shift_sigma_px * options.min_shift_sigma_px);
+  estimate.covariance_px2 =
+      jacobian * refinement.covariance * jacobian.transpose() +
+      Eigen::Matrix2d::Identity() * (options.min_shift_sigma_px * options.min_shift_sigma_px);
   estimate.valid = true;
   return estimate;
 }

@@ -4,11 +4,14 @@
 
 namespace tankside::core {
 
-VisualOdometryStage::VisualOdometryStage(const VoOptions& options) : options_(options) { options_.check(); }
+VisualOdometryStage::VisualOdometryStage(const VoOptions& options) : options_(options) {
+  options_.check();
+}
 
 void VisualOdometryStage::setOptions(const VoOptions& options) {
   options.check();
-  if (options.method != options_.method || options.resample_factor != options_.resample_factor) restart_ = true;
+  if (options.method != options_.method || options.resample_factor != options_.resample_factor)
+    restart_ = true;
   options_ = options;
 }
 
@@ -28,7 +31,8 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
   last_.header = frame.header;
   const auto finish = [&] {
     last_.elapsed_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
+            .count();
   };
   if (restart_ || !reference_ || reference_->size != current.size) {
     restart_ = false;

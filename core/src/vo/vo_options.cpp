@@ -1,9 +1,8 @@
 #include "tankside/core/vo/vo_options.h"
 
+#include <Eigen/LU>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/LU>
 
 namespace tankside::core {
 
@@ -12,7 +11,8 @@ namespace {
 void requireRange(double value, double low, double high, const char* name) {
   if (!(value >= low && value <= high)) {
     throw std::invalid_argument(std::string("vo.") + name + " " + std::to_string(value) +
-                                " is outside [" + std::to_string(low) + ", " + std::to_string(high) + "]");
+                                " is outside [" + std::to_string(low) + ", " +
+                                std::to_string(high) + "]");
   }
 }
 
@@ -39,11 +39,13 @@ CameraAxes CameraAxes::parse(const std::string& text) {
   CameraAxes axes;
   Eigen::RowVector2d x_row;
   Eigen::RowVector2d y_row;
-  const bool shaped = text.size() == 9 && text.compare(0, 2, "x=") == 0 && text.compare(4, 3, ",y=") == 0;
-  if (!shaped || !parseImageAxis(text.substr(2, 2), x_row) || !parseImageAxis(text.substr(7, 2), y_row) ||
-      x_row.cwiseAbs() == y_row.cwiseAbs()) {
-    throw std::invalid_argument("vo.camera_axes '" + text +
-                                "' is not of the form x=+v,y=+u (each body axis from a different signed image axis)");
+  const bool shaped =
+      text.size() == 9 && text.compare(0, 2, "x=") == 0 && text.compare(4, 3, ",y=") == 0;
+  if (!shaped || !parseImageAxis(text.substr(2, 2), x_row) ||
+      !parseImageAxis(text.substr(7, 2), y_row) || x_row.cwiseAbs() == y_row.cwiseAbs()) {
+    throw std::invalid_argument(
+        "vo.camera_axes '" + text +
+        "' is not of the form x=+v,y=+u (each body axis from a different signed image axis)");
   }
   axes.body_from_image << x_row, y_row;
   return axes;
@@ -69,6 +71,8 @@ void VoOptions::check() const {
   }
 }
 
-const char* voMethodName(VoMethod method) { return method == VoMethod::kPaper ? "paper" : "refined"; }
+const char* voMethodName(VoMethod method) {
+  return method == VoMethod::kPaper ? "paper" : "refined";
+}
 
 }  // namespace tankside::core

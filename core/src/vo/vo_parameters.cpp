@@ -7,43 +7,51 @@ namespace tankside::core {
 
 void defineVoParameters(ParameterRegistry& r) {
   const VoOptions d;
-  r.define(ParameterSpec::choice("vo.method", voMethodName(d.method), {"paper", "refined"},
-                                 "paper: centre template, integer peak at the resampled resolution; "
-                                 "refined: sub-pixel, checked, motion-predicted"));
+  r.define(
+      ParameterSpec::choice("vo.method", voMethodName(d.method), {"paper", "refined"},
+                            "paper: centre template, integer peak at the resampled resolution; "
+                            "refined: sub-pixel, checked, motion-predicted"));
   r.define(ParameterSpec::real("vo.scale_m_per_px", d.scale_m_per_px, "m/px", 1e-7, 1.0,
                                "floor distance per full-resolution pixel (c of eq. 14); "
                                "tankside-cli vo-scale measures it"));
-  r.define(ParameterSpec::choice("vo.camera_axes", "x=+v,y=+u",
-                                 std::vector<std::string>(std::begin(CameraAxes::kChoices),
-                                                          std::end(CameraAxes::kChoices)),
-                                 "which signed image axis each body axis follows (eq. 14); "
-                                 "x=+v: the floor moving down the image is forward motion"));
-  r.define(ParameterSpec::integer("vo.resample_factor", d.resample_factor, "", 1, 16,
-                                  "full-resolution pixels per resampled pixel of the template search"));
+  r.define(ParameterSpec::choice(
+      "vo.camera_axes", "x=+v,y=+u",
+      std::vector<std::string>(std::begin(CameraAxes::kChoices), std::end(CameraAxes::kChoices)),
+      "which signed image axis each body axis follows (eq. 14); "
+      "x=+v: the floor moving down the image is forward motion"));
+  r.define(
+      ParameterSpec::integer("vo.resample_factor", d.resample_factor, "", 1, 16,
+                             "full-resolution pixels per resampled pixel of the template search"));
   r.define(ParameterSpec::real("vo.template_fraction", d.template_fraction, "", 0.1, 0.9,
                                "template width and height as a share of the frame's"));
-  r.define(ParameterSpec::real("vo.min_texture_dn", d.min_texture_dn, "DN", 0.0, 255.0,
-                               "refined: least contrast of the filtered template; less is too little texture"));
+  r.define(ParameterSpec::real(
+      "vo.min_texture_dn", d.min_texture_dn, "DN", 0.0, 255.0,
+      "refined: least contrast of the filtered template; less is too little texture"));
   r.define(ParameterSpec::real("vo.min_score", d.min_score, "", -1.0, 1.0,
                                "refined: least normalised cross-correlation at the peak"));
   r.define(ParameterSpec::real("vo.max_peak_ratio", d.max_peak_ratio, "", 0.0, 1.0,
                                "refined: greatest second peak / peak; more is an ambiguous match"));
   r.define(ParameterSpec::integer("vo.lobe_radius_px", d.lobe_radius_px, "px", 1, 64,
                                   "refined: least half-width of the main peak, resampled pixels"));
-  r.define(ParameterSpec::integer("vo.max_candidates", d.max_candidates, "", 1, 16,
-                                  "refined: competing correlation peaks aligned at full resolution, at most"));
-  r.define(ParameterSpec::real("vo.candidate_fraction", d.candidate_fraction, "", 0.0, 1.0,
-                               "refined: a competing peak is aligned when at least this share of the highest"));
-  r.define(ParameterSpec::integer("vo.refine_stride_px", d.refine_stride_px, "px", 1, 16,
-                                  "refined: every n-th template pixel is used for the sub-pixel alignment"));
+  r.define(ParameterSpec::integer(
+      "vo.max_candidates", d.max_candidates, "", 1, 16,
+      "refined: competing correlation peaks aligned at full resolution, at most"));
+  r.define(ParameterSpec::real(
+      "vo.candidate_fraction", d.candidate_fraction, "", 0.0, 1.0,
+      "refined: a competing peak is aligned when at least this share of the highest"));
+  r.define(ParameterSpec::integer(
+      "vo.refine_stride_px", d.refine_stride_px, "px", 1, 16,
+      "refined: every n-th template pixel is used for the sub-pixel alignment"));
   r.define(ParameterSpec::integer("vo.max_refine_iterations", d.max_refine_iterations, "", 1, 100,
                                   "refined: most Gauss-Newton steps of the sub-pixel alignment"));
   r.define(ParameterSpec::real("vo.min_shift_sigma_px", d.min_shift_sigma_px, "px", 0.0, 100.0,
                                "refined: floor of each shift's reported sigma (model error)"));
-  r.define(ParameterSpec::flag("vo.predict_template", d.predict_template,
-                               "refined: take the template where the last motion says it will be seen"));
-  r.define(ParameterSpec::integer("vo.max_reference_age", d.max_reference_age, "frames", 1, 1000,
-                                  "refined: failed frames in a row matched against the last good one"));
+  r.define(
+      ParameterSpec::flag("vo.predict_template", d.predict_template,
+                          "refined: take the template where the last motion says it will be seen"));
+  r.define(
+      ParameterSpec::integer("vo.max_reference_age", d.max_reference_age, "frames", 1, 1000,
+                             "refined: failed frames in a row matched against the last good one"));
 }
 
 VoOptions voOptionsFrom(const ParameterRegistry& r) {

@@ -1,10 +1,9 @@
 #include "tankside/core/vo/warp_refinement.h"
 
-#include <cmath>
-#include <vector>
-
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <cmath>
+#include <vector>
 
 namespace tankside::core {
 
@@ -12,8 +11,8 @@ namespace {
 
 struct TemplatePixel {
   float value;
-  Eigen::Vector2f offset;          // from the template's centre
-  Eigen::Vector3f steepest;        // gradient times the warp's Jacobian at identity
+  Eigen::Vector2f offset;    // from the template's centre
+  Eigen::Vector3f steepest;  // gradient times the warp's Jacobian at identity
 };
 
 // Bilinear sample; false outside the image (a one-pixel margin keeps all four taps inside).

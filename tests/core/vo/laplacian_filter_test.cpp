@@ -1,6 +1,7 @@
 #include "tankside/core/vo/laplacian_filter.h"
 
 #include <gtest/gtest.h>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -28,7 +29,8 @@ TEST(LaplacianFilter, BoxFormEqualsFilter2DWithTheLiteralKernel) {
   for (const cv::Size size : {cv::Size(640, 480), cv::Size(37, 23), cv::Size(7, 7)}) {
     const cv::Mat grey = randomGrey(size, size.width);
     cv::Mat reference;
-    cv::filter2D(grey, reference, CV_32F, tableOneKernel(), cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT_101);
+    cv::filter2D(grey, reference, CV_32F, tableOneKernel(), cv::Point(-1, -1), 0.0,
+                 cv::BORDER_REFLECT_101);
     const cv::Mat filtered = laplacianOfTableOne(grey);
     ASSERT_EQ(filtered.type(), CV_32FC1);
     ASSERT_EQ(filtered.size(), size);

@@ -1,13 +1,13 @@
 #include "tankside/core/vo/shift_estimator.h"
 
-#include <algorithm>
-#include <cmath>
-#include <vector>
+#include <gtest/gtest.h>
 
 #include <Eigen/LU>
-#include <gtest/gtest.h>
+#include <algorithm>
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "tankside/core/vo/prepared_frame.h"
 #include "vo_pairs.h"
@@ -17,7 +17,8 @@ namespace {
 
 ShiftEstimate match(const cv::Mat& previous, const cv::Mat& current, const VoOptions& options,
                     const Eigen::Vector2d& predicted = Eigen::Vector2d::Zero()) {
-  return estimateShift(prepareFrame(previous, options), prepareFrame(current, options), options, predicted);
+  return estimateShift(prepareFrame(previous, options), prepareFrame(current, options), options,
+                       predicted);
 }
 
 double median(std::vector<double> v) {
@@ -113,8 +114,9 @@ TEST(ShiftEstimator, PeriodicBricksGiveNoConfidentWrongAnswer) {
   int valid = 0;
   int wrong = 0;
   // Shifts near a whole number of bricks (the ambiguous case) and in between.
-  for (const cv::Point2d d : {cv::Point2d(64.3, 0.2), cv::Point2d(-31.6, 24.4), cv::Point2d(3.3, -1.7),
-                              cv::Point2d(96.2, 48.1), cv::Point2d(-20.5, 11.9), cv::Point2d(0.4, 23.8)}) {
+  for (const cv::Point2d d :
+       {cv::Point2d(64.3, 0.2), cv::Point2d(-31.6, 24.4), cv::Point2d(3.3, -1.7),
+        cv::Point2d(96.2, 48.1), cv::Point2d(-20.5, 11.9), cv::Point2d(0.4, 23.8)}) {
     const cv::Rect frame(280, 210, 640, 480);
     const cv::Mat previous = wall(frame).clone();
     const cv::Mat current = translated(wall, d.x, d.y)(frame).clone();
@@ -130,8 +132,10 @@ TEST(ShiftEstimator, RefusesFramesOfDifferentSizes) {
   const VoOptions options;
   const cv::Mat a(480, 640, CV_8UC1, cv::Scalar(1));
   const cv::Mat b(240, 320, CV_8UC1, cv::Scalar(1));
-  EXPECT_THROW(estimateShift(prepareFrame(a, options), prepareFrame(b, options), options), std::invalid_argument);
-  EXPECT_THROW(prepareFrame(cv::Mat(20, 20, CV_8UC1, cv::Scalar(1)), options), std::invalid_argument);
+  EXPECT_THROW(estimateShift(prepareFrame(a, options), prepareFrame(b, options), options),
+               std::invalid_argument);
+  EXPECT_THROW(prepareFrame(cv::Mat(20, 20, CV_8UC1, cv::Scalar(1)), options),
+               std::invalid_argument);
 }
 
 }  // namespace

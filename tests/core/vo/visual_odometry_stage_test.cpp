@@ -1,7 +1,8 @@
 #include "tankside/core/vo/visual_odometry_stage.h"
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
+
+#include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
 #include "tankside/core/model/pose2.h"
@@ -13,7 +14,8 @@ namespace {
 
 class VisualOdometryStageTest : public ::testing::Test {
  protected:
-  VisualOdometryStageTest() : floor_(FloorTextureOptions{}, {0.0, 0.0}, {2.0, 2.0}, 8), renderer_(camera_, floor_, 9) {}
+  VisualOdometryStageTest()
+      : floor_(FloorTextureOptions{}, {0.0, 0.0}, {2.0, 2.0}, 8), renderer_(camera_, floor_, 9) {}
 
   DownwardFrame frameAt(const Pose2& pose, std::uint64_t sequence) {
     DownwardFrame frame;

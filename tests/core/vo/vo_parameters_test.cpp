@@ -37,12 +37,15 @@ TEST(VoParameters, SetValuesReachTheOptions) {
 }
 
 TEST(CameraAxes, ParsesSignedAxesAndRefusesOthers) {
-  EXPECT_EQ(CameraAxes::parse("x=+v,y=+u").body_from_image, (Eigen::Matrix2d() << 0, 1, 1, 0).finished());
-  EXPECT_EQ(CameraAxes::parse("x=-v,y=-u").body_from_image, (Eigen::Matrix2d() << 0, -1, -1, 0).finished());
+  EXPECT_EQ(CameraAxes::parse("x=+v,y=+u").body_from_image,
+            (Eigen::Matrix2d() << 0, 1, 1, 0).finished());
+  EXPECT_EQ(CameraAxes::parse("x=-v,y=-u").body_from_image,
+            (Eigen::Matrix2d() << 0, -1, -1, 0).finished());
   for (const char* bad : {"x=+v,y=+v", "x=v,y=u", "", "y=+u,x=+v", "x=+w,y=+u"}) {
     EXPECT_THROW(CameraAxes::parse(bad), std::invalid_argument) << bad;
   }
-  for (const char* choice : CameraAxes::kChoices) EXPECT_NO_THROW(CameraAxes::parse(choice)) << choice;
+  for (const char* choice : CameraAxes::kChoices)
+    EXPECT_NO_THROW(CameraAxes::parse(choice)) << choice;
 }
 
 TEST(BodyMotion, IsEquationFourteenWithItsCovariance) {

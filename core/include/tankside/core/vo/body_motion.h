@@ -12,7 +12,7 @@
 namespace tankside::core {
 
 struct BodyMotion {
-  Eigen::Vector2d delta_m = Eigen::Vector2d::Zero();        // body frame, +x forward, +y left
+  Eigen::Vector2d delta_m = Eigen::Vector2d::Zero();  // body frame, +x forward, +y left
   Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Zero();
 };
 

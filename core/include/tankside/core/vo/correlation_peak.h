@@ -3,10 +3,9 @@
 // can be trusted: the highest, how sharply it stands out from its neighbours, and the next
 // highest peaks outside its main lobe (competing matches on a periodic or self-similar floor).
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
+#include <vector>
 
 namespace tankside::core {
 

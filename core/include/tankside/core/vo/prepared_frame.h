@@ -11,10 +11,10 @@
 namespace tankside::core {
 
 struct PreparedFrame {
-  cv::Size size{};         // of the input image, full-resolution pixels
-  cv::Mat filtered;        // CV_32F, Table 1 at full resolution (of the smoothed image: refined)
-  cv::Mat resampled;       // CV_32F, `filtered` averaged over resample_factor blocks
-  cv::Mat smoothed;        // CV_32F, Table 1 of the smoothed image (refined method only)
+  cv::Size size{};    // of the input image, full-resolution pixels
+  cv::Mat filtered;   // CV_32F, Table 1 at full resolution (of the smoothed image: refined)
+  cv::Mat resampled;  // CV_32F, `filtered` averaged over resample_factor blocks
+  cv::Mat smoothed;   // CV_32F, Table 1 of the smoothed image (refined method only)
   int resample_factor = 1;
 };
 

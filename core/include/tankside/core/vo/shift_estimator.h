@@ -6,9 +6,8 @@
 // full-resolution pixels, +u right, +v down. A frame that cannot be trusted comes back with
 // valid = false and a reason; its numbers are still filled in as far as they were measured.
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "tankside/core/vo/prepared_frame.h"
 #include "tankside/core/vo/vo_options.h"
@@ -18,15 +17,15 @@ namespace tankside::core {
 struct ShiftEstimate {
   double du_px = 0.0;
   double dv_px = 0.0;
-  double dtheta_rad = 0.0;    // image rotation (+u towards +v); refined method only
+  double dtheta_rad = 0.0;  // image rotation (+u towards +v); refined method only
   // Normalised cross-correlation at the peak (eq. 12): of the resampled frames (paper), of
   // the aligned full-resolution frames (refined).
   double score = 0.0;
-  double peak_ratio = 0.0;    // second peak / peak outside the main lobe; near 1: ambiguous
-  double sharpness = 0.0;     // peak minus its neighbours' mean, resampled pixels
-  double texture_dn = 0.0;    // RMS of the resampled template / 49: how much there was to track
+  double peak_ratio = 0.0;  // second peak / peak outside the main lobe; near 1: ambiguous
+  double sharpness = 0.0;   // peak minus its neighbours' mean, resampled pixels
+  double texture_dn = 0.0;  // RMS of the resampled template / 49: how much there was to track
   bool valid = false;
-  std::string reason;         // why not valid; empty when valid
+  std::string reason;                                        // why not valid; empty when valid
   Eigen::Matrix2d covariance_px2 = Eigen::Matrix2d::Zero();  // of (du, dv)
 };
 

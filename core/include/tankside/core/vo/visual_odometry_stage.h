@@ -30,20 +30,20 @@
 namespace tankside::core {
 
 struct VoFrameResult {
-  EventHeader header{};          // of the frame processed
-  bool has_reference = false;    // false for a first frame, which only becomes the reference
+  EventHeader header{};        // of the frame processed
+  bool has_reference = false;  // false for a first frame, which only becomes the reference
   std::uint64_t reference_sequence = 0;
-  ShiftEstimate shift{};         // since the reference; valid, reason
-  BodyMotion motion{};           // eq. 14 of `shift`
-  double elapsed_ms = 0.0;       // preparing and matching this frame
+  ShiftEstimate shift{};    // since the reference; valid, reason
+  BodyMotion motion{};      // eq. 14 of `shift`
+  double elapsed_ms = 0.0;  // preparing and matching this frame
 };
 
 struct VoCounts {
   std::uint64_t frames = 0;
-  std::uint64_t increments = 0;   // TranslationOdometry produced
-  std::uint64_t rejected = 0;     // frames whose match was not valid
+  std::uint64_t increments = 0;          // TranslationOdometry produced
+  std::uint64_t rejected = 0;            // frames whose match was not valid
   std::uint64_t references_dropped = 0;  // times motion was lost by restarting the reference
-  std::uint64_t restarts = 0;     // frames that started the stage afresh (first, size change)
+  std::uint64_t restarts = 0;  // frames that started the stage afresh (first, size change)
 };
 
 class VisualOdometryStage {

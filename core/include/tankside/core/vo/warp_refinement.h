@@ -14,7 +14,7 @@
 namespace tankside::core {
 
 struct WarpRefinementOptions {
-  int stride_px = 2;        // use every n-th template pixel in u and v
+  int stride_px = 2;  // use every n-th template pixel in u and v
   int max_iterations = 12;
   double converged_px = 1e-3;  // stop when the update moves no template pixel farther
 };
@@ -31,8 +31,8 @@ struct WarpRefinement {
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  // the template's centre in `previous`
   // Least-squares covariance of (translation u, translation v, rotation).
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  double score = 0.0;           // normalised cross-correlation at the final warp
-  double used_fraction = 0.0;   // template pixels that stayed inside `current`
+  double score = 0.0;          // normalised cross-correlation at the final warp
+  double used_fraction = 0.0;  // template pixels that stayed inside `current`
 
   // Where the point `previous_px` of the previous frame is seen in the current one.
   Eigen::Vector2d map(const Eigen::Vector2d& previous_px) const;
