@@ -63,9 +63,12 @@ void visualOdometryPerFrame(benchmark::State& state, VoMethod method) {
     ++accuracy.valid;
     accuracy.errors_px.push_back(std::hypot(e.du_px - pair.du_px, e.dv_px - pair.dv_px));
   }
+  // As the pipeline stage does it: the new frame is prepared into buffers kept from before.
+  tankside::core::FramePreparer preparer(options);
+  tankside::core::PreparedFrame current;
   std::size_t k = 0;
   for (auto _ : state) {
-    const auto current = tankside::core::prepareFrame(pairs()[k].current, options);
+    preparer.prepare(pairs()[k].current, current);
     benchmark::DoNotOptimize(tankside::core::estimateShift(previous[k], current, options));
     k = (k + 1) % pairs().size();
   }

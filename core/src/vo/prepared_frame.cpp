@@ -15,32 +15,35 @@ constexpr int kMinResampledSide = 16;
 
 }  // namespace
 
-PreparedFrame prepareFrame(const cv::Mat& image, const VoOptions& options) {
+void FramePreparer::prepare(const cv::Mat& image, PreparedFrame& frame) {
   const cv::Mat grey = toGrey(image);
-  const int factor = options.resample_factor;
+  const int factor = options_.resample_factor;
   if (grey.cols / factor < kMinResampledSide || grey.rows / factor < kMinResampledSide) {
     throw std::invalid_argument(
         "visual odometry: a " + std::to_string(grey.cols) + "x" + std::to_string(grey.rows) +
         " image is too small for resample factor " + std::to_string(factor) + " (needs " +
         std::to_string(kMinResampledSide * factor) + " px a side)");
   }
-  PreparedFrame frame;
   frame.size = grey.size();
   frame.resample_factor = factor;
-  if (options.method == VoMethod::kPaper) {
-    frame.filtered = laplacianOfTableOne(grey);
-    frame.resampled = resampleByFactor(frame.filtered, factor);
+  if (options_.method == VoMethod::kPaper) {
+    frame.smoothed.release();
+    laplacianOfTableOne(grey, frame.filtered, box_sums_);
   } else {
     // The Laplacian's response is a pixel wide; smoothed with a sigma-1 Gaussian its bilinear
     // interpolation and its gradient follow the image between pixels. The two filters
     // commute, so the grey image is smoothed first, where it is cheapest; the resampled copy
     // is taken from the same image.
-    cv::Mat smooth_grey;
-    cv::GaussianBlur(grey, smooth_grey, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REFLECT_101);
-    frame.smoothed = laplacianOfTableOne(smooth_grey);
-    frame.filtered = frame.smoothed;
-    frame.resampled = resampleByFactor(frame.smoothed, factor);
+    cv::GaussianBlur(grey, smooth_grey_, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REFLECT_101);
+    laplacianOfTableOne(smooth_grey_, frame.filtered, box_sums_);
+    frame.smoothed = frame.filtered;
   }
+  resampleByFactor(frame.filtered, factor, frame.resampled);
+}
+
+PreparedFrame prepareFrame(const cv::Mat& image, const VoOptions& options) {
+  PreparedFrame frame;
+  FramePreparer(options).prepare(image, frame);
   return frame;
 }
 

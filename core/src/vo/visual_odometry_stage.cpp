@@ -1,10 +1,12 @@
 #include "tankside/core/vo/visual_odometry_stage.h"
 
 #include <chrono>
+#include <utility>
 
 namespace tankside::core {
 
-VisualOdometryStage::VisualOdometryStage(const VoOptions& options) : options_(options) {
+VisualOdometryStage::VisualOdometryStage(const VoOptions& options)
+    : options_(options), preparer_(options) {
   options_.check();
 }
 
@@ -13,11 +15,12 @@ void VisualOdometryStage::setOptions(const VoOptions& options) {
   if (options.method != options_.method || options.resample_factor != options_.resample_factor)
     restart_ = true;
   options_ = options;
+  preparer_ = FramePreparer(options);
 }
 
 void VisualOdometryStage::reset() {
   restart_ = true;
-  reference_.reset();
+  has_reference_ = false;
   predicted_px_.setZero();
   last_ = {};
   counts_ = {};
@@ -26,7 +29,7 @@ void VisualOdometryStage::reset() {
 std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFrame& frame) {
   const auto started = std::chrono::steady_clock::now();
   ++counts_.frames;
-  PreparedFrame current = prepareFrame(frame.image, options_);
+  preparer_.prepare(frame.image, current_);
   last_ = {};
   last_.header = frame.header;
   const auto finish = [&] {
@@ -34,9 +37,10 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
             .count();
   };
-  if (restart_ || !reference_ || reference_->size != current.size) {
+  if (restart_ || !has_reference_ || reference_.size != current_.size) {
     restart_ = false;
-    reference_ = std::move(current);
+    has_reference_ = true;
+    std::swap(reference_, current_);
     reference_header_ = frame.header;
     reference_age_ = 0;
     predicted_px_.setZero();
@@ -49,7 +53,7 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
   last_.reference_sequence = reference_header_.sequence;
   // The motion since the reference is expected to be one frame's motion per frame elapsed.
   const Eigen::Vector2d predicted = predicted_px_ * (reference_age_ + 1);
-  last_.shift = estimateShift(*reference_, current, options_, predicted);
+  last_.shift = estimateShift(reference_, current_, options_, predicted);
   last_.motion = bodyMotionFromShift(last_.shift, options_);
 
   std::optional<TranslationOdometry> odometry;
@@ -69,7 +73,7 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
       ++counts_.references_dropped;
       predicted_px_.setZero();
     }
-    reference_ = std::move(current);
+    std::swap(reference_, current_);
     reference_header_ = frame.header;
     reference_age_ = 0;
   }

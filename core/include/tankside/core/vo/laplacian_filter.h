@@ -21,8 +21,12 @@ cv::Mat toGrey(const cv::Mat& image);
 
 // Table 1 applied to an 8-bit grey image: CV_32F, 49 * I - box7(I).
 cv::Mat laplacianOfTableOne(const cv::Mat& grey);
+// The same into `filtered`, with `box_sums` as workspace; both keep their buffers from one
+// frame to the next when the size does not change.
+void laplacianOfTableOne(const cv::Mat& grey, cv::Mat& filtered, cv::Mat& box_sums);
 
 // Averages factor x factor blocks (area resampling); the size is rounded down.
 cv::Mat resampleByFactor(const cv::Mat& image, int factor);
+void resampleByFactor(const cv::Mat& image, int factor, cv::Mat& resampled);
 
 }  // namespace tankside::core

@@ -18,7 +18,23 @@ struct PreparedFrame {
   int resample_factor = 1;
 };
 
-// Throws std::invalid_argument for an empty, non-8-bit or too small image.
+// Prepares frame after frame, reusing its own and the frames' buffers, so that a stream of
+// equally sized frames allocates nothing after the first two.
+class FramePreparer {
+ public:
+  explicit FramePreparer(const VoOptions& options) : options_(options) {}
+
+  // Fills `frame` (keeping its buffers where they fit). Throws std::invalid_argument for an
+  // empty, non-8-bit or too small image.
+  void prepare(const cv::Mat& image, PreparedFrame& frame);
+
+ private:
+  VoOptions options_;
+  cv::Mat smooth_grey_;
+  cv::Mat box_sums_;
+};
+
+// One frame on its own. Throws std::invalid_argument as FramePreparer::prepare does.
 PreparedFrame prepareFrame(const cv::Mat& image, const VoOptions& options);
 
 }  // namespace tankside::core

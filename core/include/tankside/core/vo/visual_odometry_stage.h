@@ -65,8 +65,11 @@ class VisualOdometryStage {
 
  private:
   VoOptions options_;
+  FramePreparer preparer_;
   bool restart_ = true;
-  std::optional<PreparedFrame> reference_;
+  bool has_reference_ = false;
+  PreparedFrame reference_;
+  PreparedFrame current_;  // swapped with reference_ when it becomes the reference
   EventHeader reference_header_{};
   int reference_age_ = 0;
   // The last valid per-frame shift, for placing the next template.
