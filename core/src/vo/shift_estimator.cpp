@@ -48,7 +48,8 @@ ShiftEstimate invalid(ShiftEstimate estimate, std::string reason) {
 }  // namespace
 
 ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& current,
-                            const VoOptions& options, const Eigen::Vector2d& predicted_px) {
+                            const VoOptions& options,
+                            const std::optional<Eigen::Vector2d>& predicted_px) {
   if (previous.size != current.size) {
     throw std::invalid_argument(
         "visual odometry: frames differ in size (" + std::to_string(previous.size.width) + "x" +
@@ -62,8 +63,8 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   }
   const bool refined = options.method == VoMethod::kRefined;
   const int factor = options.resample_factor;
-  const Eigen::Vector2d offset = refined && options.predict_template
-                                     ? Eigen::Vector2d(-predicted_px / factor)
+  const Eigen::Vector2d offset = refined && options.predict_template && predicted_px
+                                     ? Eigen::Vector2d(-*predicted_px / factor)
                                      : Eigen::Vector2d::Zero();
   const cv::Rect rect = templateRect(previous.resampled.size(), options.template_fraction, offset);
   const cv::Mat templ = previous.resampled(rect);
@@ -173,9 +174,15 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   estimate.du_px = shift.x();
   estimate.dv_px = shift.y();
   estimate.dtheta_rad = refinement.warp.rotation_rad;
-  if (estimate.score < options.min_score) {
+  // A shift that continues the previous motion needs less correlation to be believed: on a
+  // blurred or noisy stretch of floor the true match stays the best one, only lower.
+  const bool as_predicted =
+      predicted_px && (shift - *predicted_px).norm() <= options.prediction_gate_px;
+  const double min_score = as_predicted ? options.min_score_when_predicted : options.min_score;
+  if (estimate.score < min_score) {
     return invalid(estimate, "weak match: correlation " + formatNumber(estimate.score) + " < " +
-                                 formatNumber(options.min_score) + " after alignment");
+                                 formatNumber(min_score) + " after alignment" +
+                                 (as_predicted ? " (as predicted)" : ""));
   }
   if (estimate.peak_ratio > options.max_peak_ratio) {
     return invalid(estimate, "ambiguous match: second peak " + formatNumber(estimate.peak_ratio) +

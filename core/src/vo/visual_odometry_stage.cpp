@@ -21,7 +21,7 @@ void VisualOdometryStage::setOptions(const VoOptions& options) {
 void VisualOdometryStage::reset() {
   restart_ = true;
   has_reference_ = false;
-  predicted_px_.setZero();
+  per_frame_px_.reset();
   last_ = {};
   counts_ = {};
 }
@@ -43,7 +43,7 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
     std::swap(reference_, current_);
     reference_header_ = frame.header;
     reference_age_ = 0;
-    predicted_px_.setZero();
+    per_frame_px_.reset();
     ++counts_.restarts;
     finish();
     return std::nullopt;
@@ -52,14 +52,15 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
   last_.has_reference = true;
   last_.reference_sequence = reference_header_.sequence;
   // The motion since the reference is expected to be one frame's motion per frame elapsed.
-  const Eigen::Vector2d predicted = predicted_px_ * (reference_age_ + 1);
+  std::optional<Eigen::Vector2d> predicted;
+  if (per_frame_px_) predicted = *per_frame_px_ * (reference_age_ + 1);
   last_.shift = estimateShift(reference_, current_, options_, predicted);
   last_.motion = bodyMotionFromShift(last_.shift, options_);
 
   std::optional<TranslationOdometry> odometry;
   if (last_.shift.valid) {
     odometry = TranslationOdometry{frame.header, last_.motion.delta_m, last_.motion.covariance_m2};
-    predicted_px_ = Eigen::Vector2d(last_.shift.du_px, last_.shift.dv_px) / (reference_age_ + 1);
+    per_frame_px_ = Eigen::Vector2d(last_.shift.du_px, last_.shift.dv_px) / (reference_age_ + 1);
     ++counts_.increments;
   } else {
     ++counts_.rejected;
@@ -71,7 +72,7 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
   } else {
     if (!last_.shift.valid) {
       ++counts_.references_dropped;
-      predicted_px_.setZero();
+      per_frame_px_.reset();
     }
     std::swap(reference_, current_);
     reference_header_ = frame.header;

@@ -29,6 +29,13 @@ void defineVoParameters(ParameterRegistry& r) {
       "refined: least contrast of the filtered template; less is too little texture"));
   r.define(ParameterSpec::real("vo.min_score", d.min_score, "", -1.0, 1.0,
                                "refined: least normalised cross-correlation at the peak"));
+  r.define(ParameterSpec::real("vo.min_score_when_predicted", d.min_score_when_predicted, "", -1.0,
+                               1.0,
+                               "refined: least correlation for a shift that agrees with the "
+                               "predicted motion (within vo.prediction_gate_px)"));
+  r.define(ParameterSpec::real("vo.prediction_gate_px", d.prediction_gate_px, "px", 0.0, 1000.0,
+                               "refined: greatest distance of a shift from the predicted one for "
+                               "it to count as agreeing"));
   r.define(ParameterSpec::real("vo.max_peak_ratio", d.max_peak_ratio, "", 0.0, 1.0,
                                "refined: greatest second peak / peak; more is an ambiguous match"));
   r.define(ParameterSpec::integer("vo.lobe_radius_px", d.lobe_radius_px, "px", 1, 64,
@@ -63,6 +70,8 @@ VoOptions voOptionsFrom(const ParameterRegistry& r) {
   o.template_fraction = r.real("vo.template_fraction");
   o.min_texture_dn = r.real("vo.min_texture_dn");
   o.min_score = r.real("vo.min_score");
+  o.min_score_when_predicted = r.real("vo.min_score_when_predicted");
+  o.prediction_gate_px = r.real("vo.prediction_gate_px");
   o.max_peak_ratio = r.real("vo.max_peak_ratio");
   o.lobe_radius_px = static_cast<int>(r.integer("vo.lobe_radius_px"));
   o.max_candidates = static_cast<int>(r.integer("vo.max_candidates"));

@@ -16,7 +16,7 @@ namespace tankside::core {
 namespace {
 
 ShiftEstimate match(const cv::Mat& previous, const cv::Mat& current, const VoOptions& options,
-                    const Eigen::Vector2d& predicted = Eigen::Vector2d::Zero()) {
+                    const std::optional<Eigen::Vector2d>& predicted = std::nullopt) {
   return estimateShift(prepareFrame(previous, options), prepareFrame(current, options), options,
                        predicted);
 }
@@ -78,13 +78,46 @@ TEST(ShiftEstimator, FollowsFastMotionWithThePredictedTemplate) {
   const cv::Mat& previous = pairs[0].previous;
   const cv::Mat current = translated(previous, -0.3 * previous.cols + 0.37, 0.21);
   VoOptions options;
-  const ShiftEstimate predicted = match(previous, current, options, {-190.0, 0.0});
+  const ShiftEstimate predicted = match(previous, current, options, Eigen::Vector2d(-190.0, 0.0));
   ASSERT_TRUE(predicted.valid) << predicted.reason;
   EXPECT_NEAR(predicted.du_px, -0.3 * previous.cols + 0.37, 0.1);
   EXPECT_NEAR(predicted.dv_px, 0.21, 0.1);
   const ShiftEstimate centred = match(previous, current, options);
   const bool right = centred.valid && std::abs(centred.du_px - predicted.du_px) < 1.0;
   EXPECT_FALSE(centred.valid && !right) << "a centred template must not report a wrong shift";
+}
+
+cv::Mat withNoise(const cv::Mat& image, double sigma_dn, int seed) {
+  cv::Mat noisy;
+  image.convertTo(noisy, CV_16SC3);
+  cv::Mat noise(image.size(), CV_16SC3);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::NORMAL, 0, sigma_dn);
+  noisy += noise;
+  noisy.convertTo(noisy, CV_8UC3);
+  return noisy;
+}
+
+TEST(ShiftEstimator, AgreementWithThePredictedMotionLowersTheCorrelationNeeded) {
+  const test::ShiftPair pair = test::simulatorFloorPairs(1, 31, {0.01, 0.2}).front();
+  const cv::Mat previous = withNoise(pair.previous, 14.0, 1);
+  const cv::Mat current = withNoise(pair.current, 14.0, 2);
+  const VoOptions options;
+  const ShiftEstimate alone = match(previous, current, options);
+  ASSERT_FALSE(alone.valid);
+  // The band this test is about: below min_score, above min_score_when_predicted.
+  ASSERT_LT(alone.score, options.min_score);
+  ASSERT_GT(alone.score, options.min_score_when_predicted);
+  EXPECT_NE(alone.reason.find("weak match"), std::string::npos) << alone.reason;
+
+  const Eigen::Vector2d truth(pair.du_px, pair.dv_px);
+  const ShiftEstimate agreeing =
+      match(previous, current, options, truth + Eigen::Vector2d(1.2, -0.8));
+  ASSERT_TRUE(agreeing.valid) << agreeing.reason;
+  EXPECT_LT(std::hypot(agreeing.du_px - pair.du_px, agreeing.dv_px - pair.dv_px), 0.1);
+  const ShiftEstimate disagreeing =
+      match(previous, current, options, truth + Eigen::Vector2d(12.0, 0.0));
+  EXPECT_FALSE(disagreeing.valid);
 }
 
 TEST(ShiftEstimator, TexturelessPairsAreInvalidWithAReason) {

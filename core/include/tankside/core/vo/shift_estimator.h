@@ -7,6 +7,7 @@
 // valid = false and a reason; its numbers are still filled in as far as they were measured.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "tankside/core/vo/prepared_frame.h"
@@ -29,11 +30,13 @@ struct ShiftEstimate {
   Eigen::Matrix2d covariance_px2 = Eigen::Matrix2d::Zero();  // of (du, dv)
 };
 
-// `predicted_px` is the expected (du, dv); the refined method places its template so that
-// it lands near the current frame's centre. The frames must have the same size and have
-// been prepared with the same options (std::invalid_argument otherwise).
+// `predicted_px`, when known, is the expected (du, dv) (from the previous motion): the
+// refined method places its template so that it lands near the current frame's centre, and
+// accepts a lower correlation (min_score_when_predicted) for a shift that agrees with it
+// within prediction_gate_px. The frames must have the same size and have been prepared with
+// the same options (std::invalid_argument otherwise).
 ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& current,
                             const VoOptions& options,
-                            const Eigen::Vector2d& predicted_px = Eigen::Vector2d::Zero());
+                            const std::optional<Eigen::Vector2d>& predicted_px = std::nullopt);
 
 }  // namespace tankside::core

@@ -72,8 +72,9 @@ class VisualOdometryStage {
   PreparedFrame current_;  // swapped with reference_ when it becomes the reference
   EventHeader reference_header_{};
   int reference_age_ = 0;
-  // The last valid per-frame shift, for placing the next template.
-  Eigen::Vector2d predicted_px_ = Eigen::Vector2d::Zero();
+  // The last valid per-frame shift, for placing the next template and judging its match;
+  // unknown at the start and after the reference was dropped.
+  std::optional<Eigen::Vector2d> per_frame_px_;
   VoFrameResult last_{};
   VoCounts counts_{};
 };

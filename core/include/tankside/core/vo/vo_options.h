@@ -39,13 +39,15 @@ struct VoOptions {
   int resample_factor = 4;         // full-resolution pixels per resampled pixel
   double template_fraction = 0.5;  // template size as a share of the resampled frame
   // Refined method only.
-  double min_texture_dn = 0.5;      // least RMS of the template's filtered full-res pixels / 49
-  double min_score = 0.88;          // least normalised cross-correlation after alignment
-  double max_peak_ratio = 0.8;      // greatest second-peak / peak outside the main lobe
-  int lobe_radius_px = 2;           // resampled pixels around the peak that belong to it
-  int max_candidates = 3;           // resampled peaks aligned at full resolution, at most
-  double candidate_fraction = 0.6;  // ... those at least this share of the highest
-  int refine_stride_px = 3;         // full-resolution template pixels used: every n-th
+  double min_texture_dn = 0.5;  // least RMS of the template's filtered full-res pixels / 49
+  double min_score = 0.88;      // least normalised cross-correlation after alignment
+  double min_score_when_predicted = 0.6;  // ... for a shift within the gate of the prediction
+  double prediction_gate_px = 3.0;        // how far a shift may be from the predicted one
+  double max_peak_ratio = 0.8;            // greatest second-peak / peak outside the main lobe
+  int lobe_radius_px = 2;                 // resampled pixels around the peak that belong to it
+  int max_candidates = 3;                 // resampled peaks aligned at full resolution, at most
+  double candidate_fraction = 0.6;        // ... those at least this share of the highest
+  int refine_stride_px = 3;               // full-resolution template pixels used: every n-th
   int max_refine_iterations = 12;
   double min_shift_sigma_px = 0.03;  // floor of the reported shift sigma (model error)
   bool predict_template = true;      // place the template where the last motion says
