@@ -39,7 +39,7 @@ struct VoOptions {
   int resample_factor = 4;         // full-resolution pixels per resampled pixel
   double template_fraction = 0.5;  // template size as a share of the resampled frame
   // Refined method only.
-  double min_texture_dn = 0.5;  // least RMS of the template's filtered full-res pixels / 49
+  double min_texture_dn = 0.5;  // least RMS / 49 of the resampled filtered template, DN
   double min_score = 0.88;      // least normalised cross-correlation after alignment
   double min_score_when_predicted = 0.6;  // ... for a shift within the gate of the prediction
   double prediction_gate_px = 3.0;        // how far a shift may be from the predicted one
