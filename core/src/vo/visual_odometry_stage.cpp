@@ -1,21 +1,27 @@
 #include "tankside/core/vo/visual_odometry_stage.h"
 
 #include <chrono>
+#include <utility>
 
 namespace tankside::core {
 
-VisualOdometryStage::VisualOdometryStage(const VoOptions& options) : options_(options) { options_.check(); }
+VisualOdometryStage::VisualOdometryStage(const VoOptions& options)
+    : options_(options), preparer_(options) {
+  options_.check();
+}
 
 void VisualOdometryStage::setOptions(const VoOptions& options) {
   options.check();
-  if (options.method != options_.method || options.resample_factor != options_.resample_factor) restart_ = true;
+  if (options.method != options_.method || options.resample_factor != options_.resample_factor)
+    restart_ = true;
   options_ = options;
+  preparer_ = FramePreparer(options);
 }
 
 void VisualOdometryStage::reset() {
   restart_ = true;
-  reference_.reset();
-  predicted_px_.setZero();
+  has_reference_ = false;
+  per_frame_px_.reset();
   last_ = {};
   counts_ = {};
 }
@@ -23,19 +29,21 @@ void VisualOdometryStage::reset() {
 std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFrame& frame) {
   const auto started = std::chrono::steady_clock::now();
   ++counts_.frames;
-  PreparedFrame current = prepareFrame(frame.image, options_);
+  preparer_.prepare(frame.image, current_);
   last_ = {};
   last_.header = frame.header;
   const auto finish = [&] {
     last_.elapsed_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
+            .count();
   };
-  if (restart_ || !reference_ || reference_->size != current.size) {
+  if (restart_ || !has_reference_ || reference_.size != current_.size) {
     restart_ = false;
-    reference_ = std::move(current);
+    has_reference_ = true;
+    std::swap(reference_, current_);
     reference_header_ = frame.header;
     reference_age_ = 0;
-    predicted_px_.setZero();
+    per_frame_px_.reset();
     ++counts_.restarts;
     finish();
     return std::nullopt;
@@ -44,14 +52,15 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
   last_.has_reference = true;
   last_.reference_sequence = reference_header_.sequence;
   // The motion since the reference is expected to be one frame's motion per frame elapsed.
-  const Eigen::Vector2d predicted = predicted_px_ * (reference_age_ + 1);
-  last_.shift = estimateShift(*reference_, current, options_, predicted);
+  std::optional<Eigen::Vector2d> predicted;
+  if (per_frame_px_) predicted = *per_frame_px_ * (reference_age_ + 1);
+  last_.shift = estimateShift(reference_, current_, options_, predicted);
   last_.motion = bodyMotionFromShift(last_.shift, options_);
 
   std::optional<TranslationOdometry> odometry;
   if (last_.shift.valid) {
     odometry = TranslationOdometry{frame.header, last_.motion.delta_m, last_.motion.covariance_m2};
-    predicted_px_ = Eigen::Vector2d(last_.shift.du_px, last_.shift.dv_px) / (reference_age_ + 1);
+    per_frame_px_ = Eigen::Vector2d(last_.shift.du_px, last_.shift.dv_px) / (reference_age_ + 1);
     ++counts_.increments;
   } else {
     ++counts_.rejected;
@@ -63,9 +72,9 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
   } else {
     if (!last_.shift.valid) {
       ++counts_.references_dropped;
-      predicted_px_.setZero();
+      per_frame_px_.reset();
     }
-    reference_ = std::move(current);
+    std::swap(reference_, current_);
     reference_header_ = frame.header;
     reference_age_ = 0;
   }

@@ -1,13 +1,13 @@
 #include "tankside/core/vo/shift_estimator.h"
 
-#include <algorithm>
-#include <cmath>
-#include <vector>
+#include <gtest/gtest.h>
 
 #include <Eigen/LU>
-#include <gtest/gtest.h>
+#include <algorithm>
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "tankside/core/vo/prepared_frame.h"
 #include "vo_pairs.h"
@@ -16,8 +16,9 @@ namespace tankside::core {
 namespace {
 
 ShiftEstimate match(const cv::Mat& previous, const cv::Mat& current, const VoOptions& options,
-                    const Eigen::Vector2d& predicted = Eigen::Vector2d::Zero()) {
-  return estimateShift(prepareFrame(previous, options), prepareFrame(current, options), options, predicted);
+                    const std::optional<Eigen::Vector2d>& predicted = std::nullopt) {
+  return estimateShift(prepareFrame(previous, options), prepareFrame(current, options), options,
+                       predicted);
 }
 
 double median(std::vector<double> v) {
@@ -77,13 +78,46 @@ TEST(ShiftEstimator, FollowsFastMotionWithThePredictedTemplate) {
   const cv::Mat& previous = pairs[0].previous;
   const cv::Mat current = translated(previous, -0.3 * previous.cols + 0.37, 0.21);
   VoOptions options;
-  const ShiftEstimate predicted = match(previous, current, options, {-190.0, 0.0});
+  const ShiftEstimate predicted = match(previous, current, options, Eigen::Vector2d(-190.0, 0.0));
   ASSERT_TRUE(predicted.valid) << predicted.reason;
   EXPECT_NEAR(predicted.du_px, -0.3 * previous.cols + 0.37, 0.1);
   EXPECT_NEAR(predicted.dv_px, 0.21, 0.1);
   const ShiftEstimate centred = match(previous, current, options);
   const bool right = centred.valid && std::abs(centred.du_px - predicted.du_px) < 1.0;
   EXPECT_FALSE(centred.valid && !right) << "a centred template must not report a wrong shift";
+}
+
+cv::Mat withNoise(const cv::Mat& image, double sigma_dn, int seed) {
+  cv::Mat noisy;
+  image.convertTo(noisy, CV_16SC3);
+  cv::Mat noise(image.size(), CV_16SC3);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::NORMAL, 0, sigma_dn);
+  noisy += noise;
+  noisy.convertTo(noisy, CV_8UC3);
+  return noisy;
+}
+
+TEST(ShiftEstimator, AgreementWithThePredictedMotionLowersTheCorrelationNeeded) {
+  const test::ShiftPair pair = test::simulatorFloorPairs(1, 31, {0.01, 0.2}).front();
+  const cv::Mat previous = withNoise(pair.previous, 14.0, 1);
+  const cv::Mat current = withNoise(pair.current, 14.0, 2);
+  const VoOptions options;
+  const ShiftEstimate alone = match(previous, current, options);
+  ASSERT_FALSE(alone.valid);
+  // The band this test is about: below min_score, above min_score_when_predicted.
+  ASSERT_LT(alone.score, options.min_score);
+  ASSERT_GT(alone.score, options.min_score_when_predicted);
+  EXPECT_NE(alone.reason.find("weak match"), std::string::npos) << alone.reason;
+
+  const Eigen::Vector2d truth(pair.du_px, pair.dv_px);
+  const ShiftEstimate agreeing =
+      match(previous, current, options, truth + Eigen::Vector2d(1.2, -0.8));
+  ASSERT_TRUE(agreeing.valid) << agreeing.reason;
+  EXPECT_LT(std::hypot(agreeing.du_px - pair.du_px, agreeing.dv_px - pair.dv_px), 0.1);
+  const ShiftEstimate disagreeing =
+      match(previous, current, options, truth + Eigen::Vector2d(12.0, 0.0));
+  EXPECT_FALSE(disagreeing.valid);
 }
 
 TEST(ShiftEstimator, TexturelessPairsAreInvalidWithAReason) {
@@ -113,8 +147,9 @@ TEST(ShiftEstimator, PeriodicBricksGiveNoConfidentWrongAnswer) {
   int valid = 0;
   int wrong = 0;
   // Shifts near a whole number of bricks (the ambiguous case) and in between.
-  for (const cv::Point2d d : {cv::Point2d(64.3, 0.2), cv::Point2d(-31.6, 24.4), cv::Point2d(3.3, -1.7),
-                              cv::Point2d(96.2, 48.1), cv::Point2d(-20.5, 11.9), cv::Point2d(0.4, 23.8)}) {
+  for (const cv::Point2d d :
+       {cv::Point2d(64.3, 0.2), cv::Point2d(-31.6, 24.4), cv::Point2d(3.3, -1.7),
+        cv::Point2d(96.2, 48.1), cv::Point2d(-20.5, 11.9), cv::Point2d(0.4, 23.8)}) {
     const cv::Rect frame(280, 210, 640, 480);
     const cv::Mat previous = wall(frame).clone();
     const cv::Mat current = translated(wall, d.x, d.y)(frame).clone();
@@ -130,8 +165,10 @@ TEST(ShiftEstimator, RefusesFramesOfDifferentSizes) {
   const VoOptions options;
   const cv::Mat a(480, 640, CV_8UC1, cv::Scalar(1));
   const cv::Mat b(240, 320, CV_8UC1, cv::Scalar(1));
-  EXPECT_THROW(estimateShift(prepareFrame(a, options), prepareFrame(b, options), options), std::invalid_argument);
-  EXPECT_THROW(prepareFrame(cv::Mat(20, 20, CV_8UC1, cv::Scalar(1)), options), std::invalid_argument);
+  EXPECT_THROW(estimateShift(prepareFrame(a, options), prepareFrame(b, options), options),
+               std::invalid_argument);
+  EXPECT_THROW(prepareFrame(cv::Mat(20, 20, CV_8UC1, cv::Scalar(1)), options),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -30,20 +30,20 @@
 namespace tankside::core {
 
 struct VoFrameResult {
-  EventHeader header{};          // of the frame processed
-  bool has_reference = false;    // false for a first frame, which only becomes the reference
+  EventHeader header{};        // of the frame processed
+  bool has_reference = false;  // false for a first frame, which only becomes the reference
   std::uint64_t reference_sequence = 0;
-  ShiftEstimate shift{};         // since the reference; valid, reason
-  BodyMotion motion{};           // eq. 14 of `shift`
-  double elapsed_ms = 0.0;       // preparing and matching this frame
+  ShiftEstimate shift{};    // since the reference; valid, reason
+  BodyMotion motion{};      // eq. 14 of `shift`
+  double elapsed_ms = 0.0;  // preparing and matching this frame
 };
 
 struct VoCounts {
   std::uint64_t frames = 0;
-  std::uint64_t increments = 0;   // TranslationOdometry produced
-  std::uint64_t rejected = 0;     // frames whose match was not valid
+  std::uint64_t increments = 0;          // TranslationOdometry produced
+  std::uint64_t rejected = 0;            // frames whose match was not valid
   std::uint64_t references_dropped = 0;  // times motion was lost by restarting the reference
-  std::uint64_t restarts = 0;     // frames that started the stage afresh (first, size change)
+  std::uint64_t restarts = 0;  // frames that started the stage afresh (first, size change)
 };
 
 class VisualOdometryStage {
@@ -65,12 +65,16 @@ class VisualOdometryStage {
 
  private:
   VoOptions options_;
+  FramePreparer preparer_;
   bool restart_ = true;
-  std::optional<PreparedFrame> reference_;
+  bool has_reference_ = false;
+  PreparedFrame reference_;
+  PreparedFrame current_;  // swapped with reference_ when it becomes the reference
   EventHeader reference_header_{};
   int reference_age_ = 0;
-  // The last valid per-frame shift, for placing the next template.
-  Eigen::Vector2d predicted_px_ = Eigen::Vector2d::Zero();
+  // The last valid per-frame shift, for placing the next template and judging its match;
+  // unknown at the start and after the reference was dropped.
+  std::optional<Eigen::Vector2d> per_frame_px_;
   VoFrameResult last_{};
   VoCounts counts_{};
 };
