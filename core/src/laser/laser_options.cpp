@@ -40,6 +40,7 @@ void LaserRangefinderOptions::check() const {
   requireRange(min_contrast_dn, 0.0, 255.0, "min_contrast_dn");
   requireRange(line_halfwidth_px, 1.0, 50.0, "line_halfwidth_px");
   requireRange(max_colour_ratio, 0.0, 10.0, "max_colour_ratio");
+  requireRange(max_colour_drop_ratio, 0.0, 10.0, "max_colour_drop_ratio");
   requireRange(midline_tolerance_px, 0.0, 1000.0, "midline_tolerance_px");
   requireRange(midline_tolerance_fraction, 0.0, 10.0, "midline_tolerance_fraction");
   requireRange(column_agreement_fraction, 0.0, 1.0, "column_agreement_fraction");

@@ -50,6 +50,10 @@ const LaserTunable kTunables[] = {
      "a ridge whose blue or red rise exceeds this share of its green rise is white light, not laser; 0 turns "
      "the test off (refined)",
      &O::max_colour_ratio, nullptr},
+    {"laser.max_colour_drop_ratio", "", 0.0, 10.0, false,
+     "a ridge whose blue or red falls by more than this share of its green rise is a green mark on the wall, "
+     "not added laser light; 0 turns the test off (refined)",
+     &O::max_colour_drop_ratio, nullptr},
     {"laser.midline_tolerance_px", "px", 0.0, 1000.0, false,
      "how far a line pair's midpoint may miss the row the geometry predicts (refined)",
      &O::midline_tolerance_px, nullptr},

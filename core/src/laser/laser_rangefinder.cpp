@@ -413,7 +413,14 @@ class ProfileSearch {
     const cv::Vec3f side = above[1] > below[1] ? above : below;
     const float green_excess = centre[1] - side[1];
     const float other_excess = std::max(centre[0] - side[0], centre[2] - side[2]);
-    return !(green_excess > 0.0f && other_excess > options_.max_colour_ratio * green_excess);
+    if (green_excess > 0.0f && other_excess > options_.max_colour_ratio * green_excess) return false;
+    // Laser light adds to what the wall reflects, so blue and red can only stay or rise a
+    // little; a green mark on the wall changes its colour and makes them fall. The margin is
+    // three sigma of the noise of these sums.
+    const float other_drop = std::min(centre[0] - side[0], centre[2] - side[2]);
+    const float margin = static_cast<float>(3.0 * std::sqrt(2.0 * colour_count_) * pixel_sigma_);
+    return !(options_.max_colour_drop_ratio > 0.0 && green_excess > 0.0f &&
+             other_drop < -(static_cast<float>(options_.max_colour_drop_ratio) * green_excess + margin));
   }
 
   bool isGreen(const Ridge& r) const {

@@ -42,8 +42,10 @@ struct LaserRangefinderOptions {
   bool segment_average = true;         // when the columns fail, try their average (faint lines)
   double min_contrast_dn = 10.0;       // a line's green above the background on both sides
   double line_halfwidth_px = 5.0;      // where the background is sampled, each side of a peak
-  double max_colour_ratio = 0.7;       // blue or red excess over green excess above which a
+  double max_colour_ratio = 0.5;       // blue or red excess over green excess above which a
                                        // bright ridge is white light, not the green laser
+  double max_colour_drop_ratio = 0.2;  // blue or red falling by more than this share of the
+                                       // green rise: a green mark, not added laser light
   double midline_tolerance_px = 4.0;   // allowed miss of the pair's midpoint, plus...
   double midline_tolerance_fraction = 0.06;  // ... this fraction of the separation
   double column_agreement_fraction = 0.04;   // columns within this of the median separation

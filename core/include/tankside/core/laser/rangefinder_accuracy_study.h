@@ -32,7 +32,7 @@ std::vector<RangefinderCondition> standardRangefinderConditions();
 
 struct RangefinderStudyOptions {
   int frames_per_condition = 60;
-  int dark_frames_per_condition = 6;  // lasers off
+  int dark_frames_per_condition = 20;  // lasers off
   std::uint64_t seed = 1;
   double min_depth_m = 0.4;
   double max_depth_m = 5.0;
