@@ -20,11 +20,8 @@ namespace fs = std::filesystem;
 class VoCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("tankside_vo_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    // Below this build's own tree: two builds' suites running at once must not share files.
+    dir_ = freshDirectory("vo-cli-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     pair_ = test::simulatorFloorPairs(1, 21, {0.05, 0.5}).front();
     cv::imwrite(path("previous.png"), pair_.previous);
     cv::imwrite(path("current.png"), pair_.current);
