@@ -63,6 +63,7 @@ add_library(tankside_core
   src/laser/laser_parameters.cpp
   src/laser/laser_rangefinder.cpp
   src/laser/laser_scan.cpp
+  src/laser/line_pair_search.cpp
   src/laser/rangefinder_accuracy_study.cpp
   src/laser/two_group_partition.cpp
   src/laser/undistorted_column_sampler.cpp
