@@ -25,6 +25,7 @@ void SlamRunOptions::check() const {
     throw std::invalid_argument("slam velocity_delay_s = " + std::to_string(velocity_delay_s) + " must be in [0, 10]");
   }
   if (!(corner_position_sigma_m >= 0.0)) throw std::invalid_argument("slam corner_position_sigma_m must be >= 0");
+  if (!(scan_update_interval_s >= 0.0)) throw std::invalid_argument("slam scan_update_interval_s must be >= 0");
   odometry.check();
   ekf.check();
   fastslam.check();
@@ -77,6 +78,9 @@ void defineSlamParameters(ParameterRegistry& r) {
                                "sighting range noise added per metre of range"));
   r.define(ParameterSpec::real("slam.bearing_sigma_rad", d.bearing_sigma_rad, "rad", 1e-5, 1.0,
                                "sighting bearing noise where the source gives none (one sigma)"));
+  r.define(ParameterSpec::real("slam.scan_update_interval_s", d.scan_update_interval_s, "s", 0.0, 60.0,
+                               "scans closer in time than this give their corners once (repeated views of a corner "
+                               "share their error); 0 uses every scan"));
   r.define(ParameterSpec::real("slam.corner_position_sigma_m", d.corner_position_sigma_m, "m", 0.0, 5.0,
                                "position noise added to a scan corner for how far a real corner is "
                                "from an ideal point"));
@@ -128,6 +132,7 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.range_sigma_per_m = r.real("slam.range_sigma_per_m");
   o.bearing_sigma_rad = r.real("slam.bearing_sigma_rad");
   o.corner_position_sigma_m = r.real("slam.corner_position_sigma_m");
+  o.scan_update_interval_s = r.real("slam.scan_update_interval_s");
   o.initial_position_sigma_m = r.real("slam.initial_position_sigma_m");
   o.initial_heading_sigma_rad = r.real("slam.initial_heading_sigma_rad");
   o.odometry.translation_per_sqrt_m = r.real("motion.translation_per_sqrt_m");

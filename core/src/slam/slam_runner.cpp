@@ -169,6 +169,10 @@ void SlamRunner::process(const SensorEvent& event) {
   }
   if (const auto* scan = std::get_if<RangeScanEvent>(&event)) {
     ++counts_.scans;
+    if (last_scan_update_t_s_ && t - *last_scan_update_t_s_ < options_.scan_update_interval_s) {
+      record(t);
+      return;
+    }
     const FeatureProfile profile =
         options_.feature_profile.value_or(profileForScan(scan->scan.readings.size()));
     const FeatureExtractor& extractor =
@@ -187,7 +191,10 @@ void SlamRunner::process(const SensorEvent& event) {
       observations.push_back(o);
     }
     counts_.corners += observations.size();
-    if (!observations.empty()) correct(observations, scan->header.capture);
+    if (!observations.empty()) {
+      correct(observations, scan->header.capture);
+      last_scan_update_t_s_ = t;
+    }
     record(t);
     return;
   }

@@ -35,7 +35,7 @@ TEST(SensorPipeline, RunsTheSimulatedTrialFromItsImages) {
   EXPECT_EQ(counts.forward_frames_refused, 0u);
   EXPECT_GT(static_cast<double>(counts.valid_segments) / static_cast<double>(forward), 20.0);
   EXPECT_GT(pipeline.perception().visualOdometry().counts().increments, forward - 5);
-  EXPECT_GT(pipeline.runner().counts().corners, 100u);
+  EXPECT_GT(pipeline.runner().counts().corners, 30u);  // corners of the scans used, 5 a second
 
   const TrajectoryMetrics metrics = evaluateTrajectory(pipeline.runner().trajectory(), pipeline.runner().truth());
   ASSERT_TRUE(metrics.max_error_m.has_value());

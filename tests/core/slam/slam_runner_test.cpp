@@ -83,6 +83,25 @@ TEST(SlamRunner, CornersFromDenseScansBeatDeadReckoning) {
   EXPECT_LE(permanent, 8);
 }
 
+TEST(SlamRunner, ScansCloserThanTheUpdateIntervalGiveTheirCornersOnce) {
+  const std::vector<Wall> walls = {{{0, 0}, {6, 0}}, {{6, 0}, {6, 4}}, {{6, 4}, {0, 4}}, {{0, 4}, {0, 0}}};
+  std::mt19937_64 rng(4);
+  const Pose2 pose(1.5, 1.0, 0.6);  // looking into the room's far corner
+  SlamRunOptions options = defaults();
+  options.scan_update_interval_s = 0.2;
+  SlamRunner runner(options, pose, false);
+  // Ten scans at 30 Hz, then one 0.25 s after the last one used.
+  for (int k = 0; k < 10; ++k) {
+    runner.process(RangeScanEvent{at(k / 30.0), testing::castScan(walls, pose, testing::denseLayout(), 0.01, 0.0, rng, false)});
+  }
+  EXPECT_EQ(runner.counts().scans, 10u);
+  const std::size_t sets_at_30hz = runner.counts().observation_sets;
+  runner.process(RangeScanEvent{at(9 / 30.0 + 0.25), testing::castScan(walls, pose, testing::denseLayout(), 0.01, 0.0, rng, false)});
+  // Of the ten, the first and the first one 0.2 s after it; then the late one.
+  EXPECT_EQ(sets_at_30hz, 2u);
+  EXPECT_EQ(runner.counts().observation_sets, 3u);
+}
+
 TEST(SlamRunner, TruthNeverReachesTheFilter) {
   SlamRunner runner(defaults(), Pose2(), false);
   runner.process(GroundTruthPose{at(1.0), Pose2(5.0, 5.0, 1.0)});

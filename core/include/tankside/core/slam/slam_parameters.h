@@ -28,6 +28,10 @@ struct SlamRunOptions {
   // A scan corner's covariance says how well its two lines meet, not how well a real corner
   // (rounded, chipped, partly hidden) is a point: this much position noise is added to it.
   double corner_position_sigma_m = 0.05;
+  // Scans closer together than this in time give their corners to the filter only once: a
+  // 30 Hz rangefinder sees the same corners from nearly the same place, with nearly the same
+  // error, and counting each frame as new evidence makes the filter overconfident.
+  double scan_update_interval_s = 0.2;
   double initial_position_sigma_m = 1e-3; // of the start pose
   double initial_heading_sigma_rad = 1e-3;
   // Logged velocities take effect this long after their stamp (commanded velocities lead the

@@ -73,6 +73,7 @@ class SlamRunner {
   std::deque<PendingVelocity> pending_velocities_;
   std::optional<double> last_delta_t_s_;
   std::optional<double> last_vo_t_s_;
+  std::optional<double> last_scan_update_t_s_;
   std::optional<double> heading_rad_;
 };
 
