@@ -69,7 +69,7 @@ void tableRow(std::ostream& out, const std::string& condition, const char* metho
 
 }  // namespace
 
-int runLaserStudyCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int runLaserStudyCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
   std::vector<OptionSpec> options = parameterOptions();
   options.push_back({"--frames", true, false});
   options.push_back({"--dark-frames", true, false});
@@ -135,7 +135,6 @@ int runLaserStudyCommand(const std::vector<std::string>& args, std::ostream& out
                         {"overall", {{"paper", statsJson(result.overall.paper)}, {"refined", statsJson(result.overall.refined)}}}}
              .dump()
       << "\n";
-  (void)err;
   return kExitOk;
 }
 
