@@ -18,12 +18,14 @@ namespace {
 // 0.045 rad apart (9 cm at 2 m); the tank is 3 m x 3.5 m, so ranges are 0.3-4.5 m.
 // Dense: a SICK-LMS-class planar scanner, 1 or 0.5 degree beams, about 1 cm range noise plus
 // 1 cm quantisation, offices and corridors out to 10 m or more.
+enum class Kind { kReal, kInteger };
+
 struct Tunable {
   const char* field;
   const char* unit;
   double minimum;
   double maximum;
-  bool integer;
+  Kind kind;
   double rangefinder;
   const char* rangefinder_reason;
   double dense;
@@ -32,60 +34,65 @@ struct Tunable {
 };
 
 const Tunable kTunables[] = {
-    {"neighbourhood_m", "m", 0.01, 10.0, false,
+    {"neighbourhood_m", "m", 0.01, 10.0, Kind::kReal,
      0.4, "radius of the points that seed a line; holds min_inliers readings out to 4 m",
      0.5, "radius of the points that seed a line; holds min_inliers 1 degree beams out to 5.5 m",
      [](FeatureOptions& o, double v) { o.lines.neighbourhood_m = v; }},
-    {"inlier_distance_m", "m", 0.001, 1.0, false,
+    {"neighbourhood_readings", "", 0.0, 1000.0, Kind::kInteger,
+     0.0, "0: a seed's neighbourhood is every point within neighbourhood_m, as in the paper",
+     4.0, "a seed's neighbourhood is the readings within 4 beams of it (9 points), whatever "
+          "the range; a fixed radius holds too few 1 degree beams beyond 4 m",
+     [](FeatureOptions& o, double v) { o.lines.neighbourhood_readings = static_cast<int>(v); }},
+    {"inlier_distance_m", "m", 0.001, 1.0, Kind::kReal,
      0.08, "greatest distance of a point from its line; 2 sigma of the range noise at 2 m",
      0.05, "greatest distance of a point from its line; 3 sigma of ~1.5 cm noise and wall texture",
      [](FeatureOptions& o, double v) { o.lines.inlier_distance_m = v; }},
-    {"min_inliers", "", 3.0, 100000.0, true,
+    {"min_inliers", "", 3.0, 100000.0, Kind::kInteger,
      4.0, "fewest points on a line; a 0.5 m wall at 2 m gives ~5 readings",
      8.0, "fewest points on a line; a 0.5 m wall at 3.5 m spans 8 beams, fewer is clutter",
      [](FeatureOptions& o, double v) { o.lines.min_inliers = static_cast<int>(v); }},
-    {"min_neighbourhood_inlier_fraction", "", 0.0, 1.0, false,
+    {"min_neighbourhood_inlier_fraction", "", 0.0, 1.0, Kind::kReal,
      0.7, "share of a seed's neighbourhood on its fit; lower lets lines straddle corners",
      0.8, "share of a seed's neighbourhood on its fit; dense points on a wall are nearly all on it",
      [](FeatureOptions& o, double v) { o.lines.min_neighbourhood_inlier_fraction = v; }},
-    {"max_gap_m", "m", 0.01, 10.0, false,
+    {"max_gap_m", "m", 0.01, 10.0, Kind::kReal,
      0.5, "a larger gap between neighbouring inliers splits a line; 3 reading spacings at 3.5 m",
      0.4, "a larger gap splits a line; below a doorway (0.7 m), above 1 degree spacing at 10 m",
      [](FeatureOptions& o, double v) { o.lines.max_gap_m = v; }},
-    {"max_skipped_readings", "", 0.0, 1000.0, true,
+    {"max_skipped_readings", "", 0.0, 1000.0, Kind::kInteger,
      0.0, "more off-line readings between two inliers split a line; with 23 readings, "
           "any valid reading off a wall means the wall is not there",
      1.0, "more off-line readings between two inliers split a line; 1 forgives one mixed pixel",
      [](FeatureOptions& o, double v) { o.lines.max_skipped_readings = static_cast<int>(v); }},
-    {"min_line_length_m", "m", 0.0, 10.0, false,
+    {"min_line_length_m", "m", 0.0, 10.0, Kind::kReal,
      0.2, "shortest line kept; shorter ones fix no direction at this noise",
      0.3, "shortest line kept; shorter ones are mostly furniture and people",
      [](FeatureOptions& o, double v) { o.lines.min_line_length_m = v; }},
-    {"candidates_per_line", "", 1.0, 1000.0, true,
+    {"candidates_per_line", "", 1.0, 1000.0, Kind::kInteger,
      6.0, "lines found by separate draws that compete, the one with most points kept; "
           "stops a diagonal across a corner from winning",
      6.0, "lines found by separate draws that compete, the one with most points kept; "
           "stops a diagonal across a corner from winning",
      [](FeatureOptions& o, double v) { o.lines.candidates_per_line = static_cast<int>(v); }},
-    {"max_failed_draws", "", 1.0, 100000.0, true,
+    {"max_failed_draws", "", 1.0, 100000.0, Kind::kInteger,
      23.0, "draws in a row without a line before the search stops; one per reading",
      60.0, "draws in a row without a line before the search stops; a third of a 180-beam scan",
      [](FeatureOptions& o, double v) { o.lines.max_failed_draws = static_cast<int>(v); }},
-    {"default_range_sigma_m", "m", 0.0001, 1.0, false,
+    {"default_range_sigma_m", "m", 0.0001, 1.0, Kind::kReal,
      0.04, "range sigma of readings that carry none; the rangefinder's at 2 m",
      0.015, "range sigma of readings that carry none; noise plus quantisation of a SICK-class scanner",
      [](FeatureOptions& o, double v) { o.lines.default_range_sigma_m = v; }},
-    {"bearing_sigma_rad", "rad", 0.0, 0.5, false,
+    {"bearing_sigma_rad", "rad", 0.0, 0.5, Kind::kReal,
      0.002, "bearing sigma of every reading; about 1 px of principal point error at f = 560 px",
      0.001, "bearing sigma of every reading; encoder jitter of the scanner's mirror",
      [](FeatureOptions& o, double v) { o.lines.bearing_sigma_rad = v; }},
-    {"min_corner_angle_rad", "rad", 0.01, kPi / 2, false,
+    {"min_corner_angle_rad", "rad", 0.01, kPi / 2, Kind::kReal,
      0.785, "smallest angle between two lines that make a corner; at 45 degrees the corner "
             "is 1.4x as uncertain as the lines",
      0.785, "smallest angle between two lines that make a corner; at 45 degrees the corner "
             "is 1.4x as uncertain as the lines",
      [](FeatureOptions& o, double v) { o.corners.min_corner_angle_rad = v; }},
-    {"corner_max_endpoint_distance_m", "m", 0.01, 5.0, false,
+    {"corner_max_endpoint_distance_m", "m", 0.01, 5.0, Kind::kReal,
      0.3, "a corner lies within this of an end of both lines; 2 reading spacings at 3.5 m",
      0.25, "a corner lies within this of an end of both lines; 2 beam spacings at 7 m",
      [](FeatureOptions& o, double v) { o.corners.corner_max_endpoint_distance_m = v; }},
@@ -129,7 +136,7 @@ void defineFeatureParameters(ParameterRegistry& registry) {
     for (const Tunable& t : kTunables) {
       const double value = dense ? t.dense : t.rangefinder;
       const char* reason = dense ? t.dense_reason : t.rangefinder_reason;
-      if (t.integer) {
+      if (t.kind == Kind::kInteger) {
         registry.define(ParameterSpec::integer(nameOf(profile, t), static_cast<std::int64_t>(value),
                                                t.unit, t.minimum, t.maximum, reason));
       } else {
@@ -159,7 +166,7 @@ FeatureOptions featureOptionsFrom(const ParameterRegistry& registry, FeatureProf
   FeatureOptions options;
   for (const Tunable& t : kTunables) {
     const std::string name = nameOf(profile, t);
-    t.apply(options, t.integer ? static_cast<double>(registry.integer(name)) : registry.real(name));
+    t.apply(options, t.kind == Kind::kInteger ? static_cast<double>(registry.integer(name)) : registry.real(name));
   }
   options.lines.random_seed = static_cast<std::uint64_t>(registry.integer("features.random_seed"));
   options.check();

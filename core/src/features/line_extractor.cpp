@@ -192,8 +192,12 @@ class LineSearch {
   std::optional<ExtractedLine> draw(std::size_t seed, const std::vector<std::size_t>& remaining) {
     const Eigen::Vector2d& centre = points_.xy[seed];
     std::vector<std::size_t> hood;
+    const auto window = static_cast<std::size_t>(options_.neighbourhood_readings);
     for (std::size_t i : remaining) {
-      if ((points_.xy[i] - centre).norm() <= options_.neighbourhood_m) hood.push_back(i);
+      const bool near = window > 0
+                            ? (i > seed ? i - seed : seed - i) <= window
+                            : (points_.xy[i] - centre).norm() <= options_.neighbourhood_m;
+      if (near) hood.push_back(i);
     }
     // A wall is locally dense: a seed whose neighbourhood cannot hold a line by itself is a
     // stray return (and three points are the fewest that can disagree with their fit).
@@ -320,6 +324,8 @@ void LineExtractorOptions::check() const {
                     min_neighbourhood_inlier_fraction <= 1.0,
                 "min_neighbourhood_inlier_fraction", min_neighbourhood_inlier_fraction,
                 "must be in [0, 1]");
+  requireOption(neighbourhood_readings >= 0, "neighbourhood_readings", neighbourhood_readings,
+                "must be >= 0");
   requireOption(positive(max_gap_m), "max_gap_m", max_gap_m, "must be > 0");
   requireOption(max_skipped_readings >= 0, "max_skipped_readings", max_skipped_readings,
                 "must be >= 0");

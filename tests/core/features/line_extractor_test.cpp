@@ -56,6 +56,22 @@ TEST(LineExtractor, DoorwayGapSplitsTheWall) {
   EXPECT_LT(result.lines[0].start_m.y() + result.lines[0].end_m.y(), 0.0);
 }
 
+TEST(LineExtractor, AFarWallIsFoundByABeamWindowNotByAFixedRadius) {
+  // A wall 8 m ahead: 1 degree beams hit it 0.14 m apart, so a 0.5 m radius holds only seven
+  // of them, fewer than the dense profile's min_inliers, while four beams either side hold
+  // nine whatever the range.
+  std::mt19937_64 rng(5);
+  const RangeScan scan = castScan({{{8.0, -2.0}, {8.0, 2.0}}}, Pose2(), denseLayout(), 0.01, 0.0, rng);
+  LineExtractorOptions radius = LineExtractorOptions::dense();
+  radius.neighbourhood_readings = 0;
+  EXPECT_TRUE(LineExtractor(radius).extract(scan).lines.empty());
+  const LineExtraction window = LineExtractor(LineExtractorOptions::dense()).extract(scan);
+  ASSERT_EQ(LineExtractorOptions::dense().neighbourhood_readings, 4);
+  ASSERT_EQ(window.lines.size(), 1u);
+  EXPECT_NEAR(window.lines[0].fit.r_m, 8.0, 0.02);
+  EXPECT_GE(window.lines[0].inliers(), 27);  // 2 * atan(2 / 8) spans 28 beams
+}
+
 TEST(LineExtractor, NoiseAloneGivesNoLine) {
   // Returns scattered at random over 0.5-4 m: no wall anywhere.
   std::mt19937_64 rng(3);
@@ -163,6 +179,9 @@ TEST(LineExtractor, RefusesBadOptions) {
   o = {};
   o.max_gap_m = std::nan("");
   expectRefused(o, "max_gap_m");
+  o = LineExtractorOptions::rangefinder();
+  o.neighbourhood_readings = -1;
+  expectRefused(o, "neighbourhood_readings");
   o = {};
   o.max_failed_draws = 0;
   expectRefused(o, "max_failed_draws");

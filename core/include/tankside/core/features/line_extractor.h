@@ -24,6 +24,10 @@ namespace tankside::core {
 struct LineExtractorOptions {
   // Radius (Euclidean, body frame) around the drawn point whose points seed the line.
   double neighbourhood_m = 0.4;
+  // When > 0, the seed's neighbourhood is instead the readings within this many beams of it
+  // in scan order: on a dense scanner the spacing of the points grows with range and
+  // incidence, so a fixed radius holds enough points only on near walls.
+  int neighbourhood_readings = 0;
   // A point belongs to a line when its orthogonal distance is at most this.
   double inlier_distance_m = 0.08;
   // Fewest points a line may have.
