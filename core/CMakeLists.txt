@@ -39,6 +39,8 @@ add_library(tankside_core
   src/features/feature_extractor.cpp
   src/features/feature_parameters.cpp
   src/features/line_extractor.cpp
+  src/scanmatch/scan_matcher.cpp
+  src/scanmatch/scan_match_parameters.cpp
   src/features/line_fit.cpp
   src/log/byte_source.cpp
   src/log/crc32.cpp

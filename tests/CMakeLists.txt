@@ -39,6 +39,10 @@ tankside_add_test(core_features_test
           core/features/carmen_features_test.cpp
   LIBS tankside::core LABELS core)
 
+tankside_add_test(core_scanmatch_test
+  SOURCES core/scanmatch/scan_matcher_test.cpp
+  LIBS tankside::core LABELS core)
+
 tankside_add_test(core_mcap_test
   SOURCES core/log/mcap_round_trip_test.cpp core/log/mcap_damage_test.cpp
           core/log/mission_log_test.cpp core/log/mcap_hostile_input_test.cpp

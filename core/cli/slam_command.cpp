@@ -131,6 +131,9 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   result["wall_time_s"] = wall_s;
   result["observations_used"] = counts.observations_used;
   result["observations_rejected"] = counts.observations_rejected;
+  if (counts.scans_matched + counts.scan_matches_refused > 0) {
+    result["scan_matching"] = {{"matched", counts.scans_matched}, {"refused", counts.scan_matches_refused}};
+  }
   if (source.isMissionLog()) {
     const core::PerceptionCounts& p = pipeline.perception().counts();
     const core::VoCounts& vo = pipeline.perception().visualOdometry().counts();

@@ -79,6 +79,17 @@ PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,
   return inc;
 }
 
+PoseIncrement composeIncrements(const PoseIncrement& first, const PoseIncrement& second) {
+  Eigen::Matrix3d d_first;
+  Eigen::Matrix3d d_second;
+  PoseIncrement out;
+  out.delta = first.delta.compose(second.delta, &d_first, &d_second);
+  out.covariance = d_first * first.covariance * d_first.transpose() +
+                   d_second * second.covariance * d_second.transpose();
+  out.covariance = 0.5 * (out.covariance + out.covariance.transpose()).eval();
+  return out;
+}
+
 Pose2 predictPose(const Pose2& world_from_body, const PoseIncrement& increment, Eigen::Matrix3d* G,
                   Eigen::Matrix3d* R) {
   Eigen::Matrix3d V;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tankside/core/scanmatch/scan_match_parameters.h"
 #include "tankside/core/slam/fast_slam_parameters.h"
 
 namespace tankside::core {
@@ -31,6 +32,7 @@ void SlamRunOptions::check() const {
   fastslam.check();
   rangefinder_features.check();
   dense_features.check();
+  scan_matcher.check();
 }
 
 void defineAssociationParameters(ParameterRegistry& r, const std::string& prefix) {
@@ -84,6 +86,10 @@ void defineSlamParameters(ParameterRegistry& r) {
   r.define(ParameterSpec::real("slam.corner_position_sigma_m", d.corner_position_sigma_m, "m", 0.0, 5.0,
                                "position noise added to a scan corner for how far a real corner is "
                                "from an ideal point"));
+  r.define(ParameterSpec::flag("slam.scan_matching", d.scan_matching,
+                               "dense scans (60 readings or more) are matched to the previous one and the "
+                               "match, with the odometry as its prior, is the motion between them; the "
+                               "odometry waits for the next scan"));
   r.define(ParameterSpec::real("slam.initial_position_sigma_m", d.initial_position_sigma_m, "m",
                                1e-6, 100.0, "uncertainty of the start position"));
   r.define(ParameterSpec::real("slam.initial_heading_sigma_rad", d.initial_heading_sigma_rad, "rad",
@@ -118,6 +124,7 @@ void defineSlamParameters(ParameterRegistry& r) {
   r.define(ParameterSpec::real("ekf.tentative_timeout_s", l.tentative_timeout_s, "s", 0.1, 3600.0,
                                "a tentative landmark not seen again for this long is dropped"));
   defineFastSlamParameters(r);
+  defineScanMatchParameters(r);
 }
 
 SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
@@ -142,6 +149,8 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.odometry.translation_per_sqrt_s = r.real("motion.translation_per_sqrt_s");
   o.odometry.rotation_per_sqrt_s = r.real("motion.rotation_per_sqrt_s");
   o.velocity_delay_s = r.real("motion.velocity_delay_s");
+  o.scan_matching = r.flag("slam.scan_matching");
+  o.scan_matcher = scanMatcherOptionsFrom(r);
   o.ekf.association = associationOptionsFrom(r, "ekf");
   o.ekf.lifecycle.confirm_sightings = static_cast<int>(r.integer("ekf.confirm_sightings"));
   o.ekf.first_estimate_jacobians = r.flag("ekf.first_estimate_jacobians");

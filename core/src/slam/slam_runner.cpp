@@ -25,13 +25,18 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
+// The prior of a match between two scans with no odometry between them.
+constexpr double kNoOdometrySigmaM = 1.0;
+constexpr double kNoOdometrySigmaRad = 0.5;
+
 }  // namespace
 
 SlamRunner::SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose, bool known_ids)
     : options_(options),
       known_ids_(known_ids),
       rangefinder_features_(options.rangefinder_features),
-      dense_features_(options.dense_features) {
+      dense_features_(options.dense_features),
+      scan_matcher_(options.scan_matcher) {
   options_.check();
   Eigen::Matrix3d initial = Eigen::Matrix3d::Zero();
   initial(0, 0) = initial(1, 1) = options_.initial_position_sigma_m * options_.initial_position_sigma_m;
@@ -51,12 +56,20 @@ SlamRunner::SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose,
   }
 }
 
+void SlamRunner::applyOdometry(const PoseIncrement& increment) {
+  if (holdingOdometry()) {
+    held_odometry_ = held_odometry_ ? composeIncrements(*held_odometry_, increment) : increment;
+    return;
+  }
+  const Stopwatch watch(filter_seconds_);
+  filter_->predict(increment);
+  ++counts_.predictions;
+}
+
 void SlamRunner::predictTo(double t_s) {
   if (last_t_s_ && velocity_ && t_s > *last_t_s_) {
-    const Stopwatch watch(filter_seconds_);
-    filter_->predict(incrementFromVelocity(velocity_->forward_mps, velocity_->yaw_rate_radps,
-                                           t_s - *last_t_s_, options_.odometry));
-    ++counts_.predictions;
+    applyOdometry(incrementFromVelocity(velocity_->forward_mps, velocity_->yaw_rate_radps,
+                                        t_s - *last_t_s_, options_.odometry));
   }
   if (!last_t_s_ || t_s > *last_t_s_) last_t_s_ = t_s;
 }
@@ -114,18 +127,15 @@ void SlamRunner::process(const SensorEvent& event) {
     } else {
       velocity_ = held;  // applies from now on
     }
-    record(t);
+    if (!holdingOdometry()) record(t);
     return;
   }
   if (const auto* delta = std::get_if<PoseDeltaOdometry>(&event)) {
     const double dt = last_delta_t_s_ ? t - *last_delta_t_s_ : 0.0;
     last_delta_t_s_ = t;
-    {
-      const Stopwatch watch(filter_seconds_);
-      filter_->predict(incrementFromDelta(delta->previous_from_current, dt, options_.odometry));
-    }
-    ++counts_.predictions;
-    record(t);
+    applyOdometry(incrementFromDelta(delta->previous_from_current, dt, options_.odometry));
+    // Held odometry has not moved the estimate: the next scan's row will show it.
+    if (!holdingOdometry()) record(t);
     return;
   }
   if (const auto* vo = std::get_if<TranslationOdometry>(&event)) {
@@ -169,36 +179,70 @@ void SlamRunner::process(const SensorEvent& event) {
   }
   if (const auto* scan = std::get_if<RangeScanEvent>(&event)) {
     ++counts_.scans;
-    if (last_scan_update_t_s_ && t - *last_scan_update_t_s_ < options_.scan_update_interval_s) {
-      record(t);
-      return;
-    }
     const FeatureProfile profile =
         options_.feature_profile.value_or(profileForScan(scan->scan.readings.size()));
-    const FeatureExtractor& extractor =
-        profile == FeatureProfile::kDense ? dense_features_ : rangefinder_features_;
-    const ScanFeatures features = extractor.extract(scan->scan);
-    std::vector<Observation> observations;
-    const double sigma = options_.corner_position_sigma_m;
-    for (const CornerFeature& corner : features.cornerFeatures()) {
-      Observation o;
-      o.range_bearing = {corner.range_m, corner.bearing_rad};
-      // Isotropic position noise seen in range and bearing: sigma along, sigma / r across.
-      o.covariance = corner.covariance_range_bearing;
-      o.covariance(0, 0) += sigma * sigma;
-      o.covariance(1, 1) += sigma * sigma / std::max(corner.range_m * corner.range_m, 1e-6);
-      if (!o.covariance.allFinite() || o.covariance.determinant() <= 0.0) continue;
-      observations.push_back(o);
+    if (options_.scan_matching && scan->scan.readings.size() >= kDenseScanMinReadings) {
+      matchDenseScan(scan->scan);
     }
-    counts_.corners += observations.size();
-    if (!observations.empty()) {
-      correct(observations, scan->header.capture);
-      last_scan_update_t_s_ = t;
+    if (!last_scan_update_t_s_ || t - *last_scan_update_t_s_ >= options_.scan_update_interval_s) {
+      correctWithCorners(*scan, t, profile);
     }
     record(t);
     return;
   }
   // Camera frames and pilot commands carry nothing for the filter itself.
+}
+
+void SlamRunner::matchDenseScan(const RangeScan& scan) {
+  PreparedScan prepared = scan_matcher_.prepare(scan);
+  if (previous_dense_scan_) {
+    // Without odometry since the last scan, the match alone within a broad prior.
+    PoseIncrement prior;
+    if (held_odometry_) {
+      prior = *held_odometry_;
+    } else {
+      prior.covariance = Eigen::Vector3d(kNoOdometrySigmaM * kNoOdometrySigmaM, kNoOdometrySigmaM * kNoOdometrySigmaM,
+                                         kNoOdometrySigmaRad * kNoOdometrySigmaRad)
+                             .asDiagonal();
+    }
+    ScanMatch match;
+    {
+      const Stopwatch watch(filter_seconds_);
+      match = scan_matcher_.match(*previous_dense_scan_, prepared, prior);
+      // A refused match leaves the odometry as it was; with none, the robot stays put.
+      if (match.matched() || held_odometry_) {
+        filter_->predict(match.increment);
+        ++counts_.predictions;
+      }
+    }
+    ++(match.matched() ? counts_.scans_matched : counts_.scan_matches_refused);
+    last_scan_match_ = match;
+  }
+  held_odometry_.reset();
+  previous_dense_scan_ = std::move(prepared);
+}
+
+void SlamRunner::correctWithCorners(const RangeScanEvent& scan, double t_s, FeatureProfile profile) {
+  const FeatureExtractor& extractor =
+      profile == FeatureProfile::kDense ? dense_features_ : rangefinder_features_;
+  const ScanFeatures features = extractor.extract(scan.scan);
+  std::vector<Observation> observations;
+  const double sigma = options_.corner_position_sigma_m;
+  for (const CornerFeature& corner : features.cornerFeatures()) {
+    Observation o;
+    o.range_bearing = {corner.range_m, corner.bearing_rad};
+    // Isotropic position noise seen in range and bearing: sigma along, sigma / r across.
+    o.covariance = corner.covariance_range_bearing;
+    o.covariance(0, 0) += sigma * sigma;
+    o.covariance(1, 1) += sigma * sigma / std::max(corner.range_m * corner.range_m, 1e-6);
+    if (!o.covariance.allFinite() || o.covariance.determinant() <= 0.0) continue;
+    observations.push_back(o);
+  }
+  counts_.corners += observations.size();
+  if (!observations.empty()) {
+    correct(observations, scan.header.capture);
+    last_scan_update_t_s_ = t_s;
+  }
 }
 
 }  // namespace tankside::core

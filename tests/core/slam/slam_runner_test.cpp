@@ -1,6 +1,7 @@
 // The runner over synthetic event streams: scans become corners become landmarks.
 #include "tankside/core/slam/slam_runner.h"
 
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -60,6 +61,7 @@ SlamRunOptions defaults() {
 TEST(SlamRunner, CornersFromDenseScansBeatDeadReckoning) {
   const auto events = roomTrial(3);
   SlamRunOptions options = defaults();
+  options.scan_matching = false;  // the corners alone
   SlamRunner ekf(options, Pose2(1.0, 0.8, 0.0), false);
   options.filter = "deadreckon";
   SlamRunner dr(options, Pose2(1.0, 0.8, 0.0), false);
@@ -134,6 +136,64 @@ TEST(SlamRunner, DelayedVelocitiesTakeEffectAfterTheActuatorLag) {
   EXPECT_NEAR(runner.filter().pose().x(), 1.0, 1e-9);  // 1 m/s held for exactly 1 s
   options.velocity_delay_s = -0.1;
   EXPECT_THROW(SlamRunner(options, Pose2(), false), std::invalid_argument);
+}
+
+TEST(SlamRunner, MatchedDenseScansReplaceOdometryThatDrifts) {
+  const auto events = roomTrial(5);
+  SlamRunOptions options = defaults();
+  options.filter = "deadreckon";
+  SlamRunner matched(options, Pose2(1.0, 0.8, 0.0), false);
+  options.scan_matching = false;
+  SlamRunner odometry(options, Pose2(1.0, 0.8, 0.0), false);
+  for (const auto& e : events) {
+    matched.process(e);
+    odometry.process(e);
+  }
+  const std::size_t scans = matched.counts().scans;
+  EXPECT_GE(matched.counts().scans_matched, scans - 1 - scans / 20);
+  EXPECT_EQ(matched.counts().scans_matched + matched.counts().scan_matches_refused, scans - 1);
+  EXPECT_EQ(odometry.counts().scans_matched, 0u);
+  const TrajectoryMetrics m_matched = evaluateTrajectory(matched.trajectory(), matched.truth());
+  const TrajectoryMetrics m_odometry = evaluateTrajectory(odometry.trajectory(), odometry.truth());
+  ASSERT_TRUE(m_matched.final_error_m && m_odometry.final_error_m);
+  // Odometry 3 % long and 3 % short in its turns: the matched scans keep the track in the room.
+  EXPECT_LT(*m_matched.max_error_m, 0.2);
+  std::printf("matched dead reckoning: max %.3f m, final %.3f m, NEES %.2f; odometry: max %.3f m\n", *m_matched.max_error_m,
+              *m_matched.final_error_m, m_matched.nees_mean.value_or(-1.0), *m_odometry.max_error_m);
+  EXPECT_LT(*m_matched.max_error_m * 5.0, *m_odometry.max_error_m)
+      << "matched " << *m_matched.max_error_m << " m vs odometry " << *m_odometry.max_error_m << " m";
+  ASSERT_TRUE(m_matched.nees_mean);
+  EXPECT_LT(*m_matched.nees_mean, 9.35);  // the upper end of the 95 % band for 3 degrees of freedom
+}
+
+TEST(SlamRunner, OdometryWaitsForTheNextDenseScan) {
+  const std::vector<Wall> walls = {{{0, 0}, {6, 0}}, {{6, 0}, {6, 4}}, {{6, 4}, {0, 4}}, {{0, 4}, {0, 0}}};
+  std::mt19937_64 rng(6);
+  SlamRunOptions options = defaults();
+  options.filter = "deadreckon";
+  const Pose2 start(1.5, 1.0, 0.3);
+  SlamRunner runner(options, start, false);
+  // Before any dense scan, odometry moves the estimate as it comes.
+  runner.process(PoseDeltaOdometry{at(0.5), Pose2(0.1, 0.0, 0.0)});
+  EXPECT_NEAR(runner.filter().pose().x(), start.x() + 0.1 * std::cos(0.3), 1e-9);
+  const Pose2 first = start * Pose2(0.1, 0.0, 0.0);
+  runner.process(RangeScanEvent{at(0.5), testing::castScan(walls, first, testing::denseLayout(), 0.01, 0.0, rng, false)});
+  const std::size_t rows = runner.trajectory().size();
+  // Then it is held: no new row and no motion until the scan, which moves by the match. The
+  // odometry reports 0.3 m for a true 0.25 m.
+  runner.process(PoseDeltaOdometry{at(1.0), Pose2(0.3, 0.0, 0.0)});
+  EXPECT_EQ(runner.trajectory().size(), rows);
+  EXPECT_TRUE(runner.filter().pose().isApprox(first, 1e-9));
+  const Pose2 second = first * Pose2(0.25, 0.0, 0.0);
+  runner.process(RangeScanEvent{at(1.0), testing::castScan(walls, second, testing::denseLayout(), 0.01, 0.0, rng, false)});
+  ASSERT_TRUE(runner.lastScanMatch() && runner.lastScanMatch()->matched());
+  EXPECT_EQ(runner.trajectory().size(), rows + 1);
+  EXPECT_NEAR((runner.filter().pose().translation() - second.translation()).norm(), 0.0, 0.02);
+  // A scan with no odometry before it: the match alone.
+  const Pose2 third = second * Pose2(0.2, 0.05, 0.05);
+  runner.process(RangeScanEvent{at(1.5), testing::castScan(walls, third, testing::denseLayout(), 0.01, 0.0, rng, false)});
+  EXPECT_NEAR((runner.filter().pose().translation() - third.translation()).norm(), 0.0, 0.02);
+  EXPECT_NEAR(runner.filter().pose().theta(), third.theta(), degreesToRadians(0.5));
 }
 
 }  // namespace

@@ -49,6 +49,9 @@ PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,
                                        const Eigen::Matrix2d& covariance_m2, double dt_s,
                                        const OdometryNoise& noise);
 
+// The increment `first` followed by `second` (first * second), their errors independent.
+PoseIncrement composeIncrements(const PoseIncrement& first, const PoseIncrement& second);
+
 // world_from_body * increment. G = d(result)/d(pose), R = V * increment.covariance * V^T.
 Pose2 predictPose(const Pose2& world_from_body, const PoseIncrement& increment,
                   Eigen::Matrix3d* G = nullptr, Eigen::Matrix3d* R = nullptr);

@@ -1,12 +1,13 @@
 #pragma once
 // Parameters of localisation and mapping: `slam.*` (which filter, how the compass is used,
-// default sighting noise), `motion.*` (odometry noise), `ekf.*` (association and landmark
-// lifecycle of the EKF).
+// default sighting noise, scan matching), `motion.*` (odometry noise), `ekf.*` (association
+// and landmark lifecycle of the EKF), `fastslam.*` and `scanmatch.*`.
 
 #include <string>
 
 #include "tankside/core/features/feature_parameters.h"
 #include "tankside/core/params/parameter_registry.h"
+#include "tankside/core/scanmatch/scan_matcher.h"
 #include "tankside/core/slam/ekf_slam.h"
 #include "tankside/core/slam/fast_slam.h"
 #include "tankside/core/slam/motion_model.h"
@@ -38,6 +39,11 @@ struct SlamRunOptions {
   // motion by the actuator's lag; 0 for measured ones).
   double velocity_delay_s = 0.0;
   OdometryNoise odometry;
+  // Dense scans (kDenseScanMinReadings or more) are matched to the previous one, and the
+  // match, with the odometry as its prior, becomes the motion between them (the odometry
+  // is held back until the scan arrives); a refused match leaves the odometry as it was.
+  bool scan_matching = true;
+  ScanMatcherOptions scan_matcher;
   EkfSlamOptions ekf;
   FastSlamOptions fastslam;
   // Corners from range scans: a fixed profile, or (nullopt) the one that fits each scan.

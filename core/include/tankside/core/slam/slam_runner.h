@@ -12,6 +12,7 @@
 #include "tankside/core/eval/trajectory_metrics.h"
 #include "tankside/core/features/feature_extractor.h"
 #include "tankside/core/model/sensor_event.h"
+#include "tankside/core/scanmatch/scan_matcher.h"
 #include "tankside/core/slam/slam_filter.h"
 #include "tankside/core/slam/slam_parameters.h"
 
@@ -26,6 +27,8 @@ struct SlamRunCounts {
   std::size_t landmarks_added = 0;
   std::size_t scans = 0;
   std::size_t corners = 0;       // corners found in scans and offered to the filter
+  std::size_t scans_matched = 0;  // dense scans whose match to the previous one was the motion
+  std::size_t scan_matches_refused = 0;  // ... and those whose match was refused (odometry used)
   std::size_t truth_samples = 0;
 };
 
@@ -40,6 +43,8 @@ class SlamRunner {
   const std::vector<TrajectoryRow>& trajectory() const { return trajectory_; }
   const std::vector<TruthSample>& truth() const { return truth_; }
   const SlamRunCounts& counts() const { return counts_; }
+  // The last dense scan's match (nullopt before the second dense scan).
+  const std::optional<ScanMatch>& lastScanMatch() const { return last_scan_match_; }
   // Wall time spent inside the filter's predict and correct calls.
   double filterSeconds() const { return filter_seconds_; }
 
@@ -49,12 +54,21 @@ class SlamRunner {
   void record(double t_s);
   Observation toObservation(const LandmarkSighting& sighting) const;
   void correct(const std::vector<Observation>& observations, Stamp stamp);
+  // Odometry goes to the filter, or waits for the next dense scan's match.
+  bool holdingOdometry() const { return previous_dense_scan_.has_value(); }
+  void applyOdometry(const PoseIncrement& increment);
+  void matchDenseScan(const RangeScan& scan);
+  void correctWithCorners(const RangeScanEvent& scan, double t_s, FeatureProfile profile);
 
   SlamRunOptions options_;
   bool known_ids_;
   std::unique_ptr<SlamFilter> filter_;
   FeatureExtractor rangefinder_features_;
   FeatureExtractor dense_features_;
+  ScanMatcher scan_matcher_;
+  std::optional<PreparedScan> previous_dense_scan_;
+  std::optional<PoseIncrement> held_odometry_;  // since previous_dense_scan_
+  std::optional<ScanMatch> last_scan_match_;
   std::vector<TrajectoryRow> trajectory_;
   std::vector<TruthSample> truth_;
   SlamRunCounts counts_;

@@ -1,0 +1,14 @@
+#pragma once
+// Parameters of the dense-scan matcher (`scanmatch.*`); whether the runner uses it is
+// `slam.scan_matching` (slam_parameters.h).
+
+#include "tankside/core/params/parameter_registry.h"
+#include "tankside/core/scanmatch/scan_matcher.h"
+
+namespace tankside::core {
+
+void defineScanMatchParameters(ParameterRegistry& registry);
+// Throws std::invalid_argument when the values, each valid alone, do not fit together.
+ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& registry);
+
+}  // namespace tankside::core

@@ -1,0 +1,108 @@
+#pragma once
+// The motion between two dense 2D range scans, by point-to-line ICP with the odometry as a
+// prior: the odometry that a dense laser's robot reports drifts (wheel slip, a wheel's
+// diameter off by a percent turns the heading a few degrees per metre), while two scans of
+// the same walls a metre apart pin the motion to centimetres and a fraction of a degree.
+//
+// The estimate minimises
+//   sum_i rho(n_i . (R(theta) p_i + t - q_i)) / sigma^2 + (xi - xi_odom)^T C_odom^-1 (xi - xi_odom)
+// over xi = (t, theta), where p_i is a point of the current scan, q_i its nearest point of the
+// previous scan and n_i the normal of the previous scan's surface there (from a line fitted to
+// its neighbours in scan order), rho a Cauchy kernel. Where the walls leave a direction open (a
+// straight corridor), the odometry's prior fills it, and the covariance, the inverse of the
+// Gauss-Newton Hessian, says so. A match that ends far outside the odometry's uncertainty, or
+// that pairs too few points, is refused and the odometry is used as it was.
+//
+// Body frame (+x forward, +y left), metres and radians; the increment is
+// previous_from_current, like the odometry's.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tankside/core/model/range_scan.h"
+#include "tankside/core/slam/motion_model.h"
+
+namespace tankside::core {
+
+struct ScanMatcherOptions {
+  // Gauss-Newton iterations at most; the match usually settles in 10-20.
+  int max_iterations = 40;
+  // A current point pairs with the nearest previous point within this distance; the distance
+  // shrinks linearly from the first to the last value over the first shrink_iterations.
+  double initial_pair_distance_m = 1.0;
+  double final_pair_distance_m = 0.25;
+  int shrink_iterations = 10;
+  // Half-width of the coarse search of the heading around the odometry's, before the
+  // Gauss-Newton iterations (0 turns it off), and its step.
+  double heading_search_rad = 0.25;
+  double heading_search_step_rad = 0.01;
+  // Reference normals: from the readings within this many beams either side, within
+  // normal_max_distance_m of the point, fitting a line with RMS residual at most
+  // normal_max_residual_m (clutter and corners give no normal and pair with nothing).
+  int normal_neighbours = 3;
+  double normal_max_distance_m = 0.5;
+  double normal_max_residual_m = 0.03;
+  // Residual of one point on its line (range noise, wall texture, the reference's own noise),
+  // and the Cauchy kernel's scale.
+  double point_sigma_m = 0.05;
+  double robust_scale_m = 0.1;
+  // Neighbouring residuals are not independent (the same wall, the same reference points):
+  // the scans' information is counted as if at most this many points were independent.
+  double max_independent_points = 30.0;
+  // A match must pair at least this share of the current scan's valid points ...
+  double min_paired_fraction = 0.3;
+  // ... and end within this squared Mahalanobis distance of the odometry (3 degrees of
+  // freedom; 21.1 is the 0.9999 chi-square quantile).
+  double max_odometry_mahalanobis2 = 21.1;
+
+  // Throws std::invalid_argument naming the first bad value.
+  void check() const;
+};
+
+// A scan's valid points and, where its surface is locally straight, their normals.
+struct PreparedScan {
+  std::vector<Eigen::Vector2d> points_m;
+  std::vector<Eigen::Vector2d> normals;  // zero where the point has no normal
+  std::size_t withNormals() const;
+};
+
+enum class ScanMatchStatus {
+  kMatched,
+  kTooFewPoints,       // a scan has fewer than 10 points (with normals, for the previous one)
+  kTooFewPairs,        // fewer than min_paired_fraction of the points found a partner
+  kFarFromOdometry,    // the match ended outside the odometry's max_odometry_mahalanobis2
+  kNotPositiveDefinite // the Hessian was singular (no prior information and no walls)
+};
+
+const char* scanMatchStatusName(ScanMatchStatus status);
+
+struct ScanMatch {
+  ScanMatchStatus status = ScanMatchStatus::kTooFewPoints;
+  // The matched increment and its covariance; the odometry prior when refused.
+  PoseIncrement increment;
+  int paired_points = 0;
+  int iterations = 0;
+  double rms_residual_m = 0.0;  // of the paired points along their normals
+  double odometry_mahalanobis2 = 0.0;
+  bool matched() const { return status == ScanMatchStatus::kMatched; }
+};
+
+class ScanMatcher {
+ public:
+  // Throws std::invalid_argument when the options are refused by check().
+  explicit ScanMatcher(ScanMatcherOptions options);
+
+  PreparedScan prepare(const RangeScan& scan) const;
+  // The motion previous_from_current; `odometry` is the prior (its covariance must be
+  // positive definite).
+  ScanMatch match(const PreparedScan& previous, const PreparedScan& current,
+                  const PoseIncrement& odometry) const;
+  const ScanMatcherOptions& options() const { return options_; }
+
+ private:
+  ScanMatcherOptions options_;
+};
+
+}  // namespace tankside::core

@@ -1,0 +1,61 @@
+#include "tankside/core/scanmatch/scan_match_parameters.h"
+
+namespace tankside::core {
+
+void defineScanMatchParameters(ParameterRegistry& r) {
+  const ScanMatcherOptions d;
+  r.define(ParameterSpec::integer("scanmatch.max_iterations", d.max_iterations, "", 1, 1000,
+                                  "Gauss-Newton iterations of one match at most"));
+  r.define(ParameterSpec::real("scanmatch.initial_pair_distance_m", d.initial_pair_distance_m, "m", 0.01, 10.0,
+                               "a point pairs with the nearest previous point within this distance at first"));
+  r.define(ParameterSpec::real("scanmatch.final_pair_distance_m", d.final_pair_distance_m, "m", 0.01, 10.0,
+                               "... shrinking to this; farther points are other surfaces"));
+  r.define(ParameterSpec::integer("scanmatch.shrink_iterations", d.shrink_iterations, "", 0, 1000,
+                                  "iterations over which the pairing distance shrinks"));
+  r.define(ParameterSpec::real("scanmatch.heading_search_rad", d.heading_search_rad, "rad", 0.0, 3.14159,
+                               "coarse search of the heading this far either side of the odometry's "
+                               "before the fine match; 0 turns it off"));
+  r.define(ParameterSpec::real("scanmatch.heading_search_step_rad", d.heading_search_step_rad, "rad", 1e-4, 1.0,
+                               "step of the coarse heading search"));
+  r.define(ParameterSpec::integer("scanmatch.normal_neighbours", d.normal_neighbours, "", 1, 50,
+                                  "beams either side whose points give a reference point its surface normal"));
+  r.define(ParameterSpec::real("scanmatch.normal_max_distance_m", d.normal_max_distance_m, "m", 0.01, 10.0,
+                               "neighbours farther than this from the point are another surface"));
+  r.define(ParameterSpec::real("scanmatch.normal_max_residual_m", d.normal_max_residual_m, "m", 0.001, 1.0,
+                               "a neighbourhood this far from straight (RMS) gives no normal: clutter"));
+  r.define(ParameterSpec::real("scanmatch.point_sigma_m", d.point_sigma_m, "m", 1e-4, 1.0,
+                               "residual of one point on its surface (range noise, texture)"));
+  r.define(ParameterSpec::real("scanmatch.robust_scale_m", d.robust_scale_m, "m", 1e-4, 10.0,
+                               "scale of the Cauchy kernel: residuals beyond it weigh less and less"));
+  r.define(ParameterSpec::real("scanmatch.max_independent_points", d.max_independent_points, "", 1.0, 100000.0,
+                               "the scans' information counts as at most this many independent points "
+                               "(neighbouring residuals share the wall and the reference's noise)"));
+  r.define(ParameterSpec::real("scanmatch.min_paired_fraction", d.min_paired_fraction, "", 0.0, 1.0,
+                               "a match pairing fewer of the current scan's points is refused"));
+  r.define(ParameterSpec::real("scanmatch.max_odometry_mahalanobis2", d.max_odometry_mahalanobis2, "", 0.1,
+                               1e6,
+                               "a match farther from the odometry (squared Mahalanobis distance, 3 "
+                               "degrees of freedom) is refused: it found the wrong walls"));
+}
+
+ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& r) {
+  ScanMatcherOptions o;
+  o.max_iterations = static_cast<int>(r.integer("scanmatch.max_iterations"));
+  o.initial_pair_distance_m = r.real("scanmatch.initial_pair_distance_m");
+  o.final_pair_distance_m = r.real("scanmatch.final_pair_distance_m");
+  o.shrink_iterations = static_cast<int>(r.integer("scanmatch.shrink_iterations"));
+  o.heading_search_rad = r.real("scanmatch.heading_search_rad");
+  o.heading_search_step_rad = r.real("scanmatch.heading_search_step_rad");
+  o.normal_neighbours = static_cast<int>(r.integer("scanmatch.normal_neighbours"));
+  o.normal_max_distance_m = r.real("scanmatch.normal_max_distance_m");
+  o.normal_max_residual_m = r.real("scanmatch.normal_max_residual_m");
+  o.point_sigma_m = r.real("scanmatch.point_sigma_m");
+  o.robust_scale_m = r.real("scanmatch.robust_scale_m");
+  o.max_independent_points = r.real("scanmatch.max_independent_points");
+  o.min_paired_fraction = r.real("scanmatch.min_paired_fraction");
+  o.max_odometry_mahalanobis2 = r.real("scanmatch.max_odometry_mahalanobis2");
+  o.check();
+  return o;
+}
+
+}  // namespace tankside::core

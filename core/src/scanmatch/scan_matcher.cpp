@@ -1,0 +1,274 @@
+#include "tankside/core/scanmatch/scan_matcher.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "tankside/core/model/angle.h"
+
+namespace tankside::core {
+
+namespace {
+
+// Fewest points worth matching: below it a scan says nothing reliable about three unknowns.
+constexpr std::size_t kMinPoints = 10;
+
+void require(bool ok, const char* name, double value, const char* rule) {
+  if (!ok) {
+    throw std::invalid_argument(std::string("scan matcher option ") + name + " = " +
+                                std::to_string(value) + ": " + rule);
+  }
+}
+
+bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+struct Pairing {
+  int reference = -1;
+  double squared_distance_m2 = 0.0;
+};
+
+// The nearest reference point with a normal, within max_distance_m.
+Pairing nearest(const PreparedScan& reference, const Eigen::Vector2d& p, double max_distance_m) {
+  Pairing best;
+  double best_d2 = max_distance_m * max_distance_m;
+  for (std::size_t j = 0; j < reference.points_m.size(); ++j) {
+    if (reference.normals[j].isZero()) continue;
+    const double d2 = (reference.points_m[j] - p).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best.reference = static_cast<int>(j);
+    }
+  }
+  best.squared_distance_m2 = best_d2;
+  return best;
+}
+
+Eigen::Vector2d transformed(const Eigen::Vector3d& xi, const Eigen::Vector2d& p) {
+  const double c = std::cos(xi.z());
+  const double s = std::sin(xi.z());
+  return {c * p.x() - s * p.y() + xi.x(), s * p.x() + c * p.y() + xi.y()};
+}
+
+// Sum of capped squared point-to-point distances: the coarse heading search's score.
+double alignmentCost(const PreparedScan& previous, const PreparedScan& current,
+                     const Eigen::Vector3d& xi, double cap_m) {
+  double cost = 0.0;
+  for (std::size_t i = 0; i < current.points_m.size(); i += 2) {
+    cost += nearest(previous, transformed(xi, current.points_m[i]), cap_m).squared_distance_m2;
+  }
+  return cost;
+}
+
+}  // namespace
+
+void ScanMatcherOptions::check() const {
+  require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
+  require(positive(initial_pair_distance_m), "initial_pair_distance_m", initial_pair_distance_m,
+          "must be > 0");
+  require(positive(final_pair_distance_m) && final_pair_distance_m <= initial_pair_distance_m,
+          "final_pair_distance_m", final_pair_distance_m,
+          "must be > 0 and at most initial_pair_distance_m");
+  require(shrink_iterations >= 0, "shrink_iterations", shrink_iterations, "must be >= 0");
+  require(std::isfinite(heading_search_rad) && heading_search_rad >= 0.0 && heading_search_rad <= kPi,
+          "heading_search_rad", heading_search_rad, "must be in [0, pi]");
+  require(positive(heading_search_step_rad), "heading_search_step_rad", heading_search_step_rad,
+          "must be > 0");
+  require(normal_neighbours >= 1, "normal_neighbours", normal_neighbours, "must be >= 1");
+  require(positive(normal_max_distance_m), "normal_max_distance_m", normal_max_distance_m, "must be > 0");
+  require(positive(normal_max_residual_m), "normal_max_residual_m", normal_max_residual_m, "must be > 0");
+  require(positive(point_sigma_m), "point_sigma_m", point_sigma_m, "must be > 0");
+  require(positive(robust_scale_m), "robust_scale_m", robust_scale_m, "must be > 0");
+  require(std::isfinite(max_independent_points) && max_independent_points >= 1.0,
+          "max_independent_points", max_independent_points, "must be >= 1");
+  require(std::isfinite(min_paired_fraction) && min_paired_fraction >= 0.0 && min_paired_fraction <= 1.0,
+          "min_paired_fraction", min_paired_fraction, "must be in [0, 1]");
+  require(positive(max_odometry_mahalanobis2), "max_odometry_mahalanobis2", max_odometry_mahalanobis2,
+          "must be > 0");
+}
+
+const char* scanMatchStatusName(ScanMatchStatus status) {
+  switch (status) {
+    case ScanMatchStatus::kMatched:
+      return "matched";
+    case ScanMatchStatus::kTooFewPoints:
+      return "too_few_points";
+    case ScanMatchStatus::kTooFewPairs:
+      return "too_few_pairs";
+    case ScanMatchStatus::kFarFromOdometry:
+      return "far_from_odometry";
+    case ScanMatchStatus::kNotPositiveDefinite:
+      return "not_positive_definite";
+  }
+  return "unknown";
+}
+
+std::size_t PreparedScan::withNormals() const {
+  return static_cast<std::size_t>(
+      std::count_if(normals.begin(), normals.end(), [](const Eigen::Vector2d& n) { return !n.isZero(); }));
+}
+
+ScanMatcher::ScanMatcher(ScanMatcherOptions options) : options_(options) { options_.check(); }
+
+PreparedScan ScanMatcher::prepare(const RangeScan& scan) const {
+  // Valid readings in scan order, so that neighbours in the vector are neighbouring beams.
+  std::vector<std::size_t> beam;
+  PreparedScan prepared;
+  for (std::size_t i = 0; i < scan.readings.size(); ++i) {
+    const RangeReading& r = scan.readings[i];
+    if (!r.valid || !std::isfinite(r.range_m) || !std::isfinite(r.bearing_rad)) continue;
+    beam.push_back(i);
+    prepared.points_m.push_back(scan.pointOf(i));
+  }
+  const auto n = static_cast<std::ptrdiff_t>(prepared.points_m.size());
+  prepared.normals.assign(prepared.points_m.size(), Eigen::Vector2d::Zero());
+  const auto half = static_cast<std::ptrdiff_t>(options_.normal_neighbours);
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& centre = prepared.points_m[static_cast<std::size_t>(i)];
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    int count = 0;
+    std::vector<Eigen::Vector2d> near;
+    for (std::ptrdiff_t k = std::max<std::ptrdiff_t>(0, i - half); k <= std::min(n - 1, i + half); ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      // Neighbours in the vector may be beams apart where readings were invalid.
+      const auto beams_apart = static_cast<std::ptrdiff_t>(beam[ks] > beam[static_cast<std::size_t>(i)]
+                                                               ? beam[ks] - beam[static_cast<std::size_t>(i)]
+                                                               : beam[static_cast<std::size_t>(i)] - beam[ks]);
+      if (beams_apart > half) continue;
+      if ((prepared.points_m[ks] - centre).norm() > options_.normal_max_distance_m) continue;
+      near.push_back(prepared.points_m[ks]);
+      mean += prepared.points_m[ks];
+      ++count;
+    }
+    if (count < 3) continue;
+    mean /= count;
+    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+    for (const Eigen::Vector2d& p : near) scatter += (p - mean) * (p - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter);
+    // Smallest eigenvalue / count = mean squared residual across the fitted line.
+    if (eigen.eigenvalues()(0) / count > options_.normal_max_residual_m * options_.normal_max_residual_m) {
+      continue;
+    }
+    prepared.normals[static_cast<std::size_t>(i)] = eigen.eigenvectors().col(0).normalized();
+  }
+  return prepared;
+}
+
+ScanMatch ScanMatcher::match(const PreparedScan& previous, const PreparedScan& current,
+                             const PoseIncrement& odometry) const {
+  ScanMatch result;
+  result.increment = odometry;
+  if (current.points_m.size() < kMinPoints || previous.withNormals() < kMinPoints) return result;
+
+  const Eigen::Vector3d prior = odometry.delta.vector();
+  const Eigen::LDLT<Eigen::Matrix3d> prior_ldlt(odometry.covariance);
+  if (prior_ldlt.info() != Eigen::Success || !(prior_ldlt.vectorD().array() > 0.0).all()) {
+    throw std::invalid_argument("scan matcher: the odometry prior's covariance is not positive definite");
+  }
+  const Eigen::Matrix3d prior_information = prior_ldlt.solve(Eigen::Matrix3d::Identity());
+  auto priorDifference = [&prior](const Eigen::Vector3d& xi) {
+    Eigen::Vector3d d = xi - prior;
+    d.z() = wrapAngle(d.z());
+    return d;
+  };
+
+  Eigen::Vector3d xi = prior;
+  if (options_.heading_search_rad > 0.0) {
+    double best_cost = std::numeric_limits<double>::infinity();
+    double best_offset = 0.0;
+    const int steps = static_cast<int>(std::floor(options_.heading_search_rad / options_.heading_search_step_rad));
+    for (int k = -steps; k <= steps; ++k) {
+      const double offset = k * options_.heading_search_step_rad;
+      const Eigen::Vector3d candidate(prior.x(), prior.y(), prior.z() + offset);
+      const double cost = alignmentCost(previous, current, candidate, options_.final_pair_distance_m);
+      // Ties go to the smaller offset: the odometry is the better guess when walls agree.
+      if (cost < best_cost - 1e-12 || (cost <= best_cost + 1e-12 && std::abs(offset) < std::abs(best_offset))) {
+        best_cost = cost;
+        best_offset = offset;
+      }
+    }
+    xi.z() += best_offset;
+  }
+
+  const double inv_sigma2 = 1.0 / (options_.point_sigma_m * options_.point_sigma_m);
+  const double c2 = options_.robust_scale_m * options_.robust_scale_m;
+  Eigen::Matrix3d data_hessian = Eigen::Matrix3d::Zero();
+  double residual_sum2 = 0.0;
+  int paired = 0;
+  for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
+    const double shrink =
+        options_.shrink_iterations > 0
+            ? std::max(0.0, 1.0 - static_cast<double>(iteration) / options_.shrink_iterations)
+            : 0.0;
+    const double pair_distance =
+        options_.final_pair_distance_m + (options_.initial_pair_distance_m - options_.final_pair_distance_m) * shrink;
+    const double c = std::cos(xi.z());
+    const double s = std::sin(xi.z());
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    residual_sum2 = 0.0;
+    paired = 0;
+    for (const Eigen::Vector2d& p : current.points_m) {
+      const Eigen::Vector2d moved(c * p.x() - s * p.y() + xi.x(), s * p.x() + c * p.y() + xi.y());
+      const Pairing pair = nearest(previous, moved, pair_distance);
+      if (pair.reference < 0) continue;
+      const Eigen::Vector2d& n = previous.normals[static_cast<std::size_t>(pair.reference)];
+      const double r = n.dot(moved - previous.points_m[static_cast<std::size_t>(pair.reference)]);
+      const Eigen::Vector2d d_rotation(-s * p.x() - c * p.y(), c * p.x() - s * p.y());
+      const Eigen::Vector3d J(n.x(), n.y(), n.dot(d_rotation));
+      const double w = 1.0 / (1.0 + r * r / c2);  // Cauchy
+      H += w * J * J.transpose();
+      g += w * J * r;
+      residual_sum2 += r * r;
+      ++paired;
+    }
+    // Count at most max_independent_points points' worth of information.
+    const double scale =
+        paired > 0 ? inv_sigma2 * std::min(1.0, options_.max_independent_points / paired) : 0.0;
+    data_hessian = scale * H;
+    const Eigen::Matrix3d total = data_hessian + prior_information;
+    const Eigen::Vector3d gradient = scale * g + prior_information * priorDifference(xi);
+    const Eigen::LDLT<Eigen::Matrix3d> solver(total);
+    if (solver.info() != Eigen::Success) {
+      result.status = ScanMatchStatus::kNotPositiveDefinite;
+      return result;
+    }
+    const Eigen::Vector3d step = -solver.solve(gradient);
+    xi += step;
+    xi.z() = wrapAngle(xi.z());
+    result.iterations = iteration + 1;
+    const bool shrunk = iteration >= options_.shrink_iterations;
+    if (shrunk && step.head<2>().norm() < 1e-5 && std::abs(step.z()) < 1e-6) break;
+  }
+
+  result.paired_points = paired;
+  result.rms_residual_m = paired > 0 ? std::sqrt(residual_sum2 / paired) : 0.0;
+  if (static_cast<double>(paired) <
+      options_.min_paired_fraction * static_cast<double>(current.points_m.size())) {
+    result.status = ScanMatchStatus::kTooFewPairs;
+    return result;
+  }
+  const Eigen::Matrix3d total = data_hessian + prior_information;
+  const Eigen::LDLT<Eigen::Matrix3d> solver(total);
+  if (solver.info() != Eigen::Success || !(solver.vectorD().array() > 0.0).all()) {
+    result.status = ScanMatchStatus::kNotPositiveDefinite;
+    return result;
+  }
+  const Eigen::Vector3d difference = priorDifference(xi);
+  result.odometry_mahalanobis2 = difference.dot(prior_information * difference);
+  if (result.odometry_mahalanobis2 > options_.max_odometry_mahalanobis2) {
+    result.status = ScanMatchStatus::kFarFromOdometry;
+    return result;
+  }
+  result.status = ScanMatchStatus::kMatched;
+  result.increment.delta = Pose2::fromVector(xi);
+  Eigen::Matrix3d covariance = solver.solve(Eigen::Matrix3d::Identity());
+  result.increment.covariance = 0.5 * (covariance + covariance.transpose());
+  return result;
+}
+
+}  // namespace tankside::core
