@@ -21,3 +21,4 @@ tankside_add_benchmark(bench_laser SOURCES laser_bench.cpp LIBS tankside::core o
 tankside_add_benchmark(bench_vo SOURCES vo_bench.cpp LIBS tankside::core tankside_vo_pairs opencv_imgproc)
 add_executable(vo_accuracy vo_accuracy.cpp)
 target_link_libraries(vo_accuracy PRIVATE tankside_vo_pairs opencv_imgcodecs tankside_warnings)
+tankside_add_benchmark(bench_scan_match SOURCES scan_match_bench.cpp LIBS tankside::core)

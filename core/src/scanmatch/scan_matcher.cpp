@@ -32,20 +32,48 @@ struct Pairing {
   double squared_distance_m2 = 0.0;
 };
 
-// The nearest reference point with a normal, within max_distance_m.
 Pairing nearest(const PreparedScan& reference, const Eigen::Vector2d& p, double max_distance_m) {
-  Pairing best;
-  double best_d2 = max_distance_m * max_distance_m;
-  for (std::size_t j = 0; j < reference.points_m.size(); ++j) {
-    if (reference.normals[j].isZero()) continue;
-    const double d2 = (reference.points_m[j] - p).squaredNorm();
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best.reference = static_cast<int>(j);
-    }
+  Pairing pairing;
+  pairing.reference = reference.nearestWithNormal(p, max_distance_m, &pairing.squared_distance_m2);
+  return pairing;
+}
+
+// Cells of the nearest-point grid: about the final pairing distance, so a query touches a
+// few cells; a scan reaching 80 m in every direction needs 320 x 320 of them.
+constexpr double kGridCellM = 0.5;
+
+PointGrid buildGrid(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& normals) {
+  PointGrid grid;
+  grid.cell_m = kGridCellM;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (normals[i].isZero()) continue;
+    lo = lo.cwiseMin(points[i]);
+    hi = hi.cwiseMax(points[i]);
   }
-  best.squared_distance_m2 = best_d2;
-  return best;
+  if (!(lo.x() <= hi.x())) return grid;  // no point with a normal
+  grid.origin_m = lo;
+  grid.columns = static_cast<int>(std::floor((hi.x() - lo.x()) / grid.cell_m)) + 1;
+  grid.rows = static_cast<int>(std::floor((hi.y() - lo.y()) / grid.cell_m)) + 1;
+  const auto cells = static_cast<std::size_t>(grid.columns) * static_cast<std::size_t>(grid.rows);
+  std::vector<int> cell_of(points.size(), -1);
+  grid.cell_start.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (normals[i].isZero()) continue;
+    const int cx = static_cast<int>((points[i].x() - lo.x()) / grid.cell_m);
+    const int cy = static_cast<int>((points[i].y() - lo.y()) / grid.cell_m);
+    cell_of[i] = cy * grid.columns + cx;
+    ++grid.cell_start[static_cast<std::size_t>(cell_of[i]) + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) grid.cell_start[c + 1] += grid.cell_start[c];
+  grid.point_indices.assign(static_cast<std::size_t>(grid.cell_start[cells]), -1);
+  std::vector<int> fill(grid.cell_start.begin(), grid.cell_start.end() - 1);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (cell_of[i] < 0) continue;
+    grid.point_indices[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] = static_cast<int>(i);
+  }
+  return grid;
 }
 
 Eigen::Vector2d transformed(const Eigen::Vector3d& xi, const Eigen::Vector2d& p) {
@@ -112,6 +140,39 @@ std::size_t PreparedScan::withNormals() const {
       std::count_if(normals.begin(), normals.end(), [](const Eigen::Vector2d& n) { return !n.isZero(); }));
 }
 
+int PreparedScan::nearestWithNormal(const Eigen::Vector2d& p, double max_distance_m,
+                                    double* squared_distance_m2) const {
+  int best = -1;
+  double best_d2 = max_distance_m * max_distance_m;
+  if (grid.columns > 0) {
+    const auto cellRange = [&](double v, double origin, int count, int* first, int* last) {
+      *first = std::max(0, static_cast<int>(std::floor((v - max_distance_m - origin) / grid.cell_m)));
+      *last = std::min(count - 1, static_cast<int>(std::floor((v + max_distance_m - origin) / grid.cell_m)));
+    };
+    int x0 = 0;
+    int x1 = 0;
+    int y0 = 0;
+    int y1 = 0;
+    cellRange(p.x(), grid.origin_m.x(), grid.columns, &x0, &x1);
+    cellRange(p.y(), grid.origin_m.y(), grid.rows, &y0, &y1);
+    for (int cy = y0; cy <= y1; ++cy) {
+      for (int cx = x0; cx <= x1; ++cx) {
+        const auto cell = static_cast<std::size_t>(cy * grid.columns + cx);
+        for (int k = grid.cell_start[cell]; k < grid.cell_start[cell + 1]; ++k) {
+          const int j = grid.point_indices[static_cast<std::size_t>(k)];
+          const double d2 = (points_m[static_cast<std::size_t>(j)] - p).squaredNorm();
+          if (d2 < best_d2) {
+            best_d2 = d2;
+            best = j;
+          }
+        }
+      }
+    }
+  }
+  if (squared_distance_m2 != nullptr) *squared_distance_m2 = best_d2;
+  return best;
+}
+
 ScanMatcher::ScanMatcher(ScanMatcherOptions options) : options_(options) { options_.check(); }
 
 PreparedScan ScanMatcher::prepare(const RangeScan& scan) const {
@@ -155,6 +216,7 @@ PreparedScan ScanMatcher::prepare(const RangeScan& scan) const {
     }
     prepared.normals[static_cast<std::size_t>(i)] = eigen.eigenvectors().col(0).normalized();
   }
+  prepared.grid = buildGrid(prepared.points_m, prepared.normals);
   return prepared;
 }
 

@@ -162,6 +162,31 @@ TEST(ScanMatcher, PreparedNormalsAreThoseOfTheWalls) {
   EXPECT_GT(scan.withNormals(), scan.points_m.size() * 8 / 10);
 }
 
+TEST(ScanMatcher, TheGridFindsTheNearestPointAsAFullSearchDoes) {
+  const ScanMatcher matcher{ScanMatcherOptions{}};
+  std::mt19937_64 rng(18);
+  const PreparedScan scan = matcher.prepare(castScan(office(), Pose2(2.0, 1.5, 0.7), denseLayout(), 0.01, 0.0, rng));
+  std::uniform_real_distribution<double> coordinate(-3.0, 9.0);
+  for (int query = 0; query < 2000; ++query) {
+    const Eigen::Vector2d p(coordinate(rng), coordinate(rng));
+    const double radius = query % 2 == 0 ? 0.25 : 1.3;
+    int expected = -1;
+    double expected_d2 = radius * radius;
+    for (std::size_t j = 0; j < scan.points_m.size(); ++j) {
+      const double d2 = (scan.points_m[j] - p).squaredNorm();
+      if (!scan.normals[j].isZero() && d2 < expected_d2) {
+        expected_d2 = d2;
+        expected = static_cast<int>(j);
+      }
+    }
+    double d2 = 0.0;
+    ASSERT_EQ(scan.nearestWithNormal(p, radius, &d2), expected) << p.transpose() << " within " << radius;
+    if (expected >= 0) {
+      EXPECT_DOUBLE_EQ(d2, expected_d2);
+    }
+  }
+}
+
 TEST(ScanMatcher, RefusesABadPriorAndBadOptions) {
   const ScanMatcher matcher{ScanMatcherOptions{}};
   std::mt19937_64 rng(17);

@@ -61,11 +61,24 @@ struct ScanMatcherOptions {
   void check() const;
 };
 
+// The points that have a normal, bucketed in square cells, for nearest-point queries.
+struct PointGrid {
+  double cell_m = 0.5;
+  Eigen::Vector2d origin_m = Eigen::Vector2d::Zero();  // corner of cell (0, 0)
+  int columns = 0;
+  int rows = 0;
+  std::vector<int> cell_start;  // columns * rows + 1 offsets into point_indices
+  std::vector<int> point_indices;
+};
+
 // A scan's valid points and, where its surface is locally straight, their normals.
 struct PreparedScan {
   std::vector<Eigen::Vector2d> points_m;
   std::vector<Eigen::Vector2d> normals;  // zero where the point has no normal
+  PointGrid grid;
   std::size_t withNormals() const;
+  // The nearest point with a normal within max_distance_m of p, or -1.
+  int nearestWithNormal(const Eigen::Vector2d& p, double max_distance_m, double* squared_distance_m2) const;
 };
 
 enum class ScanMatchStatus {
