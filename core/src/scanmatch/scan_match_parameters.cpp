@@ -32,6 +32,8 @@ void defineScanMatchParameters(ParameterRegistry& r) {
                                "(neighbouring residuals share the wall and the reference's noise)"));
   r.define(ParameterSpec::real("scanmatch.min_paired_fraction", d.min_paired_fraction, "", 0.0, 1.0,
                                "a match pairing fewer of the current scan's points is refused"));
+  r.define(ParameterSpec::integer("scanmatch.min_pairs", d.min_pairs, "", 3, 100000,
+                                  "a match pairing fewer points is refused"));
   r.define(ParameterSpec::real("scanmatch.max_odometry_mahalanobis2", d.max_odometry_mahalanobis2, "", 0.1,
                                1e6,
                                "a match farther from the odometry (squared Mahalanobis distance, 3 "
@@ -53,6 +55,7 @@ ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& r) {
   o.robust_scale_m = r.real("scanmatch.robust_scale_m");
   o.max_independent_points = r.real("scanmatch.max_independent_points");
   o.min_paired_fraction = r.real("scanmatch.min_paired_fraction");
+  o.min_pairs = static_cast<int>(r.integer("scanmatch.min_pairs"));
   o.max_odometry_mahalanobis2 = r.real("scanmatch.max_odometry_mahalanobis2");
   o.check();
   return o;

@@ -115,6 +115,7 @@ void ScanMatcherOptions::check() const {
           "max_independent_points", max_independent_points, "must be >= 1");
   require(std::isfinite(min_paired_fraction) && min_paired_fraction >= 0.0 && min_paired_fraction <= 1.0,
           "min_paired_fraction", min_paired_fraction, "must be in [0, 1]");
+  require(min_pairs >= 3, "min_pairs", min_pairs, "must be >= 3");
   require(positive(max_odometry_mahalanobis2), "max_odometry_mahalanobis2", max_odometry_mahalanobis2,
           "must be > 0");
 }
@@ -309,8 +310,8 @@ ScanMatch ScanMatcher::match(const PreparedScan& previous, const PreparedScan& c
 
   result.paired_points = paired;
   result.rms_residual_m = paired > 0 ? std::sqrt(residual_sum2 / paired) : 0.0;
-  if (static_cast<double>(paired) <
-      options_.min_paired_fraction * static_cast<double>(current.points_m.size())) {
+  if (paired < options_.min_pairs ||
+      static_cast<double>(paired) < options_.min_paired_fraction * static_cast<double>(current.points_m.size())) {
     result.status = ScanMatchStatus::kTooFewPairs;
     return result;
   }

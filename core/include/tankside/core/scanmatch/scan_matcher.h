@@ -51,8 +51,11 @@ struct ScanMatcherOptions {
   // Neighbouring residuals are not independent (the same wall, the same reference points):
   // the scans' information is counted as if at most this many points were independent.
   double max_independent_points = 30.0;
-  // A match must pair at least this share of the current scan's valid points ...
-  double min_paired_fraction = 0.3;
+  // A match must pair at least this share of the current scan's valid points (turning into a
+  // room leaves about a quarter of the view shared with the corridor before) and at least
+  // min_pairs points ...
+  double min_paired_fraction = 0.2;
+  int min_pairs = 20;
   // ... and end within this squared Mahalanobis distance of the odometry (3 degrees of
   // freedom; 21.1 is the 0.9999 chi-square quantile).
   double max_odometry_mahalanobis2 = 21.1;
@@ -84,7 +87,7 @@ struct PreparedScan {
 enum class ScanMatchStatus {
   kMatched,
   kTooFewPoints,       // a scan has fewer than 10 points (with normals, for the previous one)
-  kTooFewPairs,        // fewer than min_paired_fraction of the points found a partner
+  kTooFewPairs,        // fewer than min_paired_fraction or min_pairs points found a partner
   kFarFromOdometry,    // the match ended outside the odometry's max_odometry_mahalanobis2
   kNotPositiveDefinite // the Hessian was singular (no prior information and no walls)
 };
