@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../../support/cli_run.h"
+#include "../features/synthetic_scan.h"
 #include "cli_app.h"
 #include "tankside/core/model/angle.h"
 #include "tankside/core/slam/range_bearing_model.h"
@@ -17,6 +19,19 @@ namespace {
 
 namespace fs = std::filesystem;
 using core::Pose2;
+
+// This test's own directory below the build tree (tests run in parallel processes), emptied
+// when the test first asks for it.
+fs::path testDirectory() {
+  static std::string test;
+  static fs::path directory;
+  const std::string current = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  if (current != test) {
+    test = current;
+    directory = freshDirectory("slam_cli_" + current);
+  }
+  return directory;
+}
 
 struct SlamRun {
   int code;
@@ -37,7 +52,7 @@ SlamRun slam(const std::vector<std::string>& args) {
 
 // A robot driving a circle among 8 landmarks, with odom_vw, sightings with ids, and truth.
 fs::path writeCircleLog(bool with_truth, bool with_landmarks, unsigned seed) {
-  const fs::path path = fs::temp_directory_path() /
+  const fs::path path = testDirectory() /
                         ("tankside_circle_" + std::to_string(with_truth) + std::to_string(with_landmarks) + "_" +
                          std::to_string(seed) + ".rblog");
   std::ofstream out(path);
@@ -88,8 +103,8 @@ TEST(SlamCommand, EkfBeatsDeadReckoningOnACircle) {
 
 TEST(SlamCommand, WritesTrajectoryAndMapCsv) {
   const fs::path log = writeCircleLog(true, true, 2);
-  const fs::path trajectory = fs::temp_directory_path() / "tankside_slam_cli_traj.csv";
-  const fs::path map = fs::temp_directory_path() / "tankside_slam_cli_map.csv";
+  const fs::path trajectory = testDirectory() / "tankside_slam_cli_traj.csv";
+  const fs::path map = testDirectory() / "tankside_slam_cli_map.csv";
   const SlamRun r = slam({log.string(), "--filter", "ekf", "--known-ids", "--init-from-truth", "--trajectory",
                       trajectory.string(), "--map", map.string()});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -132,12 +147,72 @@ TEST(SlamCommand, WithoutObservationsItStillRuns) {
 }
 
 TEST(SlamCommand, MalformedLogStopsWithFileAndLine) {
-  const fs::path log = fs::temp_directory_path() / "tankside_slam_cli_bad.rblog";
+  const fs::path log = testDirectory() / "tankside_slam_cli_bad.rblog";
   std::ofstream(log) << "# rblog 1\n0 odom_vw 0.1 0\n1 landmark 2.0\n";
   const SlamRun r = slam({log.string(), "--filter", "ekf"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find(log.string() + ":3: landmark: expected 2 or 3 fields, got 1"), std::string::npos) << r.err;
   fs::remove(log);
+}
+
+// A robot driving laps of an office with a 180-beam scanner, its odometry turning 2 degrees
+// too far per metre.
+fs::path writeDenseScanLog() {
+  const fs::path path = testDirectory() / "dense.rblog";
+  std::ofstream out(path);
+  out.precision(10);
+  out << "# rblog 1\n";
+  const std::vector<core::testing::Wall> walls = {{{0, 0}, {8, 0}}, {{8, 0}, {8, 5}}, {{8, 5}, {0, 5}},
+                                                  {{0, 5}, {0, 0}}, {{3, 2}, {5, 2}}, {{5, 2}, {5, 3}},
+                                                  {{5, 3}, {3, 3}}, {{3, 3}, {3, 2}}};
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const core::testing::BeamLayout layout = core::testing::denseLayout();
+  Pose2 truth(1.0, 1.0, 0.0);
+  double t = 0.0;
+  const auto step = [&](const Pose2& delta) {
+    truth = truth * delta;
+    t += 0.5;
+    out << t << " odom_delta " << delta.x() + 0.005 * n(rng) << " " << delta.y() << " "
+        << delta.theta() + 0.035 * delta.x() + 0.003 * n(rng) << "\n";
+    const core::RangeScan scan = core::testing::castScan(walls, truth, layout, 0.01, 0.0, rng, false);
+    out << t << " scan " << layout.angle_min_rad << " " << layout.increment_rad << " " << layout.max_range_m;
+    for (const core::RangeReading& r : scan.readings) out << " " << (r.valid ? r.range_m : 0.0);
+    out << "\n" << t << " truth " << truth.x() << " " << truth.y() << " " << truth.theta() << "\n";
+  };
+  out << t << " truth " << truth.x() << " " << truth.y() << " " << truth.theta() << "\n";
+  for (int lap = 0; lap < 2; ++lap) {
+    for (int side = 0; side < 4; ++side) {
+      for (int k = 0; k < (side % 2 == 0 ? 12 : 6); ++k) step(Pose2(0.5, 0.0, 0.0));
+      for (int k = 0; k < 3; ++k) step(Pose2(0.0, 0.0, core::kPi / 6));
+    }
+  }
+  return path;
+}
+
+TEST(SlamCommand, DenseScansAreMatchedForTheMotionBetweenThem) {
+  const fs::path log = writeDenseScanLog();
+  const SlamRun matched = slam({log.string(), "--filter", "deadreckon", "--init-from-truth"});
+  const SlamRun odometry =
+      slam({log.string(), "--filter", "deadreckon", "--init-from-truth", "--set", "slam.scan_matching=false"});
+  ASSERT_EQ(matched.code, 0) << matched.err;
+  ASSERT_EQ(odometry.code, 0) << odometry.err;
+  // 96 scans, 95 matches, and none refused in a room whose walls are all in view.
+  EXPECT_EQ(matched.json["scan_matching"]["matched"], 95);
+  EXPECT_EQ(matched.json["scan_matching"]["refused"], 0);
+  EXPECT_FALSE(odometry.json.contains("scan_matching"));
+  const double matched_max = matched.json["max_error_m"];
+  const double odometry_max = odometry.json["max_error_m"];
+  // The odometry's bias leaks through its prior a little (the walls outweigh it about 20 to
+  // 1 in heading), so the matched track drifts too, but ten times less.
+  EXPECT_LT(matched_max, 0.3);
+  EXPECT_LT(matched_max * 10.0, odometry_max) << "matched " << matched_max << " m vs odometry " << odometry_max << " m";
+  // The corners of the room and the pillar take the drift out.
+  const SlamRun ekf = slam({log.string(), "--filter", "ekf", "--init-from-truth"});
+  ASSERT_EQ(ekf.code, 0) << ekf.err;
+  EXPECT_LT(ekf.json["max_error_m"].get<double>(), 0.2);
+  EXPECT_LT(ekf.json["ate_rmse_m"].get<double>() * 2.0, matched.json["ate_rmse_m"].get<double>());
+  EXPECT_GE(ekf.json["landmarks"].get<int>(), 6);
 }
 
 TEST(SlamCommand, UsageErrors) {
