@@ -9,7 +9,11 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_output.h"
+
 namespace {
+using tankside::testing::testOutputDirectory;
+
 
 namespace fs = std::filesystem;
 
@@ -78,7 +82,7 @@ TEST(Layering, DetectorRecognisesEachFamily) {
 }
 
 TEST(Layering, DetectorFindsAViolationInAFile) {
-  const fs::path dir = fs::temp_directory_path() / "tankside_layering_probe";
+  const fs::path dir = testOutputDirectory() / "layering_probe";
   fs::create_directories(dir / "src");
   std::ofstream(dir / "src" / "bad.cpp") << "#include <vector>\n#include <QString>\n";
   const auto found = violations(dir, kQt | kVtk | kZmq);

@@ -6,12 +6,16 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "../support/test_output.h"
 #include <nlohmann/json.hpp>
 
 #include "tankside/core/version.h"
 
 namespace tankside::cli {
 namespace {
+using tankside::testing::testOutputDirectory;
+
 
 struct Result {
   int code;
@@ -72,7 +76,7 @@ TEST(CliParams, BadValueIsBadInputWithAReason) {
 }
 
 TEST(CliParams, BadPresetNamesFileAndLine) {
-  const auto path = std::filesystem::temp_directory_path() / "tankside_cli_bad.yaml";
+  const auto path = testOutputDirectory() / "cli_bad.yaml";
   std::ofstream(path) << "log:\n  level: debug\n  colour: red\n";
   const Result r = run({"params", "--params", path.string()});
   EXPECT_EQ(r.code, 1);
@@ -81,7 +85,7 @@ TEST(CliParams, BadPresetNamesFileAndLine) {
 }
 
 TEST(CliParams, SaveWritesALoadablePreset) {
-  const auto path = std::filesystem::temp_directory_path() / "tankside_cli_saved.yaml";
+  const auto path = testOutputDirectory() / "cli_saved.yaml";
   ASSERT_EQ(run({"params", "--set", "log.level=error", "--save", path.string()}).code, 0);
   const Result r = run({"params", "--params", path.string()});
   ASSERT_EQ(r.code, 0) << r.err;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli_app.h"
+#include "test_output.h"
 
 namespace tankside::cli {
 
@@ -25,7 +26,7 @@ inline Result run(const std::vector<std::string>& args) {
 
 // An empty directory for one test's files, below the build tree.
 inline std::filesystem::path freshDirectory(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(TANKSIDE_BINARY_DIR) / "test-output" / name;
+  const std::filesystem::path dir = tankside::testing::testOutputDirectory() / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -5,8 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include "../../support/test_output.h"
+
 namespace tankside::core {
 namespace {
+using tankside::testing::testOutputDirectory;
+
 
 class PresetFile : public ::testing::Test {
  protected:
@@ -72,7 +76,7 @@ TEST_F(PresetFile, SyntaxErrorsCarryTheLine) {
 }
 
 TEST_F(PresetFile, FailedLoadAppliesNothing) {
-  const auto path = std::filesystem::temp_directory_path() / "tankside_preset_partial.yaml";
+  const auto path = testOutputDirectory() / "preset_partial.yaml";
   std::ofstream(path) << "laser.segments: 40\nlaser.baseline_m: 7\n";
   EXPECT_THROW(loadPresetFile(r_, path), PresetError);
   EXPECT_EQ(r_.integer("laser.segments"), 23);
@@ -96,7 +100,7 @@ TEST_F(PresetFile, SaveThenLoadRoundTripsEveryValue) {
              {"station.title", std::string("Pool # 2 \"deep\" \\ end")},
              {"sim.camera.k1", -0.125}});
   const auto before = r_.values();
-  const auto path = std::filesystem::temp_directory_path() / "tankside_preset_roundtrip.yaml";
+  const auto path = testOutputDirectory() / "preset_roundtrip.yaml";
   savePresetFile(r_, path);
   r_.resetToDefaults();
   ASSERT_NE(r_.values(), before);
