@@ -196,5 +196,22 @@ TEST(SlamRunner, OdometryWaitsForTheNextDenseScan) {
   EXPECT_NEAR(runner.filter().pose().theta(), third.theta(), degreesToRadians(0.5));
 }
 
+TEST(SlamRunner, OdometryWithoutNoiseIsAPriorTheMatchCanUse) {
+  const std::vector<Wall> walls = {{{0, 0}, {6, 0}}, {{6, 0}, {6, 4}}, {{6, 4}, {0, 4}}, {{0, 4}, {0, 0}}};
+  std::mt19937_64 rng(8);
+  SlamRunOptions options = defaults();
+  options.filter = "deadreckon";
+  options.odometry = OdometryNoise{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const Pose2 start(1.5, 1.0, 0.3);
+  SlamRunner runner(options, start, false);
+  runner.process(RangeScanEvent{at(0.5), testing::castScan(walls, start, testing::denseLayout(), 0.01, 0.0, rng, false)});
+  runner.process(PoseDeltaOdometry{at(1.0), Pose2(0.2, 0.0, 0.0)});
+  runner.process(RangeScanEvent{at(1.0), testing::castScan(walls, start * Pose2(0.2, 0.0, 0.0), testing::denseLayout(),
+                                                             0.01, 0.0, rng, false)});
+  ASSERT_TRUE(runner.lastScanMatch());
+  EXPECT_TRUE(runner.lastScanMatch()->matched()) << scanMatchStatusName(runner.lastScanMatch()->status);
+  EXPECT_TRUE(runner.filter().pose().isApprox(start * Pose2(0.2, 0.0, 0.0), 1e-4));
+}
+
 }  // namespace
 }  // namespace tankside::core
