@@ -132,7 +132,9 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   result["observations_used"] = counts.observations_used;
   result["observations_rejected"] = counts.observations_rejected;
   if (counts.scans_matched + counts.scan_matches_refused > 0) {
-    result["scan_matching"] = {{"matched", counts.scans_matched}, {"refused", counts.scan_matches_refused}};
+    result["scan_matching"] = {{"matched", counts.scans_matched},
+                               {"refused", counts.scan_matches_refused},
+                               {"runtime_s", runner.scanMatchingSeconds()}};
   }
   if (source.isMissionLog()) {
     const core::PerceptionCounts& p = pipeline.perception().counts();

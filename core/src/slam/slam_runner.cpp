@@ -195,7 +195,11 @@ void SlamRunner::process(const SensorEvent& event) {
 }
 
 void SlamRunner::matchDenseScan(const RangeScan& scan) {
-  PreparedScan prepared = scan_matcher_.prepare(scan);
+  PreparedScan prepared;
+  {
+    const Stopwatch watch(scan_matching_seconds_);
+    prepared = scan_matcher_.prepare(scan);
+  }
   if (previous_dense_scan_) {
     // Without odometry since the last scan, the match alone within a broad prior.
     PoseIncrement prior;
@@ -211,13 +215,14 @@ void SlamRunner::matchDenseScan(const RangeScan& scan) {
     }
     ScanMatch match;
     {
-      const Stopwatch watch(filter_seconds_);
+      const Stopwatch watch(scan_matching_seconds_);
       match = scan_matcher_.match(*previous_dense_scan_, prepared, prior);
-      // A refused match leaves the odometry as it was; with none, the robot stays put.
-      if (match.matched() || held_odometry_) {
-        filter_->predict(match.increment);
-        ++counts_.predictions;
-      }
+    }
+    // A refused match leaves the odometry as it was; with none, the robot stays put.
+    if (match.matched() || held_odometry_) {
+      const Stopwatch watch(filter_seconds_);
+      filter_->predict(match.increment);
+      ++counts_.predictions;
     }
     ++(match.matched() ? counts_.scans_matched : counts_.scan_matches_refused);
     last_scan_match_ = match;

@@ -47,6 +47,8 @@ class SlamRunner {
   const std::optional<ScanMatch>& lastScanMatch() const { return last_scan_match_; }
   // Wall time spent inside the filter's predict and correct calls.
   double filterSeconds() const { return filter_seconds_; }
+  // Wall time spent preparing and matching dense scans (not in filterSeconds()).
+  double scanMatchingSeconds() const { return scan_matching_seconds_; }
 
  private:
   void advanceTo(double t_s);  // applies due delayed velocities, then predicts to t_s
@@ -73,6 +75,7 @@ class SlamRunner {
   std::vector<TruthSample> truth_;
   SlamRunCounts counts_;
   double filter_seconds_ = 0.0;
+  double scan_matching_seconds_ = 0.0;
 
   std::optional<double> last_t_s_;
   struct HeldVelocity {
