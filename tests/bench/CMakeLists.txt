@@ -22,3 +22,6 @@ tankside_add_benchmark(bench_vo SOURCES vo_bench.cpp LIBS tankside::core tanksid
 add_executable(vo_accuracy vo_accuracy.cpp)
 target_link_libraries(vo_accuracy PRIVATE tankside_vo_pairs opencv_imgcodecs tankside_warnings)
 tankside_add_benchmark(bench_scan_match SOURCES scan_match_bench.cpp LIBS tankside::core)
+# Dense scan matching against a real log's truth (a measurement program, see its header).
+add_executable(scan_match_accuracy scan_match_accuracy.cpp)
+target_link_libraries(scan_match_accuracy PRIVATE tankside::core tankside_warnings)
