@@ -21,3 +21,7 @@ tankside_add_benchmark(bench_laser SOURCES laser_bench.cpp LIBS tankside::core o
 tankside_add_benchmark(bench_vo SOURCES vo_bench.cpp LIBS tankside::core tankside_vo_pairs opencv_imgproc)
 add_executable(vo_accuracy vo_accuracy.cpp)
 target_link_libraries(vo_accuracy PRIVATE tankside_vo_pairs opencv_imgcodecs tankside_warnings)
+# The visual odometry's measured turn against the simulator's frame truth (see its header).
+add_executable(vo_rotation_accuracy vo_rotation_accuracy.cpp)
+target_link_libraries(vo_rotation_accuracy PRIVATE tankside::core tankside_warnings)
+target_compile_definitions(vo_rotation_accuracy PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,6 @@
 #include "tankside/core/log/event_codec.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
@@ -149,6 +150,10 @@ EncodedEvent encodeEvent(const SensorEvent& event, const ImageEncoding& encoding
               for (int c = 0; c < 2; ++c) m.add_covariance_m2(e.covariance_m2(r, c));
             }
           }
+          if (e.rotation_rad) {
+            m.set_dtheta_rad(*e.rotation_rad);
+            m.set_dtheta_variance_rad2(e.rotation_variance_rad2);
+          }
           return finish(kTranslationOdometryTopic, m);
         } else if constexpr (std::is_same_v<T, LandmarkSightings>) {
           tankside::LandmarkSightings m;
@@ -256,6 +261,15 @@ DecodedEvent decodeEvent(const std::string& schema_name, const std::string& topi
     if (m.covariance_m2_size() == 4) {
       e.covariance_m2 << m.covariance_m2(0), m.covariance_m2(1), m.covariance_m2(2),
           m.covariance_m2(3);
+    }
+    if (m.has_dtheta_rad()) {
+      if (!std::isfinite(m.dtheta_rad()) || !(m.dtheta_variance_rad2() >= 0.0) ||
+          !std::isfinite(m.dtheta_variance_rad2())) {
+        result.why = "visual odometry turn or its variance is not finite and >= 0";
+        return result;
+      }
+      e.rotation_rad = m.dtheta_rad();
+      e.rotation_variance_rad2 = m.dtheta_variance_rad2();
     }
     result.event = e;
   } else if (schema_name == "tankside.LandmarkSightings") {

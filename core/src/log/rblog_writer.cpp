@@ -37,6 +37,7 @@ bool RblogWriter::write(const SensorEvent& event, std::string* why) {
     const Pose2& p = d->previous_from_current;
     out_ << t << " odom_delta " << n(p.x()) << " " << n(p.y()) << " " << n(p.theta()) << "\n";
   } else if (const auto* v = std::get_if<TranslationOdometry>(&event)) {
+    // rblog `vo` is a translation only (formats.md): a measured turn is not written.
     out_ << t << " vo " << n(v->delta_m.x()) << " " << n(v->delta_m.y()) << "\n";
   } else if (const auto* h = std::get_if<HeadingMeasurement>(&event)) {
     out_ << t << " heading " << n(h->heading_rad) << "\n";

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/LU>
+
 namespace tankside::core {
 
 BodyMotion bodyMotionFromShift(const ShiftEstimate& shift, const VoOptions& options) {
@@ -11,6 +13,12 @@ BodyMotion bodyMotionFromShift(const ShiftEstimate& shift, const VoOptions& opti
   BodyMotion motion;
   motion.delta_m = m * Eigen::Vector2d(shift.du_px, shift.dv_px);
   motion.covariance_m2 = m * shift.covariance_px2 * m.transpose();
+  if (options.method == VoMethod::kRefined) {
+    // A floor point p (body) is seen at -(1/c) A^-1 p in the image, A = body_from_image, so
+    // the vehicle's turn by phi turns the image by A^-1 R(-phi) A = R(-det(A) phi).
+    motion.rotation_rad = -options.axes.body_from_image.determinant() * shift.dtheta_rad;
+    motion.rotation_variance_rad2 = shift.dtheta_variance_rad2;
+  }
   return motion;
 }
 

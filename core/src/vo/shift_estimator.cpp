@@ -197,6 +197,8 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   estimate.covariance_px2 =
       jacobian * refinement.covariance * jacobian.transpose() +
       Eigen::Matrix2d::Identity() * (options.min_shift_sigma_px * options.min_shift_sigma_px);
+  estimate.dtheta_variance_rad2 =
+      refinement.covariance(2, 2) + options.min_rotation_sigma_rad * options.min_rotation_sigma_rad;
   estimate.valid = true;
   return estimate;
 }

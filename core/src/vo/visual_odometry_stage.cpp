@@ -59,7 +59,8 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
 
   std::optional<TranslationOdometry> odometry;
   if (last_.shift.valid) {
-    odometry = TranslationOdometry{frame.header, last_.motion.delta_m, last_.motion.covariance_m2};
+    odometry = TranslationOdometry{frame.header, last_.motion.delta_m, last_.motion.covariance_m2,
+                                   last_.motion.rotation_rad, last_.motion.rotation_variance_rad2};
     per_frame_px_ = Eigen::Vector2d(last_.shift.du_px, last_.shift.dv_px) / (reference_age_ + 1);
     ++counts_.increments;
   } else {

@@ -66,6 +66,7 @@ void VoOptions::check() const {
   requireRange(refine_stride_px, 1, 16, "refine_stride_px");
   requireRange(max_refine_iterations, 1, 100, "max_refine_iterations");
   requireRange(min_shift_sigma_px, 0.0, 100.0, "min_shift_sigma_px");
+  requireRange(min_rotation_sigma_rad, 0.0, 1.0, "min_rotation_sigma_rad");
   requireRange(max_reference_age, 1, 1000, "max_reference_age");
   const Eigen::Matrix2d m = axes.body_from_image;
   if (std::abs(std::abs(m.determinant()) - 1.0) > 1e-9) {

@@ -53,6 +53,8 @@ void defineVoParameters(ParameterRegistry& r) {
                                   "refined: most Gauss-Newton steps of the sub-pixel alignment"));
   r.define(ParameterSpec::real("vo.min_shift_sigma_px", d.min_shift_sigma_px, "px", 0.0, 100.0,
                                "refined: floor of each shift's reported sigma (model error)"));
+  r.define(ParameterSpec::real("vo.min_rotation_sigma_rad", d.min_rotation_sigma_rad, "rad", 0.0, 1.0,
+                               "refined: floor of each rotation's reported sigma (model error)"));
   r.define(
       ParameterSpec::flag("vo.predict_template", d.predict_template,
                           "refined: take the template where the last motion says it will be seen"));
@@ -79,6 +81,7 @@ VoOptions voOptionsFrom(const ParameterRegistry& r) {
   o.refine_stride_px = static_cast<int>(r.integer("vo.refine_stride_px"));
   o.max_refine_iterations = static_cast<int>(r.integer("vo.max_refine_iterations"));
   o.min_shift_sigma_px = r.real("vo.min_shift_sigma_px");
+  o.min_rotation_sigma_rad = r.real("vo.min_rotation_sigma_rad");
   o.predict_template = r.flag("vo.predict_template");
   o.max_reference_age = static_cast<int>(r.integer("vo.max_reference_age"));
   o.check();

@@ -52,6 +52,10 @@ TEST(MissionLog, EveryEventKindRoundTrips) {
   TranslationOdometry vo{at(1.0, 4)};
   vo.delta_m = {0.1 / 3.0, -1e-7};
   vo.covariance_m2 << 1e-4, 2e-6, 2e-6, 3e-4;
+  vo.rotation_rad = -0.0123;
+  vo.rotation_variance_rad2 = 4e-8;
+  TranslationOdometry vo_without_turn{at(1.05, 11)};
+  vo_without_turn.delta_m = {0.002, 0.0};
   GroundTruthLandmark truth_lm{at(0.0)};
   truth_lm.id = 12;
   truth_lm.position_m = {1.25, -3.5};
@@ -62,6 +66,7 @@ TEST(MissionLog, EveryEventKindRoundTrips) {
       VelocityOdometry{at(0.4, 6), 0.3, -0.123456789012345},
       PoseDeltaOdometry{at(0.5, 7), Pose2(0.01, -0.002, 0.3)},
       vo,
+      vo_without_turn,
       sightings,
       RangeScanEvent{at(2.0, 8), RangeScan::fromEvenBeams(-0.5, 0.25, 8.0, {1.0, 0.0, 7.5})},
       PilotCommand{at(2.1, 9), 0.5, -0.25, 1.0},
@@ -111,6 +116,8 @@ TEST(MissionLog, EveryEventKindRoundTrips) {
           } else if constexpr (std::is_same_v<T, TranslationOdometry>) {
             EXPECT_EQ(got.delta_m, want.delta_m);
             EXPECT_EQ(got.covariance_m2, want.covariance_m2);
+            EXPECT_EQ(got.rotation_rad, want.rotation_rad);
+            EXPECT_EQ(got.rotation_variance_rad2, want.rotation_variance_rad2);
           } else if constexpr (std::is_same_v<T, LandmarkSightings>) {
             ASSERT_EQ(got.sightings.size(), 2u);
             EXPECT_EQ(got.sightings[0].id, 7);

@@ -62,6 +62,23 @@ TEST(RblogWriter, RoundTripsEveryRecordKindExactly) {
   EXPECT_EQ(std::get<GroundTruthLandmark>(back[0]).position_m, truth_lm.position_m);
 }
 
+TEST(RblogWriter, VisualOdometryStaysATranslationInRblog) {
+  // rblog `vo` has no field for the turn (formats.md): the record keeps its two fields.
+  TranslationOdometry vo{at(1.0)};
+  vo.delta_m = {0.25, -0.5};
+  vo.rotation_rad = 0.01;
+  vo.rotation_variance_rad2 = 1e-8;
+  std::ostringstream out;
+  RblogWriter writer(out, {});
+  ASSERT_TRUE(writer.write(vo));
+  EXPECT_NE(out.str().find("1 vo 0.25 -0.5\n"), std::string::npos) << out.str();
+  std::istringstream in(out.str());
+  RblogReader reader(in, "vo");
+  const auto back = reader.next();
+  ASSERT_TRUE(back.has_value());
+  EXPECT_FALSE(std::get<TranslationOdometry>(*back).rotation_rad.has_value());
+}
+
 TEST(RblogWriter, RefusesWhatRblogCannotHold) {
   std::ostringstream out;
   RblogWriter writer(out);

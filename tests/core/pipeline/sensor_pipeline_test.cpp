@@ -5,6 +5,8 @@
 #include "../sim/sim_test_scenarios.h"
 #include "tankside/core/eval/trajectory_metrics.h"
 #include "tankside/core/params/core_parameters.h"
+#include "tankside/core/sim/downward_camera_renderer.h"
+#include "tankside/core/sim/floor_texture.h"
 #include "tankside/core/sim/simulated_trial.h"
 
 namespace tankside::core {
@@ -50,6 +52,31 @@ TEST(SensorPipeline, RunsTheSimulatedTrialFromItsImages) {
   EXPECT_TRUE(snapshot->truth.has_value());
   EXPECT_LT((snapshot->world_from_body.translation() - snapshot->truth->translation()).norm(), 0.05);
   EXPECT_GT(snapshot->diagnostics.valid_segments, 15);
+}
+
+TEST(PerceptionStage, TheVisualOdometrysTurnReachesTheOdometryEvent) {
+  PerceptionOptions options = defaults("ekf").perception;
+  PerceptionStage perception(options);
+  const FloorTexture floor(FloorTextureOptions{}, {0.0, 0.0}, {2.0, 2.0}, 3);
+  DownwardCameraRenderer camera(DownwardCameraOptions{}, floor, 4);
+  const Pose2 a(1.0, 1.0, -0.4);
+  const Pose2 b = a * Pose2(0.004, 0.001, 0.015);
+  EXPECT_FALSE(perception.process(SensorEvent(DownwardFrame{{}, camera.render(a)})).has_value());
+  const auto event = perception.process(SensorEvent(DownwardFrame{{}, camera.render(b)}));
+  ASSERT_TRUE(event.has_value());
+  const auto* odometry = std::get_if<TranslationOdometry>(&*event);
+  ASSERT_NE(odometry, nullptr);
+  ASSERT_TRUE(odometry->rotation_rad.has_value());
+  EXPECT_NEAR(*odometry->rotation_rad, 0.015, 3e-4);
+  EXPECT_GT(odometry->rotation_variance_rad2, 0.0);
+
+  // The paper's method measures no turn, and its events say so.
+  options.vo.method = VoMethod::kPaper;
+  PerceptionStage paper(options);
+  paper.process(SensorEvent(DownwardFrame{{}, camera.render(a)}));
+  const auto translation = paper.process(SensorEvent(DownwardFrame{{}, camera.render(b)}));
+  ASSERT_TRUE(translation.has_value());
+  EXPECT_FALSE(std::get<TranslationOdometry>(*translation).rotation_rad.has_value());
 }
 
 TEST(SensorPipeline, RecordedScansAreNotCountedTwice) {

@@ -100,5 +100,43 @@ TEST_F(VisualOdometryStageTest, MotionFollowsTheSimulatorsAxesConvention) {
   EXPECT_NEAR(left->delta_m.y(), 0.008, 1e-4);
 }
 
+TEST_F(VisualOdometryStageTest, TheRefinedMethodMeasuresTheTurn) {
+  VoOptions options;
+  VisualOdometryStage stage(options);
+  const Pose2 a(1.1, 0.8, 0.7);
+  stage.process(frameAt(a, 0));
+  for (const double turn : {0.012, -0.02}) {
+    const auto odometry = stage.process(frameAt(a * Pose2(0.003, 0.0, turn), turn > 0 ? 1 : 2));
+    ASSERT_TRUE(odometry.has_value()) << stage.lastResult().shift.reason;
+    ASSERT_TRUE(odometry->rotation_rad.has_value());
+    // Counter-clockwise positive, as the vehicle turned; to about 1e-4 rad on the simulator's
+    // floor (vo_rotation_accuracy measures it).
+    EXPECT_NEAR(*odometry->rotation_rad, turn, 3e-4);
+    EXPECT_GE(odometry->rotation_variance_rad2, options.min_rotation_sigma_rad * options.min_rotation_sigma_rad);
+    stage.reset();
+    stage.process(frameAt(a, 0));
+  }
+  options.method = VoMethod::kPaper;
+  VisualOdometryStage paper(options);
+  paper.process(frameAt(a, 0));
+  const auto odometry = paper.process(frameAt(a * Pose2(0.003, 0.0, 0.012), 1));
+  ASSERT_TRUE(odometry.has_value());
+  EXPECT_FALSE(odometry->rotation_rad.has_value()) << "the paper's method measures no turn";
+}
+
+TEST(BodyMotion, TheTurnFollowsTheCameraToBodyAxes) {
+  ShiftEstimate shift;
+  shift.dtheta_rad = 0.02;
+  shift.dtheta_variance_rad2 = 1e-8;
+  VoOptions options;
+  // The seed's mount mirrors (x=+v, y=+u): the image turns +u towards +v as the vehicle turns left.
+  const BodyMotion mirrored = bodyMotionFromShift(shift, options);
+  ASSERT_TRUE(mirrored.rotation_rad.has_value());
+  EXPECT_DOUBLE_EQ(*mirrored.rotation_rad, 0.02);
+  EXPECT_DOUBLE_EQ(mirrored.rotation_variance_rad2, 1e-8);
+  options.axes = CameraAxes::parse("x=-v,y=+u");  // no mirror: the image turns the other way
+  EXPECT_DOUBLE_EQ(*bodyMotionFromShift(shift, options).rotation_rad, -0.02);
+}
+
 }  // namespace
 }  // namespace tankside::core

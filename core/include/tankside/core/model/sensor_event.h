@@ -59,12 +59,16 @@ struct PoseDeltaOdometry {
   Pose2 previous_from_current{};
 };
 
-// Body-frame translation since the previous one, from visual odometry (rblog `vo`).
+// Body-frame translation since the previous one, from visual odometry (rblog `vo`), in the
+// axes of the body at this event's capture; and the turn since the previous one where the
+// source measured it (the refined visual odometry does; rblog `vo` carries none).
 struct TranslationOdometry {
   EventHeader header{};
   Eigen::Vector2d delta_m = Eigen::Vector2d::Zero();
   // Covariance of delta_m; zero when the source gives none.
   Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Zero();
+  std::optional<double> rotation_rad{};  // counter-clockwise
+  double rotation_variance_rad2 = 0.0;  // of rotation_rad; zero when the source gives none
 };
 
 // One landmark sighting in the body frame.

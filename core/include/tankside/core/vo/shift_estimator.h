@@ -19,6 +19,8 @@ struct ShiftEstimate {
   double du_px = 0.0;
   double dv_px = 0.0;
   double dtheta_rad = 0.0;  // image rotation (+u towards +v); refined method only
+  // Variance of dtheta_rad (refined method only; 0 where the method measures no rotation).
+  double dtheta_variance_rad2 = 0.0;
   // Normalised cross-correlation at the peak (eq. 12): of the resampled frames (paper), of
   // the aligned full-resolution frames (refined).
   double score = 0.0;

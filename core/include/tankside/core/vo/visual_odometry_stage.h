@@ -8,7 +8,8 @@
 //
 // The first frame only becomes the reference. Each later frame is matched against the
 // reference; a valid match yields a TranslationOdometry (delta_m: body-frame motion since the
-// reference, covariance_m2 for the SLAM core, header of the current frame) and the frame
+// reference, covariance_m2 for the SLAM core, the turn with its variance when the method
+// measures one (refined), header of the current frame) and the frame
 // becomes the next reference. A failed match yields nothing: the refined method keeps its
 // reference for up to max_reference_age frames, so the next good frame still carries the
 // whole motion; after that (and always in the paper method) the current frame replaces it

@@ -50,6 +50,12 @@ struct VoOptions {
   int refine_stride_px = 3;               // full-resolution template pixels used: every n-th
   int max_refine_iterations = 12;
   double min_shift_sigma_px = 0.03;  // floor of the reported shift sigma (model error)
+  // Floor of the reported rotation sigma (model error). The alignment's own variance is
+  // about half the true per-frame error, and the errors repeat in sign through a slow turn,
+  // so on the simulator's floor the summed turns drift by about 0.016 rad a loop of
+  // paper-room (~5000 frames): this floor makes the summed variance cover it
+  // (tests/bench/vo_rotation_accuracy).
+  double min_rotation_sigma_rad = 2e-4;
   bool predict_template = true;      // place the template where the last motion says
   int max_reference_age = 5;         // frames a reference is kept across failed matches
 
