@@ -131,6 +131,7 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   result["wall_time_s"] = wall_s;
   result["observations_used"] = counts.observations_used;
   result["observations_rejected"] = counts.observations_rejected;
+  if (counts.headings > 0) result["compass"] = {{"readings", counts.headings}, {"refused", counts.headings_refused}};
   if (counts.scans_matched + counts.scan_matches_refused > 0) {
     result["scan_matching"] = {{"matched", counts.scans_matched}, {"refused", counts.scan_matches_refused}};
   }

@@ -79,6 +79,28 @@ PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,
   return inc;
 }
 
+PoseIncrement incrementFromVisualOdometry(const Eigen::Vector2d& delta_m,
+                                          const Eigen::Matrix2d& covariance_m2, double rotation_rad,
+                                          double rotation_variance_rad2, double dt_s,
+                                          const OdometryNoise& noise) {
+  Eigen::Matrix3d measured =
+      incrementCovariance(delta_m.norm(), std::abs(rotation_rad), dt_s, noise);
+  if (!covariance_m2.isZero()) measured.topLeftCorner<2, 2>() = covariance_m2;
+  if (rotation_variance_rad2 > 0.0) measured(2, 2) = rotation_variance_rad2;
+  const double c = std::cos(rotation_rad);
+  const double s = std::sin(rotation_rad);
+  // (R(phi) delta, phi) and its Jacobian in (delta, phi).
+  Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+  J.topLeftCorner<2, 2>() << c, -s, s, c;
+  J(0, 2) = -s * delta_m.x() - c * delta_m.y();
+  J(1, 2) = c * delta_m.x() - s * delta_m.y();
+  PoseIncrement inc;
+  inc.delta = Pose2(c * delta_m.x() - s * delta_m.y(), s * delta_m.x() + c * delta_m.y(), rotation_rad);
+  inc.covariance = J * measured * J.transpose();
+  inc.covariance = 0.5 * (inc.covariance + inc.covariance.transpose()).eval();
+  return inc;
+}
+
 PoseIncrement composeIncrements(const PoseIncrement& first, const PoseIncrement& second) {
   Eigen::Matrix3d d_first;
   Eigen::Matrix3d d_second;

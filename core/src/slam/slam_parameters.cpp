@@ -21,6 +21,16 @@ void SlamRunOptions::check() const {
       throw std::invalid_argument(std::string("slam ") + name + " = " + std::to_string(value) + " must be > 0");
     }
   }
+  if (!(compass_gate_probability >= 0.5 && compass_gate_probability < 1.0)) {
+    throw std::invalid_argument("slam compass_gate_probability = " + std::to_string(compass_gate_probability) +
+                                " must be in [0.5, 1)");
+  }
+  if (!(compass_shared_sigma_rad >= 0.0 && compass_shared_sigma_rad <= 1.0)) {
+    throw std::invalid_argument("slam compass_shared_sigma_rad must be in [0, 1]");
+  }
+  if (!(compass_window_s >= 0.0 && compass_window_s <= 60.0)) {
+    throw std::invalid_argument("slam compass_window_s = " + std::to_string(compass_window_s) + " must be in [0, 60]");
+  }
   if (!(range_sigma_per_m >= 0.0)) throw std::invalid_argument("slam range_sigma_per_m must be >= 0");
   if (!(velocity_delay_s >= 0.0 && velocity_delay_s <= 10.0)) {
     throw std::invalid_argument("slam velocity_delay_s = " + std::to_string(velocity_delay_s) + " must be in [0, 10]");
@@ -69,11 +79,20 @@ void defineSlamParameters(ParameterRegistry& r) {
   r.define(ParameterSpec::choice("slam.filter", d.filter, {"ekf", "fastslam", "deadreckon"},
                                  "localisation filter"));
   r.define(ParameterSpec::choice("slam.compass_use", "auto", {"auto", "measurement", "control"},
-                                 "compass as a heading measurement, or as the control's heading "
-                                 "(the seed's odometry model); auto: the control's once the odometry is "
-                                 "visual translations, which carry no rotation"));
+                                 "compass as a gated heading measurement, or as the control's heading "
+                                 "(the seed's odometry model); auto: the control's while the odometry is "
+                                 "visual translations without a measured turn, a measurement otherwise"));
   r.define(ParameterSpec::real("slam.compass_sigma_rad", d.compass_sigma_rad, "rad", 1e-5, 1.0,
                                "compass noise (one sigma)"));
+  r.define(ParameterSpec::real("slam.compass_window_s", d.compass_window_s, "s", 0.0, 60.0,
+                               "compass measurements: the readings over this long are averaged into one innovation "
+                               "before the gate (a disturbance that holds stands out from the noise); 0: each alone"));
+  r.define(ParameterSpec::real("slam.compass_shared_sigma_rad", d.compass_shared_sigma_rad, "rad", 0.0, 1.0,
+                               "compass measurements: the error a window's readings share (a disturbance, a "
+                               "deviation), which their mean keeps (one sigma)"));
+  r.define(ParameterSpec::real("slam.compass_gate_probability", d.compass_gate_probability, "", 0.5, 0.999999,
+                               "compass measurements: a window's mean innovation outside this chi-square gate of "
+                               "the heading is refused"));
   r.define(ParameterSpec::real("slam.range_sigma_m", d.range_sigma_m, "m", 1e-4, 10.0,
                                "sighting range noise where the source gives none (one sigma)"));
   r.define(ParameterSpec::real("slam.range_sigma_per_m", d.range_sigma_per_m, "", 0.0, 1.0,
@@ -135,6 +154,9 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
                   : compass_use == "measurement" ? CompassUse::kMeasurement
                                                  : CompassUse::kAuto;
   o.compass_sigma_rad = r.real("slam.compass_sigma_rad");
+  o.compass_window_s = r.real("slam.compass_window_s");
+  o.compass_shared_sigma_rad = r.real("slam.compass_shared_sigma_rad");
+  o.compass_gate_probability = r.real("slam.compass_gate_probability");
   o.range_sigma_m = r.real("slam.range_sigma_m");
   o.range_sigma_per_m = r.real("slam.range_sigma_per_m");
   o.bearing_sigma_rad = r.real("slam.bearing_sigma_rad");

@@ -36,7 +36,8 @@ SlamRunner::SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose,
       known_ids_(known_ids),
       rangefinder_features_(options.rangefinder_features),
       dense_features_(options.dense_features),
-      scan_matcher_(options.scan_matcher) {
+      scan_matcher_(options.scan_matcher),
+      compass_gate_(options.compass_window_s, options.compass_gate_probability, options.compass_shared_sigma_rad) {
   options_.check();
   Eigen::Matrix3d initial = Eigen::Matrix3d::Zero();
   initial(0, 0) = initial(1, 1) = options_.initial_position_sigma_m * options_.initial_position_sigma_m;
@@ -141,14 +142,18 @@ void SlamRunner::process(const SensorEvent& event) {
   if (const auto* vo = std::get_if<TranslationOdometry>(&event)) {
     const double dt = last_vo_t_s_ ? t - *last_vo_t_s_ : 0.0;
     last_vo_t_s_ = t;
+    last_vo_had_rotation_ = vo->rotation_rad.has_value();
     {
       const Stopwatch watch(filter_seconds_);
-      const PoseIncrement inc = incrementFromTranslation(vo->delta_m, vo->covariance_m2, dt, options_.odometry);
-      if (options_.compass_use != CompassUse::kMeasurement && heading_rad_) {
+      if (compassIsControl() && heading_rad_) {
+        const PoseIncrement inc = incrementFromTranslation(vo->delta_m, vo->covariance_m2, dt, options_.odometry);
         filter_->predictWithAbsoluteHeading(vo->delta_m, inc.covariance.topLeftCorner<2, 2>(), *heading_rad_,
                                             options_.compass_sigma_rad);
+      } else if (vo->rotation_rad && options_.compass_use != CompassUse::kControl) {
+        filter_->predict(incrementFromVisualOdometry(vo->delta_m, vo->covariance_m2, *vo->rotation_rad,
+                                                     vo->rotation_variance_rad2, dt, options_.odometry));
       } else {
-        filter_->predict(inc);
+        filter_->predict(incrementFromTranslation(vo->delta_m, vo->covariance_m2, dt, options_.odometry));
       }
     }
     ++counts_.predictions;
@@ -158,14 +163,9 @@ void SlamRunner::process(const SensorEvent& event) {
   if (const auto* heading = std::get_if<HeadingMeasurement>(&event)) {
     heading_rad_ = heading->heading_rad;
     ++counts_.headings;
-    // Auto: a measurement until visual odometry shows up to take the heading as its control.
-    const bool as_measurement = options_.compass_use == CompassUse::kMeasurement ||
-                                (options_.compass_use == CompassUse::kAuto && !last_vo_t_s_);
-    if (as_measurement) {
-      const double sigma = heading->sigma_rad > 0.0 ? heading->sigma_rad : options_.compass_sigma_rad;
-      const Stopwatch watch(filter_seconds_);
-      filter_->correctHeading(heading->heading_rad, sigma);
-    }
+    // Auto: a measurement until visual odometry without a turn of its own shows up to take the
+    // heading as its control.
+    if (!compassIsControl()) correctHeading(*heading);
     record(t);
     return;
   }
@@ -191,6 +191,21 @@ void SlamRunner::process(const SensorEvent& event) {
     return;
   }
   // Camera frames and pilot commands carry nothing for the filter itself.
+}
+
+bool SlamRunner::compassIsControl() const {
+  if (options_.compass_use == CompassUse::kControl) return true;
+  return options_.compass_use == CompassUse::kAuto && last_vo_t_s_ && !last_vo_had_rotation_;
+}
+
+void SlamRunner::correctHeading(const HeadingMeasurement& heading) {
+  const double sigma = heading.sigma_rad > 0.0 ? heading.sigma_rad : options_.compass_sigma_rad;
+  const std::optional<HeadingFix> fix = compass_gate_.add(heading.header.capture.seconds(), heading.heading_rad, sigma,
+                                                         filter_->pose().theta(), filter_->poseCovariance()(2, 2));
+  counts_.headings_refused = compass_gate_.refusedReadings();
+  if (!fix) return;
+  const Stopwatch watch(filter_seconds_);
+  filter_->correctHeading(fix->heading_rad, fix->sigma_rad);
 }
 
 void SlamRunner::matchDenseScan(const RangeScan& scan) {

@@ -108,6 +108,39 @@ TEST(MotionModel, AbsoluteHeadingFollowsTheSeedsOdometryEquations) {
   EXPECT_GT(R(0, 0), 1e-4);
 }
 
+TEST(MotionModel, VisualOdometryWithATurnTakesItsTranslationIntoTheStartsAxes) {
+  const OdometryNoise noise;
+  // Measured in the end's axes: 2 cm forward after turning 0.3 rad left.
+  const Eigen::Vector2d delta(0.02, 0.001);
+  Eigen::Matrix2d translation_covariance;
+  translation_covariance << 4e-8, 1e-9, 1e-9, 9e-8;
+  const double turn = 0.3;
+  const double turn_variance = 2.5e-7;
+  const PoseIncrement inc = incrementFromVisualOdometry(delta, translation_covariance, turn, turn_variance, 0.033, noise);
+  EXPECT_NEAR(inc.delta.theta(), turn, 1e-15);
+  const Eigen::Vector2d expected = Pose2(0.0, 0.0, turn).rotation() * delta;
+  EXPECT_NEAR(inc.delta.x(), expected.x(), 1e-15);
+  EXPECT_NEAR(inc.delta.y(), expected.y(), 1e-15);
+  // The measured covariance carried through (delta, turn) -> (R(turn) delta, turn).
+  const auto J = numericJacobian<3, 3>(
+      [&](const Eigen::Vector3d& v) {
+        return incrementFromVisualOdometry(v.head<2>(), translation_covariance, v.z(), turn_variance, 0.033, noise)
+            .delta.vector();
+      },
+      Eigen::Vector3d(delta.x(), delta.y(), turn), {2});
+  Eigen::Matrix3d measured = Eigen::Matrix3d::Zero();
+  measured.topLeftCorner<2, 2>() = translation_covariance;
+  measured(2, 2) = turn_variance;
+  const Eigen::Matrix3d expected_covariance = J * measured * J.transpose();
+  EXPECT_TRUE(inc.covariance.isApprox(expected_covariance, 1e-6)) << inc.covariance << "\nvs\n" << expected_covariance;
+  EXPECT_NEAR(inc.covariance(2, 2), turn_variance, 1e-18);
+  // Without variances of its own the increment takes the model's, which grows with the turn.
+  const PoseIncrement bare = incrementFromVisualOdometry(delta, Eigen::Matrix2d::Zero(), turn, 0.0, 0.033, noise);
+  const PoseIncrement straight = incrementFromVisualOdometry(delta, Eigen::Matrix2d::Zero(), 0.0, 0.0, 0.033, noise);
+  EXPECT_GT(bare.covariance(2, 2), straight.covariance(2, 2));
+  EXPECT_GT(straight.covariance(0, 0), 0.0);
+}
+
 TEST(MotionModel, RefusesNegativeNoise) {
   OdometryNoise noise;
   noise.rotation_per_sqrt_s = -0.1;

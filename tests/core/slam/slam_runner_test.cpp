@@ -2,7 +2,9 @@
 #include "tankside/core/slam/slam_runner.h"
 
 #include <cstdio>
+#include <optional>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -194,6 +196,89 @@ TEST(SlamRunner, OdometryWaitsForTheNextDenseScan) {
   runner.process(RangeScanEvent{at(1.5), testing::castScan(walls, third, testing::denseLayout(), 0.01, 0.0, rng, false)});
   EXPECT_NEAR((runner.filter().pose().translation() - third.translation()).norm(), 0.0, 0.02);
   EXPECT_NEAR(runner.filter().pose().theta(), third.theta(), degreesToRadians(0.5));
+}
+
+TranslationOdometry visualOdometry(double t, const Eigen::Vector2d& delta_m, std::optional<double> rotation_rad) {
+  TranslationOdometry vo{at(t)};
+  vo.delta_m = delta_m;
+  vo.covariance_m2 = Eigen::Matrix2d::Identity() * 1e-8;
+  vo.rotation_rad = rotation_rad;
+  vo.rotation_variance_rad2 = rotation_rad ? 1e-6 : 0.0;
+  return vo;
+}
+
+TEST(SlamRunner, VisualOdometryWithATurnPredictsTheTurn) {
+  const Pose2 start(1.0, 1.0, 0.5);
+  for (const char* filter : {"ekf", "fastslam", "deadreckon"}) {
+    SlamRunOptions options = defaults();
+    options.filter = filter;
+    SlamRunner runner(options, start, false);
+    const double before = runner.filter().poseCovariance()(2, 2);
+    runner.process(visualOdometry(0.1, {0.01, 0.0}, 0.05));
+    const Pose2 expected = start * Pose2(0.01 * std::cos(0.05), 0.01 * std::sin(0.05), 0.05);
+    EXPECT_NEAR(runner.filter().pose().theta(), 0.55, 2e-3) << filter;
+    EXPECT_NEAR((runner.filter().pose().translation() - expected.translation()).norm(), 0.0, 2e-3) << filter;
+    if (std::string(filter) != "fastslam") {  // exact for the Gaussian filters
+      EXPECT_NEAR(runner.filter().pose().theta(), 0.55, 1e-12) << filter;
+      EXPECT_NEAR((runner.filter().pose().translation() - expected.translation()).norm(), 0.0, 1e-12) << filter;
+      EXPECT_NEAR(runner.filter().poseCovariance()(2, 2), before + 1e-6, 1e-12) << filter;
+    }
+  }
+  // The seed's mode keeps the compass as the heading and leaves the measured turn aside.
+  SlamRunOptions options = defaults();
+  options.compass_use = CompassUse::kControl;
+  SlamRunner control(options, start, false);
+  control.process(HeadingMeasurement{at(0.05), 0.9, 0.0});
+  control.process(visualOdometry(0.1, {0.01, 0.0}, 0.05));
+  EXPECT_NEAR(control.filter().pose().theta(), 0.9, 1e-12);
+}
+
+TEST(SlamRunner, ACompassReadingOutsideTheGateIsRefusedAndCounted) {
+  SlamRunOptions options = defaults();
+  options.compass_window_s = 1.0;
+  options.compass_shared_sigma_rad = 0.0;
+  options.compass_gate_probability = 0.99;
+  const Pose2 start(1.0, 1.0, 0.5);
+  SlamRunner runner(options, start, false);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> noise(0.0, options.compass_sigma_rad);
+  double t = 0.0;
+  // Straight visual odometry at 40 Hz and the compass at 20 Hz, reading compass_offset_rad off.
+  const auto drive = [&](double seconds, double compass_offset_rad) {
+    for (const double end = t + seconds; t < end - 1e-9; t += 0.05) {
+      runner.process(visualOdometry(t + 0.01, {0.001, 0.0}, 0.0));
+      runner.process(visualOdometry(t + 0.03, {0.001, 0.0}, 0.0));
+      runner.process(HeadingMeasurement{at(t + 0.04), 0.5 + compass_offset_rad + noise(rng), 0.0});
+    }
+  };
+  drive(3.0, 0.2);
+  EXPECT_EQ(runner.counts().headings, 60u);
+  EXPECT_GE(runner.counts().headings_refused, 40u);  // every reading of the closed windows
+  EXPECT_NEAR(runner.filter().pose().theta(), 0.5, 1e-3) << "the disturbed compass did not move the heading";
+  // A compass within the heading's uncertainty (which grew meanwhile) is taken.
+  const std::size_t refused = runner.counts().headings_refused;
+  drive(3.0, 0.02);
+  EXPECT_LE(runner.counts().headings_refused, refused + 21) << "at most the window open across the change";
+  EXPECT_NEAR(runner.filter().pose().theta(), 0.52, 6e-3);
+}
+
+TEST(SlamRunner, AutoMakesTheCompassTheControlOnlyForVisualOdometryWithoutATurn) {
+  SlamRunOptions options = defaults();
+  options.compass_window_s = 0.0;
+  const Pose2 start(1.0, 1.0, 0.5);
+  SlamRunner translations(options, start, false);
+  translations.process(visualOdometry(0.0, {0.001, 0.0}, std::nullopt));
+  translations.process(HeadingMeasurement{at(0.02), 0.9, 0.0});
+  translations.process(visualOdometry(0.03, {0.001, 0.0}, std::nullopt));
+  EXPECT_NEAR(translations.filter().pose().theta(), 0.9, 1e-12) << "the seed's model: the compass is the heading";
+  EXPECT_EQ(translations.counts().headings_refused, 0u);
+
+  SlamRunner with_turns(options, start, false);
+  with_turns.process(visualOdometry(0.0, {0.001, 0.0}, 0.0));
+  with_turns.process(HeadingMeasurement{at(0.02), 0.9, 0.0});
+  with_turns.process(visualOdometry(0.03, {0.001, 0.0}, 0.0));
+  EXPECT_NEAR(with_turns.filter().pose().theta(), 0.5, 1e-12) << "0.4 rad off: refused";
+  EXPECT_EQ(with_turns.counts().headings_refused, 1u);
 }
 
 }  // namespace

@@ -3,7 +3,8 @@
 //
 // Every kind of control the logs carry becomes a body-frame pose increment with a covariance
 // in (dx, dy, dtheta): wheel odometry (`odom_delta`), commanded or measured velocities held
-// over an interval (`odom_vw`), and visual-odometry translations (`vo`). The pose moves as
+// over an interval (`odom_vw`), and visual-odometry translations (`vo`), with the turn where the
+// visual odometry measured it. The pose moves as
 // world_from_body' = world_from_body * increment; G and V are the Jacobians of that
 // composition and R = V M V^T (seed paper eqs. 25-27).
 //
@@ -48,6 +49,15 @@ PoseIncrement incrementFromVelocity(double forward_mps, double yaw_rate_radps, d
 PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,
                                        const Eigen::Matrix2d& covariance_m2, double dt_s,
                                        const OdometryNoise& noise);
+
+// Visual odometry that measured the turn as well. The translation is measured in the axes of
+// the body at the end of the increment, so the increment's (in the axes at its start) is
+// R(rotation) * delta_m; the covariance is propagated through that rotation. A zero
+// translation covariance or rotation variance means the source gave none: the model's is used.
+PoseIncrement incrementFromVisualOdometry(const Eigen::Vector2d& delta_m,
+                                          const Eigen::Matrix2d& covariance_m2, double rotation_rad,
+                                          double rotation_variance_rad2, double dt_s,
+                                          const OdometryNoise& noise);
 
 // The increment `first` followed by `second` (first * second), their errors independent.
 PoseIncrement composeIncrements(const PoseIncrement& first, const PoseIncrement& second);

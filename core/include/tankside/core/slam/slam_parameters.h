@@ -15,14 +15,22 @@
 namespace tankside::core {
 
 // How compass headings enter the filter. kAuto: as the control's heading (the seed paper's
-// odometry model, eqs. 15-17) once the odometry is visual translations, which carry no
-// rotation of their own; as heading measurements with odometry that has rotation.
+// odometry model, eqs. 15-17) while the odometry is visual translations that carry no
+// rotation of their own; as gated heading measurements with odometry that has rotation
+// (wheel odometry, or visual odometry that measured its turn). kMeasurement: always gated
+// measurements; kControl: always the control's heading for visual odometry.
 enum class CompassUse { kAuto, kMeasurement, kControl };
 
 struct SlamRunOptions {
   std::string filter = "ekf";  // ekf | fastslam | deadreckon
   CompassUse compass_use = CompassUse::kAuto;
   double compass_sigma_rad = 0.01745;     // 1 degree
+  // Compass measurements: readings over compass_window_s are averaged into one innovation,
+  // refused outside this chi-square gate (1 dof) of the heading (see compass_gate.h): a
+  // disturbed compass (steel near a wall) is not believed against the odometry.
+  double compass_window_s = 5.0;
+  double compass_shared_sigma_rad = 0.035;  // of the error a window's readings share (2 degrees)
+  double compass_gate_probability = 0.99;
   double range_sigma_m = 0.10;            // sighting noise where the source gives none
   double range_sigma_per_m = 0.02;        // ... growing with range
   double bearing_sigma_rad = 0.02618;     // 1.5 degrees

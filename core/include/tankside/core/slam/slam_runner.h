@@ -1,8 +1,8 @@
 #pragma once
 // Runs a localisation filter over a stream of sensor events, the same way for a text log, a
-// mission log or the live pipeline: controls become predictions, compass readings heading
-// updates or controls, landmark sightings and scan corners observation sets. Ground truth is
-// kept aside for evaluation and never reaches the filter.
+// mission log or the live pipeline: controls become predictions, compass readings gated
+// heading updates or controls (slam.compass_use), landmark sightings and scan corners
+// observation sets. Ground truth is kept aside for evaluation and never reaches the filter.
 
 #include <deque>
 #include <memory>
@@ -13,6 +13,7 @@
 #include "tankside/core/features/feature_extractor.h"
 #include "tankside/core/model/sensor_event.h"
 #include "tankside/core/scanmatch/scan_matcher.h"
+#include "tankside/core/slam/compass_gate.h"
 #include "tankside/core/slam/slam_filter.h"
 #include "tankside/core/slam/slam_parameters.h"
 
@@ -21,6 +22,7 @@ namespace tankside::core {
 struct SlamRunCounts {
   std::size_t predictions = 0;
   std::size_t headings = 0;
+  std::size_t headings_refused = 0;  // compass readings whose window fell outside the gate
   std::size_t observation_sets = 0;
   std::size_t observations_used = 0;
   std::size_t observations_rejected = 0;
@@ -59,6 +61,10 @@ class SlamRunner {
   void applyOdometry(const PoseIncrement& increment);
   void matchDenseScan(const RangeScan& scan);
   void correctWithCorners(const RangeScanEvent& scan, double t_s, FeatureProfile profile);
+  // The compass is the visual odometry's heading (seed eqs. 15-17), not a measurement.
+  bool compassIsControl() const;
+  // A compass reading into the gate's window; the window's mean, unless refused, to the filter.
+  void correctHeading(const HeadingMeasurement& heading);
 
   SlamRunOptions options_;
   bool known_ids_;
@@ -66,6 +72,7 @@ class SlamRunner {
   FeatureExtractor rangefinder_features_;
   FeatureExtractor dense_features_;
   ScanMatcher scan_matcher_;
+  CompassGate compass_gate_;
   std::optional<PreparedScan> previous_dense_scan_;
   std::optional<PoseIncrement> held_odometry_;  // since previous_dense_scan_
   std::optional<ScanMatch> last_scan_match_;
@@ -87,6 +94,7 @@ class SlamRunner {
   std::deque<PendingVelocity> pending_velocities_;
   std::optional<double> last_delta_t_s_;
   std::optional<double> last_vo_t_s_;
+  bool last_vo_had_rotation_ = false;
   std::optional<double> last_scan_update_t_s_;
   std::optional<double> heading_rad_;
 };

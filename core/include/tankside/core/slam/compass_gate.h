@@ -1,0 +1,55 @@
+#pragma once
+// The compass as a heading measurement that the odometry can refuse.
+//
+// Each reading's innovation (reading minus the filter's heading at that instant) is collected
+// over a window of window_s seconds; when the window closes, their mean is one measurement
+// of the heading with the variance of a mean, and it is refused when it falls outside a
+// chi-square gate (1 dof) of the filter's heading variance plus that variance. White compass
+// noise averages out of the mean and leaves the same information as the readings one by one;
+// a disturbance that holds over the window (steel near a wall) does not, and stands out
+// against the heading the odometry and the landmarks keep. With window_s = 0 every reading is
+// its own window.
+//
+// Radians, wrapped to (-pi, pi].
+
+#include <cstddef>
+#include <optional>
+
+namespace tankside::core {
+
+struct HeadingFix {
+  double heading_rad = 0.0;  // the filter's heading at the window's end plus the mean innovation
+  double sigma_rad = 0.0;    // of the mean
+  std::size_t readings = 0;
+};
+
+class CompassGate {
+ public:
+  // shared_sigma_rad: the part of the compass error the readings of a window share (a
+  // disturbance, a deviation left by the calibration), which their mean keeps. Throws
+  // std::invalid_argument for window_s < 0, shared_sigma_rad < 0 or gate_probability outside
+  // [0.5, 1).
+  CompassGate(double window_s, double gate_probability, double shared_sigma_rad = 0.0);
+
+  // One reading at t_s with its noise, and the filter's heading and heading variance then.
+  // Returns the measurement when this reading closes a window whose mean passes the gate;
+  // nullopt while the window is open and when its mean is refused (refusedReadings() grows).
+  std::optional<HeadingFix> add(double t_s, double reading_rad, double sigma_rad,
+                                double estimate_rad, double estimate_variance_rad2);
+
+  std::size_t refusedReadings() const { return refused_readings_; }
+  std::size_t refusedWindows() const { return refused_windows_; }
+
+ private:
+  double window_s_;
+  double gate_nis_;
+  double shared_variance_rad2_;
+  std::optional<double> window_start_s_;
+  double innovation_sum_rad_ = 0.0;
+  double variance_sum_rad2_ = 0.0;
+  std::size_t readings_ = 0;
+  std::size_t refused_readings_ = 0;
+  std::size_t refused_windows_ = 0;
+};
+
+}  // namespace tankside::core

@@ -1,0 +1,59 @@
+#include "tankside/core/slam/compass_gate.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "tankside/core/model/angle.h"
+#include "tankside/core/slam/data_association.h"
+
+namespace tankside::core {
+
+CompassGate::CompassGate(double window_s, double gate_probability, double shared_sigma_rad)
+    : window_s_(window_s), shared_variance_rad2_(shared_sigma_rad * shared_sigma_rad) {
+  if (!(shared_sigma_rad >= 0.0) || !std::isfinite(shared_sigma_rad)) {
+    throw std::invalid_argument("compass shared sigma " + std::to_string(shared_sigma_rad) +
+                                " rad must be >= 0");
+  }
+  if (!(window_s >= 0.0) || !std::isfinite(window_s)) {
+    throw std::invalid_argument("compass window " + std::to_string(window_s) + " s must be >= 0");
+  }
+  if (!(gate_probability >= 0.5 && gate_probability < 1.0)) {
+    throw std::invalid_argument("compass gate probability " + std::to_string(gate_probability) +
+                                " must be in [0.5, 1)");
+  }
+  gate_nis_ = chiSquareQuantile(gate_probability, 1);
+}
+
+std::optional<HeadingFix> CompassGate::add(double t_s, double reading_rad, double sigma_rad,
+                                           double estimate_rad, double estimate_variance_rad2) {
+  if (!std::isfinite(reading_rad) || !(sigma_rad > 0.0) || !std::isfinite(estimate_rad) ||
+      !(estimate_variance_rad2 >= 0.0)) {
+    throw std::invalid_argument("compass reading " + std::to_string(reading_rad) + " / sigma " +
+                                std::to_string(sigma_rad) + " or heading estimate is not usable");
+  }
+  if (!window_start_s_) window_start_s_ = t_s;
+  innovation_sum_rad_ += wrapAngle(reading_rad - estimate_rad);
+  variance_sum_rad2_ += sigma_rad * sigma_rad;
+  ++readings_;
+  if (t_s - *window_start_s_ < window_s_) return std::nullopt;
+
+  const double n = static_cast<double>(readings_);
+  const double mean_rad = innovation_sum_rad_ / n;
+  const double mean_variance_rad2 = variance_sum_rad2_ / (n * n) + shared_variance_rad2_;
+  HeadingFix fix{wrapAngle(estimate_rad + mean_rad), std::sqrt(mean_variance_rad2), readings_};
+  const bool inside =
+      mean_rad * mean_rad <= gate_nis_ * (estimate_variance_rad2 + mean_variance_rad2);
+  if (!inside) {
+    refused_readings_ += readings_;
+    ++refused_windows_;
+  }
+  window_start_s_.reset();
+  innovation_sum_rad_ = 0.0;
+  variance_sum_rad2_ = 0.0;
+  readings_ = 0;
+  if (!inside) return std::nullopt;
+  return fix;
+}
+
+}  // namespace tankside::core

@@ -1,0 +1,86 @@
+#include "tankside/core/slam/compass_gate.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <stdexcept>
+
+#include "tankside/core/model/angle.h"
+
+namespace tankside::core {
+namespace {
+
+TEST(CompassGate, AWindowOfNoisyReadingsBecomesOneMeasurementOfTheirMean) {
+  CompassGate gate(1.0, 0.99);
+  std::mt19937 rng(4);
+  std::normal_distribution<double> noise(0.0, 0.0175);
+  const double truth = 0.6;
+  double sum = 0.0;
+  std::optional<HeadingFix> fix;
+  int readings = 0;
+  for (int k = 0; !fix; ++k) {
+    const double reading = truth + noise(rng);
+    sum += reading;
+    ++readings;
+    // The estimate sits at the truth, certain to 2 mrad.
+    fix = gate.add(0.05 * k, reading, 0.0175, truth, 4e-6);
+    ASSERT_LE(readings, 21) << "a 1 s window at 20 Hz closes on its 21st reading";
+  }
+  EXPECT_EQ(fix->readings, 21u);
+  EXPECT_NEAR(fix->heading_rad, sum / readings, 1e-12);
+  EXPECT_NEAR(fix->sigma_rad, 0.0175 / std::sqrt(21.0), 1e-12);
+  EXPECT_EQ(gate.refusedReadings(), 0u);
+}
+
+TEST(CompassGate, ADisturbanceThatHoldsIsRefusedAndCounted) {
+  // 0.045 rad (2.6 sigma of one reading) on every reading: one by one most would pass the
+  // gate, their 5 s mean does not.
+  CompassGate gate(5.0, 0.99);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.0175);
+  std::size_t fixes = 0;
+  for (int k = 0; k <= 201; ++k) {
+    if (gate.add(0.05 * k, 1.0 + 0.045 + noise(rng), 0.0175, 1.0, 1e-5)) ++fixes;
+  }
+  EXPECT_EQ(fixes, 0u);
+  EXPECT_EQ(gate.refusedWindows(), 2u);  // 0 to 5 s and 5.05 to 10.05 s, 101 readings each
+  EXPECT_EQ(gate.refusedReadings(), 202u);
+
+  // One at a time, about half of the same readings pass.
+  CompassGate single(0.0, 0.99);
+  for (int k = 0; k <= 201; ++k) single.add(0.05 * k, 1.0 + 0.045 + noise(rng), 0.0175, 1.0, 1e-5);
+  EXPECT_LT(single.refusedReadings(), 150u);
+  EXPECT_GT(single.refusedReadings(), 50u);
+}
+
+TEST(CompassGate, ASharedErrorWidensTheGateAndTheMeasurement) {
+  // The same disturbance is inside the gate of a compass said to share 2 degrees of error in
+  // a window, and that measurement is believed only to about those 2 degrees.
+  CompassGate gate(5.0, 0.99, 0.035);
+  std::optional<HeadingFix> fix;
+  for (int k = 0; !fix && k <= 200; ++k) fix = gate.add(0.05 * k, 1.045, 0.0175, 1.0, 1e-5);
+  ASSERT_TRUE(fix.has_value());
+  EXPECT_NEAR(fix->heading_rad, 1.045, 1e-12);
+  EXPECT_GT(fix->sigma_rad, 0.035);
+  EXPECT_LT(fix->sigma_rad, 0.036);
+}
+
+TEST(CompassGate, InnovationsWrapAcrossThePiSeam) {
+  CompassGate gate(0.0, 0.99);
+  const auto fix = gate.add(0.0, -kPi + 0.01, 0.02, kPi - 0.01, 1e-4);
+  ASSERT_TRUE(fix.has_value()) << "0.02 rad apart, not 2 pi";
+  EXPECT_NEAR(wrapAngle(fix->heading_rad - (-kPi + 0.01)), 0.0, 1e-12);
+}
+
+TEST(CompassGate, RefusesBadSettingsAndReadings) {
+  EXPECT_THROW(CompassGate(-1.0, 0.99), std::invalid_argument);
+  EXPECT_THROW(CompassGate(1.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(CompassGate(1.0, 0.3), std::invalid_argument);
+  EXPECT_THROW(CompassGate(1.0, 0.99, -0.1), std::invalid_argument);
+  CompassGate gate(1.0, 0.99);
+  EXPECT_THROW(gate.add(0.0, std::nan(""), 0.01, 0.0, 1e-4), std::invalid_argument);
+  EXPECT_THROW(gate.add(0.0, 0.0, 0.0, 0.0, 1e-4), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tankside::core
