@@ -3,12 +3,13 @@
 //
 // Each reading's innovation (reading minus the filter's heading at that instant) is collected
 // over a window of window_s seconds; when the window closes, their mean is one measurement
-// of the heading with the variance of a mean, and it is refused when it falls outside a
-// chi-square gate (1 dof) of the filter's heading variance plus that variance. White compass
-// noise averages out of the mean and leaves the same information as the readings one by one;
-// a disturbance that holds over the window (steel near a wall) does not, and stands out
-// against the heading the odometry and the landmarks keep. With window_s = 0 every reading is
-// its own window.
+// of the heading, with the variance of a mean of the readings' noise plus the variance of the
+// error they share (shared_sigma_rad), and it is refused when it falls outside a chi-square
+// gate (1 dof) of the filter's heading variance plus that variance. White compass noise
+// averages out of the mean; a disturbance that holds over the window (steel near a wall)
+// does not: it stands out against the heading the odometry and the landmarks keep, and where
+// it is too small to stand out, the shared variance says how far the mean may still be off.
+// With window_s = 0 every reading is its own window.
 //
 // Radians, wrapped to (-pi, pi].
 
