@@ -25,3 +25,7 @@ tankside_add_benchmark(bench_scan_match SOURCES scan_match_bench.cpp LIBS tanksi
 # Dense scan matching against a real log's truth (a measurement program, see its header).
 add_executable(scan_match_accuracy scan_match_accuracy.cpp)
 target_link_libraries(scan_match_accuracy PRIVATE tankside::core tankside_warnings)
+# The visual odometry's measured turn against the simulator's frame truth (see its header).
+add_executable(vo_rotation_accuracy vo_rotation_accuracy.cpp)
+target_link_libraries(vo_rotation_accuracy PRIVATE tankside::core tankside_warnings)
+target_compile_definitions(vo_rotation_accuracy PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
