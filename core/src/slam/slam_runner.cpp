@@ -28,7 +28,7 @@ class Stopwatch {
 // The prior of a match between two scans with no odometry between them.
 constexpr double kNoOdometrySigmaM = 1.0;
 constexpr double kNoOdometrySigmaRad = 0.5;
-constexpr double kExactOdometryVariance = 1e-12;
+constexpr double kOdometryVarianceFloor = 1e-12;
 
 }  // namespace
 
@@ -222,7 +222,7 @@ void SlamRunner::matchDenseScan(const RangeScan& scan) {
       prior = *held_odometry_;
       // Odometry configured as exact (all motion noise 0) is believed to a micrometre, so that
       // the prior stays invertible.
-      prior.covariance.diagonal().array() += kExactOdometryVariance;
+      prior.covariance.diagonal().array() += kOdometryVarianceFloor;
     } else {
       prior.covariance = Eigen::Vector3d(kNoOdometrySigmaM * kNoOdometrySigmaM, kNoOdometrySigmaM * kNoOdometrySigmaM,
                                          kNoOdometrySigmaRad * kNoOdometrySigmaRad)
