@@ -65,6 +65,13 @@ PoseIncrement incrementFromVelocity(double forward_mps, double yaw_rate_radps, d
   return {delta, incrementCovariance(std::abs(d), std::abs(phi), dt_s, noise)};
 }
 
+Eigen::Matrix3d velocityChangeCovariance(double from_forward_mps, double from_yaw_rate_radps,
+                                         double to_forward_mps, double to_yaw_rate_radps,
+                                         double timing_sigma_s) {
+  const Eigen::Vector3d u(from_forward_mps - to_forward_mps, 0.0, from_yaw_rate_radps - to_yaw_rate_radps);
+  return (timing_sigma_s * timing_sigma_s) * (u * u.transpose());
+}
+
 PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,
                                        const Eigen::Matrix2d& covariance_m2, double dt_s,
                                        const OdometryNoise& noise) {

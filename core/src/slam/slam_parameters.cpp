@@ -35,6 +35,10 @@ void SlamRunOptions::check() const {
   if (!(velocity_delay_s >= 0.0 && velocity_delay_s <= 10.0)) {
     throw std::invalid_argument("slam velocity_delay_s = " + std::to_string(velocity_delay_s) + " must be in [0, 10]");
   }
+  if (!(velocity_timing_sigma_s >= 0.0 && velocity_timing_sigma_s <= 10.0)) {
+    throw std::invalid_argument("slam velocity_timing_sigma_s = " + std::to_string(velocity_timing_sigma_s) +
+                                " must be in [0, 10]");
+  }
   if (!(corner_position_sigma_m >= 0.0)) throw std::invalid_argument("slam corner_position_sigma_m must be >= 0");
   if (!(scan_update_interval_s >= 0.0)) throw std::invalid_argument("slam scan_update_interval_s must be >= 0");
   odometry.check();
@@ -131,6 +135,9 @@ void defineSlamParameters(ParameterRegistry& r) {
   r.define(ParameterSpec::real("motion.velocity_delay_s", d.velocity_delay_s, "s", 0.0, 10.0,
                                "odom_vw velocities take effect this long after their time stamp "
                                "(actuator lag of commanded velocities; 0 for measured ones)"));
+  r.define(ParameterSpec::real("motion.velocity_timing_sigma_s", d.velocity_timing_sigma_s, "s", 0.0, 10.0,
+                               "uncertainty of when an odom_vw velocity change takes effect (one sigma): "
+                               "each change adds the motion error of this timing error"));
 
   defineAssociationParameters(r, "ekf");
   const LandmarkLifecycleOptions l;
@@ -171,6 +178,7 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.odometry.translation_per_sqrt_s = r.real("motion.translation_per_sqrt_s");
   o.odometry.rotation_per_sqrt_s = r.real("motion.rotation_per_sqrt_s");
   o.velocity_delay_s = r.real("motion.velocity_delay_s");
+  o.velocity_timing_sigma_s = r.real("motion.velocity_timing_sigma_s");
   o.scan_matching = r.flag("slam.scan_matching");
   o.scan_matcher = scanMatcherOptionsFrom(r);
   o.ekf.association = associationOptionsFrom(r, "ekf");

@@ -70,8 +70,15 @@ void SlamRunner::applyOdometry(const PoseIncrement& increment) {
 
 void SlamRunner::predictTo(double t_s) {
   if (last_t_s_ && velocity_ && t_s > *last_t_s_) {
-    applyOdometry(incrementFromVelocity(velocity_->forward_mps, velocity_->yaw_rate_radps,
-                                        t_s - *last_t_s_, options_.odometry));
+    PoseIncrement increment = incrementFromVelocity(velocity_->forward_mps, velocity_->yaw_rate_radps,
+                                                    t_s - *last_t_s_, options_.odometry);
+    if (!velocity_change_covariance_.isZero()) {
+      // The timing error is a zero-mean perturbation in the body axes at the change, before
+      // the motion at the new velocity.
+      increment = composeIncrements(PoseIncrement{Pose2(), velocity_change_covariance_}, increment);
+      velocity_change_covariance_.setZero();
+    }
+    applyOdometry(increment);
   }
   if (!last_t_s_ || t_s > *last_t_s_) last_t_s_ = t_s;
 }
@@ -80,10 +87,19 @@ void SlamRunner::advanceTo(double t_s) {
   // Velocities take effect `velocity_delay_s` after they were logged (actuator lag).
   while (!pending_velocities_.empty() && pending_velocities_.front().effective_t_s <= t_s) {
     predictTo(pending_velocities_.front().effective_t_s);
-    velocity_ = pending_velocities_.front().velocity;
+    const HeldVelocity next = pending_velocities_.front().velocity;
     pending_velocities_.pop_front();
+    holdVelocity(next.forward_mps, next.yaw_rate_radps);
   }
   predictTo(t_s);
+}
+
+void SlamRunner::holdVelocity(double forward_mps, double yaw_rate_radps) {
+  // Before the first velocity the vehicle is taken to be at rest, as predictTo() treats it.
+  const HeldVelocity from = velocity_.value_or(HeldVelocity{});
+  velocity_change_covariance_ += velocityChangeCovariance(from.forward_mps, from.yaw_rate_radps, forward_mps,
+                                                          yaw_rate_radps, options_.velocity_timing_sigma_s);
+  velocity_ = HeldVelocity{forward_mps, yaw_rate_radps};
 }
 
 void SlamRunner::record(double t_s) {
@@ -123,11 +139,10 @@ void SlamRunner::process(const SensorEvent& event) {
   advanceTo(t);
 
   if (const auto* vw = std::get_if<VelocityOdometry>(&event)) {
-    const HeldVelocity held{vw->forward_mps, vw->yaw_rate_radps};
     if (options_.velocity_delay_s > 0.0) {
-      pending_velocities_.push_back({t + options_.velocity_delay_s, held});
+      pending_velocities_.push_back({t + options_.velocity_delay_s, HeldVelocity{vw->forward_mps, vw->yaw_rate_radps}});
     } else {
-      velocity_ = held;  // applies from now on
+      holdVelocity(vw->forward_mps, vw->yaw_rate_radps);
     }
     if (!holdingOdometry()) record(t);
     return;

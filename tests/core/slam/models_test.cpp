@@ -82,6 +82,42 @@ TEST(MotionModel, SplittingTheMotionKeepsItsUncertainty) {
   EXPECT_GT(P(1, 1), one_R(1, 1)) << "heading noise integrated along the path widens the track";
 }
 
+TEST(MotionModel, VelocityChangeCovarianceIsTheErrorOfItsTiming) {
+  // A change from 0.5 m/s straight to 0.3 m/s turning at 1 rad/s, nominally at the start of a
+  // 1 s increment, really delta ~ N(0, sigma) later (or earlier). The error it leaves, in the
+  // body axes at the change, must have the model's covariance.
+  const OdometryNoise noise;
+  const double sigma = 0.05;
+  const double v0 = 0.5, w0 = 0.0, v1 = 0.3, w1 = 1.0, T = 1.0;
+  const Pose2 nominal = incrementFromVelocity(v1, w1, T, noise).delta;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> timing(0.0, sigma);
+  Eigen::Matrix3d sample = Eigen::Matrix3d::Zero();
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const double d = timing(rng);
+    // Late by d > 0: the old velocity for d more seconds, then the new one for T - d. Early by
+    // -d: the new velocity from -d seconds before the start (the first part is the inverse
+    // of driving the old one backwards).
+    const Pose2 actual = d >= 0.0 ? incrementFromVelocity(v0, w0, d, noise).delta *
+                                        incrementFromVelocity(v1, w1, T - d, noise).delta
+                                  : incrementFromVelocity(v0, w0, -d, noise).delta.inverse() *
+                                        incrementFromVelocity(v1, w1, T - d, noise).delta;
+    const Eigen::Vector3d e = (actual * nominal.inverse()).vector();
+    sample += e * e.transpose() / n;
+  }
+  const Eigen::Matrix3d model = velocityChangeCovariance(v0, w0, v1, w1, sigma);
+  EXPECT_NEAR(model(0, 0), (0.2 * sigma) * (0.2 * sigma), 1e-15);
+  EXPECT_NEAR(model(2, 2), sigma * sigma, 1e-15);
+  EXPECT_NEAR(model(0, 2), -0.2 * sigma * sigma, 1e-15);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(sample(r, c), model(r, c), 0.05 * model(2, 2)) << r << "," << c << "\n" << sample;
+    }
+  }
+  EXPECT_TRUE(velocityChangeCovariance(0.4, -0.2, 0.4, -0.2, sigma).isZero()) << "no change, no error";
+}
+
 TEST(MotionModel, PredictJacobiansMatchFiniteDifferences) {
   const OdometryNoise noise;
   const PoseIncrement inc = incrementFromDelta(Pose2(0.3, -0.1, 0.2), 0.5, noise);

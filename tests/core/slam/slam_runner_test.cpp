@@ -140,6 +140,27 @@ TEST(SlamRunner, DelayedVelocitiesTakeEffectAfterTheActuatorLag) {
   EXPECT_THROW(SlamRunner(options, Pose2(), false), std::invalid_argument);
 }
 
+TEST(SlamRunner, AVelocityChangeAddsTheErrorOfItsTiming) {
+  // Start turning at 1 rad/s at t = 1 s: the heading variance at t = 2 s grows by exactly
+  // (sigma * 1 rad/s)^2 over the same run without timing error (heading variances add).
+  const auto headingVariance = [](double timing_sigma_s) {
+    SlamRunOptions options = defaults();
+    options.filter = "deadreckon";
+    options.velocity_timing_sigma_s = timing_sigma_s;
+    SlamRunner runner(options, Pose2(), false);
+    runner.process(VelocityOdometry{at(0.0), 0.0, 0.0});
+    runner.process(VelocityOdometry{at(1.0), 0.0, 1.0});
+    runner.process(VelocityOdometry{at(1.5), 0.0, 1.0});  // no change: nothing added
+    runner.process(LandmarkSightings{at(2.0), {}});
+    EXPECT_NEAR(runner.filter().pose().theta(), 1.0, 1e-9);
+    return runner.filter().poseCovariance()(2, 2);
+  };
+  EXPECT_NEAR(headingVariance(0.1) - headingVariance(0.0), 0.01, 1e-12);
+  SlamRunOptions options = defaults();
+  options.velocity_timing_sigma_s = -0.1;
+  EXPECT_THROW(SlamRunner(options, Pose2(), false), std::invalid_argument);
+}
+
 TEST(SlamRunner, MatchedDenseScansReplaceOdometryThatDrifts) {
   const auto events = roomTrial(5);
   SlamRunOptions options = defaults();

@@ -44,6 +44,16 @@ PoseIncrement incrementFromDelta(const Pose2& delta, double dt_s, const Odometry
 PoseIncrement incrementFromVelocity(double forward_mps, double yaw_rate_radps, double dt_s,
                                     const OdometryNoise& noise);
 
+// The error of not knowing exactly when a change of held velocity took effect: a change
+// from (v0, w0) to (v1, w1) that applies t seconds later than its stamp leaves the body
+// (v0 - v1) t further along its x axis and turned by (w0 - w1) t, so a timing error of
+// sigma_s seconds (one sigma) adds sigma_s^2 * u u^T with u = (v0 - v1, 0, w0 - w1), in the
+// body axes at the change (a left perturbation: composeIncrements({identity, this}, motion)).
+// Rank one: sampling from it alone moves along one line.
+Eigen::Matrix3d velocityChangeCovariance(double from_forward_mps, double from_yaw_rate_radps,
+                                         double to_forward_mps, double to_yaw_rate_radps,
+                                         double timing_sigma_s);
+
 // A body-frame translation (visual odometry) with its own covariance; the rotation is left to
 // the heading sensor, so only the per-second rotation walk is added.
 PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,

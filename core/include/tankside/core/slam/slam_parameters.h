@@ -46,6 +46,10 @@ struct SlamRunOptions {
   // Logged velocities take effect this long after their stamp (commanded velocities lead the
   // motion by the actuator's lag; 0 for measured ones).
   double velocity_delay_s = 0.0;
+  // ... and when exactly is not known: each change of velocity adds the motion error of this
+  // much timing error (one sigma; see velocityChangeCovariance). A command that jumps, as a
+  // pilot's or a planner's does, moves the vehicle only as fast as its actuators follow.
+  double velocity_timing_sigma_s = 0.05;
   OdometryNoise odometry;
   // Dense scans (kDenseScanMinReadings or more) are matched to the previous one, and the
   // match, with the odometry as its prior, becomes the motion between them (the odometry

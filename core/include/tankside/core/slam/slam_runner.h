@@ -53,7 +53,8 @@ class SlamRunner {
   double scanMatchingSeconds() const { return scan_matching_seconds_; }
 
  private:
-  void advanceTo(double t_s);  // applies due delayed velocities, then predicts to t_s
+  void advanceTo(double t_s);
+  void holdVelocity(double forward_mps, double yaw_rate_radps);  // from now on  // applies due delayed velocities, then predicts to t_s
   void predictTo(double t_s);
   void record(double t_s);
   Observation toObservation(const LandmarkSighting& sighting) const;
@@ -90,6 +91,8 @@ class SlamRunner {
     double yaw_rate_radps = 0.0;
   };
   std::optional<HeldVelocity> velocity_;
+  // Timing error of the velocity changes since the last prediction (velocityChangeCovariance).
+  Eigen::Matrix3d velocity_change_covariance_ = Eigen::Matrix3d::Zero();
   struct PendingVelocity {
     double effective_t_s = 0.0;
     HeldVelocity velocity;
