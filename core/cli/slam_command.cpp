@@ -11,6 +11,7 @@
 #include "slam_input.h"
 #include "tankside/core/params/core_parameters.h"
 #include "tankside/core/pipeline/sensor_pipeline.h"
+#include "tankside/core/slam/fast_slam.h"
 #include "trajectory_output.h"
 
 namespace tankside::cli {
@@ -136,6 +137,10 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
     result["scan_matching"] = {{"matched", counts.scans_matched},
                                {"refused", counts.scan_matches_refused},
                                {"runtime_s", runner.scanMatchingSeconds()}};
+  }
+  if (const auto* fast_slam = dynamic_cast<const core::FastSlam*>(&runner.filter());
+      fast_slam != nullptr && run_options.fastslam.velocity_lag_sigma_s > 0.0) {
+    result["velocity_lag_s"] = fast_slam->meanVelocityLag();
   }
   if (source.isMissionLog()) {
     const core::PerceptionCounts& p = pipeline.perception().counts();

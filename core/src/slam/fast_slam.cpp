@@ -49,6 +49,10 @@ void FastSlamOptions::check() const {
   if (threads < 1 || threads > 256) {
     throw std::invalid_argument("fastslam threads = " + std::to_string(threads) + " must be in [1, 256]");
   }
+  if (!(velocity_lag_sigma_s >= 0.0 && velocity_lag_sigma_s <= 10.0)) {
+    throw std::invalid_argument("fastslam velocity_lag_sigma_s = " + std::to_string(velocity_lag_sigma_s) +
+                                " must be in [0, 10]");
+  }
   if (!(new_landmark_nis > 0.0) || !std::isfinite(new_landmark_nis)) {
     throw std::invalid_argument("fastslam new_landmark_nis = " + std::to_string(new_landmark_nis) + " must be > 0");
   }
@@ -70,6 +74,7 @@ FastSlam::FastSlam(const FastSlamOptions& options, const Pose2& initial_pose, co
     const Eigen::Vector3d e = random.normal3(root);
     particles_[p].world_from_body = Pose2(initial_pose.x() + e.x(), initial_pose.y() + e.y(), initial_pose.theta() + e.z());
     particles_[p].log_weight = uniform;
+    if (options_.velocity_lag_sigma_s > 0.0) particles_[p].velocity_lag_s = options_.velocity_lag_sigma_s * random.normal();
   }
   step_ = 1;
   ess_ = static_cast<double>(n);
@@ -87,6 +92,7 @@ void FastSlam::predict(const PoseIncrement& increment) {
     const Pose2 composed = pending_->delta.compose(increment.delta, &J_pending, &J_increment);
     pending_->covariance = J_pending * pending_->covariance * J_pending.transpose() +
                            J_increment * increment.covariance * J_increment.transpose();
+    pending_->lag_error_per_s += perturbationAtStart(pending_->delta, increment.lag_error_per_s);
     pending_->delta = composed;
   }
   if (pending_->covariance(2, 2) > kMaxPendingHeadingSigma * kMaxPendingHeadingSigma) {
@@ -107,12 +113,19 @@ void FastSlam::applyPendingMotion() {
   const Eigen::Matrix3d root = covarianceSqrt(increment.covariance);
   const std::uint64_t step = step_++;
   const Pose2& delta = increment.delta;
+  const bool lagged = !increment.lag_error_per_s.isZero();
   forEachParticleChunk(options_.particles, options_.threads, [&](int begin, int end) {
     for (int p = begin; p < end; ++p) {
       ParticleRandom random(options_.seed, step, static_cast<std::uint64_t>(p));
       const Eigen::Vector3d e = random.normal3(root);  // eq. 39: the control with sampled noise
       Particle& particle = particles_[static_cast<std::size_t>(p)];
-      particle.world_from_body = particle.world_from_body * Pose2(delta.x() + e.x(), delta.y() + e.y(), delta.theta() + e.z());
+      const Pose2 moved(delta.x() + e.x(), delta.y() + e.y(), delta.theta() + e.z());
+      if (lagged && particle.velocity_lag_s != 0.0) {
+        const Eigen::Vector3d lag = particle.velocity_lag_s * increment.lag_error_per_s;
+        particle.world_from_body = particle.world_from_body * Pose2(lag.x(), lag.y(), lag.z()) * moved;
+      } else {
+        particle.world_from_body = particle.world_from_body * moved;
+      }
     }
   });
   updateSummary();
@@ -392,6 +405,12 @@ void FastSlam::updateSummary() {
   covariance_ = 0.5 * (covariance + covariance.transpose());
   sampled_mean_ = mean_;
   sampled_covariance_ = covariance_;
+}
+
+double FastSlam::meanVelocityLag() const {
+  double lag = 0.0;
+  for (const Particle& p : particles_) lag += std::exp(p.log_weight) * p.velocity_lag_s;
+  return lag;
 }
 
 int FastSlam::landmarkCount() const { return particles_[static_cast<std::size_t>(best_)].landmarks.size(); }

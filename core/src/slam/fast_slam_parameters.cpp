@@ -17,6 +17,9 @@ void defineFastSlamParameters(ParameterRegistry& r) {
   r.define(ParameterSpec::real("fastslam.new_landmark_nis", d.new_landmark_nis, "", 0.1, 1000.0,
                                "a sighting matched to no landmark weighs as much as a match at this "
                                "normalised innovation squared"));
+  r.define(ParameterSpec::real("fastslam.velocity_lag_sigma_s", d.velocity_lag_sigma_s, "s", 0.0, 10.0,
+                               "spread of the particles' actuator lags (one sigma, around 0): the filter "
+                               "estimates how late odom_vw velocity changes take effect; 0 estimates none"));
   defineAssociationParameters(r, "fastslam");
   r.define(ParameterSpec::integer("fastslam.confirm_sightings", d.lifecycle.confirm_sightings, "", 1, 100,
                                   "sightings that make a new landmark permanent"));
@@ -31,6 +34,7 @@ FastSlamOptions fastSlamOptionsFrom(const ParameterRegistry& r) {
   o.seed = static_cast<std::uint64_t>(r.integer("fastslam.seed"));
   o.threads = static_cast<int>(r.integer("fastslam.threads"));
   o.new_landmark_nis = r.real("fastslam.new_landmark_nis");
+  o.velocity_lag_sigma_s = r.real("fastslam.velocity_lag_sigma_s");
   o.association = associationOptionsFrom(r, "fastslam");
   o.lifecycle.confirm_sightings = static_cast<int>(r.integer("fastslam.confirm_sightings"));
   o.lifecycle.tentative_timeout_s = r.real("fastslam.tentative_timeout_s");

@@ -68,8 +68,22 @@ PoseIncrement incrementFromVelocity(double forward_mps, double yaw_rate_radps, d
 Eigen::Matrix3d velocityChangeCovariance(double from_forward_mps, double from_yaw_rate_radps,
                                          double to_forward_mps, double to_yaw_rate_radps,
                                          double timing_sigma_s) {
-  const Eigen::Vector3d u(from_forward_mps - to_forward_mps, 0.0, from_yaw_rate_radps - to_yaw_rate_radps);
+  const Eigen::Vector3d u =
+      velocityChangeLagError(from_forward_mps, from_yaw_rate_radps, to_forward_mps, to_yaw_rate_radps);
   return (timing_sigma_s * timing_sigma_s) * (u * u.transpose());
+}
+
+Eigen::Vector3d velocityChangeLagError(double from_forward_mps, double from_yaw_rate_radps,
+                                       double to_forward_mps, double to_yaw_rate_radps) {
+  return {from_forward_mps - to_forward_mps, 0.0, from_yaw_rate_radps - to_yaw_rate_radps};
+}
+
+Eigen::Vector3d perturbationAtStart(const Pose2& first, const Eigen::Vector3d& e) {
+  // first * E * first^-1 = (R1 p_e + (I - R(theta_e)) p1, theta_e); to first order
+  // (I - R(theta_e)) p1 = theta_e * (p1.y, -p1.x).
+  const double c = std::cos(first.theta());
+  const double s = std::sin(first.theta());
+  return {c * e.x() - s * e.y() + e.z() * first.y(), s * e.x() + c * e.y() - e.z() * first.x(), e.z()};
 }
 
 PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,
@@ -116,6 +130,7 @@ PoseIncrement composeIncrements(const PoseIncrement& first, const PoseIncrement&
   out.covariance = d_first * first.covariance * d_first.transpose() +
                    d_second * second.covariance * d_second.transpose();
   out.covariance = 0.5 * (out.covariance + out.covariance.transpose()).eval();
+  out.lag_error_per_s = first.lag_error_per_s + perturbationAtStart(first.delta, second.lag_error_per_s);
   return out;
 }
 

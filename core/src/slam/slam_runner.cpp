@@ -72,11 +72,13 @@ void SlamRunner::predictTo(double t_s) {
   if (last_t_s_ && velocity_ && t_s > *last_t_s_) {
     PoseIncrement increment = incrementFromVelocity(velocity_->forward_mps, velocity_->yaw_rate_radps,
                                                     t_s - *last_t_s_, options_.odometry);
-    if (!velocity_change_covariance_.isZero()) {
+    if (!velocity_change_covariance_.isZero() || !velocity_change_lag_error_.isZero()) {
       // The timing error is a zero-mean perturbation in the body axes at the change, before
       // the motion at the new velocity.
-      increment = composeIncrements(PoseIncrement{Pose2(), velocity_change_covariance_}, increment);
+      increment = composeIncrements(
+          PoseIncrement{Pose2(), velocity_change_covariance_, velocity_change_lag_error_}, increment);
       velocity_change_covariance_.setZero();
+      velocity_change_lag_error_.setZero();
     }
     applyOdometry(increment);
   }
@@ -99,6 +101,8 @@ void SlamRunner::holdVelocity(double forward_mps, double yaw_rate_radps) {
   const HeldVelocity from = velocity_.value_or(HeldVelocity{});
   velocity_change_covariance_ += velocityChangeCovariance(from.forward_mps, from.yaw_rate_radps, forward_mps,
                                                           yaw_rate_radps, options_.velocity_timing_sigma_s);
+  velocity_change_lag_error_ +=
+      velocityChangeLagError(from.forward_mps, from.yaw_rate_radps, forward_mps, yaw_rate_radps);
   velocity_ = HeldVelocity{forward_mps, yaw_rate_radps};
 }
 

@@ -118,6 +118,27 @@ TEST(MotionModel, VelocityChangeCovarianceIsTheErrorOfItsTiming) {
   EXPECT_TRUE(velocityChangeCovariance(0.4, -0.2, 0.4, -0.2, sigma).isZero()) << "no change, no error";
 }
 
+TEST(MotionModel, LagErrorsMoveIntoTheFirstIncrementsAxes) {
+  // A small perturbation after `first` equals perturbationAtStart() before it, to first order,
+  // and composing increments adds their lag errors that way.
+  const Pose2 first(0.5, 0.2, 0.7);
+  const Pose2 second(-0.3, 0.4, -1.1);
+  const Eigen::Vector3d e = 1e-5 * Eigen::Vector3d(1.0, -2.0, 3.0);
+  const Eigen::Vector3d e_start = perturbationAtStart(first, e);
+  const Pose2 after = first * Pose2(e.x(), e.y(), e.z()) * second;
+  const Pose2 before = Pose2(e_start.x(), e_start.y(), e_start.z()) * first * second;
+  EXPECT_NEAR(after.x(), before.x(), 1e-9);
+  EXPECT_NEAR(after.y(), before.y(), 1e-9);
+  EXPECT_NEAR(after.theta(), before.theta(), 1e-12);
+  EXPECT_GT((e_start - e).norm(), 1e-6) << "the axes do change";
+
+  PoseIncrement a{first, Eigen::Matrix3d::Identity() * 1e-4, Eigen::Vector3d(0.1, 0.0, 0.5)};
+  PoseIncrement b{second, Eigen::Matrix3d::Identity() * 1e-4, Eigen::Vector3d(-0.2, 0.0, 0.3)};
+  const PoseIncrement ab = composeIncrements(a, b);
+  EXPECT_TRUE(ab.lag_error_per_s.isApprox(a.lag_error_per_s + perturbationAtStart(first, b.lag_error_per_s)));
+  EXPECT_NEAR(velocityChangeLagError(0.5, 0.1, 0.3, -0.4).z(), 0.5, 1e-15);
+}
+
 TEST(MotionModel, PredictJacobiansMatchFiniteDifferences) {
   const OdometryNoise noise;
   const PoseIncrement inc = incrementFromDelta(Pose2(0.3, -0.1, 0.2), 0.5, noise);

@@ -1,6 +1,7 @@
 // The runner over synthetic event streams: scans become corners become landmarks.
 #include "tankside/core/slam/slam_runner.h"
 
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <random>
@@ -10,6 +11,8 @@
 
 #include "../features/synthetic_scan.h"
 #include "tankside/core/params/core_parameters.h"
+#include "tankside/core/slam/fast_slam.h"
+#include "tankside/core/slam/range_bearing_model.h"
 
 namespace tankside::core {
 namespace {
@@ -159,6 +162,51 @@ TEST(SlamRunner, AVelocityChangeAddsTheErrorOfItsTiming) {
   SlamRunOptions options = defaults();
   options.velocity_timing_sigma_s = -0.1;
   EXPECT_THROW(SlamRunner(options, Pose2(), false), std::invalid_argument);
+}
+
+// A vehicle commanded in turning pulses whose actuators follow `lag_s` late, sighting eight
+// known landmarks at 5 Hz; FastSLAM with per-particle lags estimates the lag.
+double estimatedVelocityLag(double lag_s, std::uint64_t seed) {
+  SlamRunOptions options = defaults();
+  options.filter = "fastslam";
+  options.fastslam.particles = 300;
+  options.fastslam.seed = seed;
+  options.fastslam.velocity_lag_sigma_s = 0.15;
+  SlamRunner runner(options, Pose2(), true);
+  const std::vector<Eigen::Vector2d> landmarks = {{3, 0}, {3, 3}, {0, 3}, {-3, 3}, {-3, 0}, {-3, -3}, {0, -3}, {3, -3}};
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  std::normal_distribution<double> n(0.0, 1.0);
+  Pose2 truth;
+  const double dt = 0.01;
+  double commanded_w = 0.0;
+  std::vector<double> commands;  // the yaw rate commanded at each step
+  for (int step = 0; step < 6000; ++step) {
+    const double t = step * dt;
+    const double w = (step / 100) % 2 == 0 ? 0.8 : -0.8;  // pulses of 1 s
+    commands.push_back(w);
+    if (w != commanded_w || step % 10 == 0) runner.process(VelocityOdometry{at(t), 0.2, w});
+    commanded_w = w;
+    // The vehicle turns as it was commanded lag_s ago.
+    const auto lagged = static_cast<long>(step) - std::lround(lag_s / dt);
+    const double actual_w = lagged >= 0 ? commands[static_cast<std::size_t>(lagged)] : 0.0;
+    truth = truth * incrementFromVelocity(0.2, actual_w, dt, OdometryNoise{}).delta;
+    if (step % 20 == 19) {
+      LandmarkSightings set{at(t + dt), {}};
+      for (std::size_t id = 0; id < landmarks.size(); ++id) {
+        const Eigen::Vector2d rb = predictRangeBearing(truth, landmarks[id]);
+        if (std::abs(rb.y()) > 1.2) continue;
+        set.sightings.push_back({rb.x() + 0.02 * n(rng), wrapAngle(rb.y() + 0.005 * n(rng)), static_cast<int>(id)});
+      }
+      runner.process(set);
+    }
+  }
+  const auto* fast_slam = dynamic_cast<const FastSlam*>(&runner.filter());
+  return fast_slam != nullptr ? fast_slam->meanVelocityLag() : std::nan("");
+}
+
+TEST(SlamRunner, FastSlamEstimatesTheActuatorLagOfCommandedVelocities) {
+  EXPECT_NEAR(estimatedVelocityLag(0.15, 1), 0.15, 0.03);
+  EXPECT_NEAR(estimatedVelocityLag(0.0, 2), 0.0, 0.03) << "no lag, none found";
 }
 
 TEST(SlamRunner, MatchedDenseScansReplaceOdometryThatDrifts) {

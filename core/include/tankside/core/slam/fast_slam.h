@@ -48,6 +48,10 @@ struct FastSlamOptions {
   // NIS at which "no landmark" is as likely as a match; 18.42 is the 0.9999 chi-square
   // quantile for 2 dof, the default new-landmark gate of the association.
   double new_landmark_nis = 18.42;
+  // Spread (one sigma) of the particles' actuator lags, drawn around 0 at the start: each
+  // particle moves by its own lag times the increments' lag_error_per_s, so the filter
+  // estimates a lag that commanded velocities (odom_vw) have; 0 estimates none.
+  double velocity_lag_sigma_s = 0.0;
   AssociationOptions association;
   LandmarkLifecycleOptions lifecycle;
 
@@ -83,6 +87,8 @@ class FastSlam : public SlamFilter {
   int bestParticle() const { return best_; }
   // ESS of the weights at the last weighting, before any resampling it caused.
   double effectiveSampleSize() const { return ess_; }
+  // The particles' weighted mean velocity lag (s): the filter's estimate of the actuator lag.
+  double meanVelocityLag() const;
   std::uint64_t resamplings() const { return resamplings_; }
   // Unconditionally, low-variance. The pose summary stays that of the weighted set before.
   void resample();

@@ -35,6 +35,11 @@ struct OdometryNoise {
 struct PoseIncrement {
   Pose2 delta;  // previous_from_current, body frame
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  // The error of the increment per second by which its velocity changes took effect late, as
+  // a left perturbation in its start axes (the sum of the velocityChangeCovariance u vectors,
+  // moved into those axes): a filter that estimates the actuator lag tau moves by
+  // Pose2(tau * lag_error_per_s) * delta. Zero for odometry that is not commanded velocities.
+  Eigen::Vector3d lag_error_per_s = Eigen::Vector3d::Zero();
 };
 
 // A body-frame increment measured by odometry over `dt_s` seconds.
@@ -53,6 +58,13 @@ PoseIncrement incrementFromVelocity(double forward_mps, double yaw_rate_radps, d
 Eigen::Matrix3d velocityChangeCovariance(double from_forward_mps, double from_yaw_rate_radps,
                                          double to_forward_mps, double to_yaw_rate_radps,
                                          double timing_sigma_s);
+// u itself: the error per second of lateness of that change.
+Eigen::Vector3d velocityChangeLagError(double from_forward_mps, double from_yaw_rate_radps,
+                                       double to_forward_mps, double to_yaw_rate_radps);
+
+// A small left perturbation e at the end of `first` (first * E(e) * ...), expressed at its
+// start (E(e') * first * ...): e' = Ad(first) e, exact to first order in e.
+Eigen::Vector3d perturbationAtStart(const Pose2& first, const Eigen::Vector3d& e);
 
 // A body-frame translation (visual odometry) with its own covariance; the rotation is left to
 // the heading sensor, so only the per-second rotation walk is added.
@@ -69,7 +81,8 @@ PoseIncrement incrementFromVisualOdometry(const Eigen::Vector2d& delta_m,
                                           double rotation_variance_rad2, double dt_s,
                                           const OdometryNoise& noise);
 
-// The increment `first` followed by `second` (first * second), their errors independent.
+// The increment `first` followed by `second` (first * second), their errors independent;
+// their lag errors add, the second's moved into the first's start axes.
 PoseIncrement composeIncrements(const PoseIncrement& first, const PoseIncrement& second);
 
 // world_from_body * increment. G = d(result)/d(pose), R = V * increment.covariance * V^T.

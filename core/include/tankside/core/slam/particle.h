@@ -14,6 +14,10 @@ namespace tankside::core {
 struct Particle {
   Pose2 world_from_body;
   double log_weight = 0.0;  // normalised across the particle set
+  // This particle's hypothesis of how late commanded velocity changes take effect (s), drawn
+  // at the start (FastSlamOptions::velocity_lag_sigma_s); resampling keeps the lags that
+  // explain the sightings.
+  double velocity_lag_s = 0.0;
   // Indexed by the filter's landmark slots, which are shared by all particles: slot s holds
   // every particle's estimate of the same landmark hypothesis (the same id).
   PersistentLandmarkMap<ParticleLandmark> landmarks;

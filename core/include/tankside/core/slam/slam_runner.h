@@ -93,6 +93,7 @@ class SlamRunner {
   std::optional<HeldVelocity> velocity_;
   // Timing error of the velocity changes since the last prediction (velocityChangeCovariance).
   Eigen::Matrix3d velocity_change_covariance_ = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d velocity_change_lag_error_ = Eigen::Vector3d::Zero();  // velocityChangeLagError's sum
   struct PendingVelocity {
     double effective_t_s = 0.0;
     HeldVelocity velocity;
