@@ -56,6 +56,10 @@ void FastSlamOptions::check() const {
   if (!(new_landmark_nis > 0.0) || !std::isfinite(new_landmark_nis)) {
     throw std::invalid_argument("fastslam new_landmark_nis = " + std::to_string(new_landmark_nis) + " must be > 0");
   }
+  if (motion_noise_dof != 0 && (motion_noise_dof < 3 || motion_noise_dof > 1000)) {
+    throw std::invalid_argument("fastslam motion_noise_dof = " + std::to_string(motion_noise_dof) +
+                                " must be 0 (Gaussian) or in [3, 1000]");
+  }
   association.check();
   lifecycle.check();
 }
@@ -117,7 +121,8 @@ void FastSlam::applyPendingMotion() {
   forEachParticleChunk(options_.particles, options_.threads, [&](int begin, int end) {
     for (int p = begin; p < end; ++p) {
       ParticleRandom random(options_.seed, step, static_cast<std::uint64_t>(p));
-      const Eigen::Vector3d e = random.normal3(root);  // eq. 39: the control with sampled noise
+      Eigen::Vector3d e = random.normal3(root);  // eq. 39: the control with sampled noise
+      if (options_.motion_noise_dof > 0) e *= random.studentScale(options_.motion_noise_dof);
       Particle& particle = particles_[static_cast<std::size_t>(p)];
       const Pose2 moved(delta.x() + e.x(), delta.y() + e.y(), delta.theta() + e.z());
       if (lagged && particle.velocity_lag_s != 0.0) {

@@ -20,6 +20,9 @@ void defineFastSlamParameters(ParameterRegistry& r) {
   r.define(ParameterSpec::real("fastslam.velocity_lag_sigma_s", d.velocity_lag_sigma_s, "s", 0.0, 10.0,
                                "spread of the particles' actuator lags (one sigma, around 0): the filter "
                                "estimates how late odom_vw velocity changes take effect; 0 estimates none"));
+  r.define(ParameterSpec::integer("fastslam.motion_noise_dof", d.motion_noise_dof, "", 0, 1000,
+                                  "odometry noise drawn as a Student-t of the motion model's covariance with "
+                                  "this many degrees of freedom (>= 3; 0: Gaussian)"));
   defineAssociationParameters(r, "fastslam");
   r.define(ParameterSpec::integer("fastslam.confirm_sightings", d.lifecycle.confirm_sightings, "", 1, 100,
                                   "sightings that make a new landmark permanent"));
@@ -35,6 +38,7 @@ FastSlamOptions fastSlamOptionsFrom(const ParameterRegistry& r) {
   o.threads = static_cast<int>(r.integer("fastslam.threads"));
   o.new_landmark_nis = r.real("fastslam.new_landmark_nis");
   o.velocity_lag_sigma_s = r.real("fastslam.velocity_lag_sigma_s");
+  o.motion_noise_dof = static_cast<int>(r.integer("fastslam.motion_noise_dof"));
   o.association = associationOptionsFrom(r, "fastslam");
   o.lifecycle.confirm_sightings = static_cast<int>(r.integer("fastslam.confirm_sightings"));
   o.lifecycle.tentative_timeout_s = r.real("fastslam.tentative_timeout_s");

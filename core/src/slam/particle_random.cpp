@@ -74,6 +74,16 @@ Eigen::Vector2d ParticleRandom::normal2(const Eigen::Matrix2d& sqrt_covariance) 
   return sqrt_covariance * Eigen::Vector2d(a, b);
 }
 
+double ParticleRandom::studentScale(int dof) {
+  if (dof < 3) throw std::invalid_argument("Student-t degrees of freedom must be >= 3 for a finite covariance");
+  double chi_square = 0.0;
+  for (int k = 0; k < dof; ++k) {
+    const double z = normal();
+    chi_square += z * z;
+  }
+  return std::sqrt((static_cast<double>(dof) - 2.0) / chi_square);
+}
+
 Eigen::Matrix3d covarianceSqrt(const Eigen::Matrix3d& covariance) { return symmetricSqrt<3>(covariance); }
 Eigen::Matrix2d covarianceSqrt(const Eigen::Matrix2d& covariance) { return symmetricSqrt<2>(covariance); }
 

@@ -209,6 +209,64 @@ TEST(FastSlam, MotionBetweenMeasurementsIsSampledOnceWithTheComposedSpread) {
   for (int d = 0; d < 3; ++d) EXPECT_NEAR(sampled(d, d) / predicted_covariance(d, d), 1.0, 0.1) << d;
 }
 
+// Per axis, for the particles moved once by `increment` from the origin: the sample variance
+// over the model's, the fraction beyond 3 model sigmas and the median |deviation| in sigmas.
+struct SampledShape {
+  Eigen::Vector3d variance_ratio = Eigen::Vector3d::Zero();
+  Eigen::Vector3d beyond_3_sigma = Eigen::Vector3d::Zero();
+  Eigen::Vector3d median_abs_sigma = Eigen::Vector3d::Zero();
+};
+
+SampledShape sampleOnce(int motion_noise_dof, const PoseIncrement& increment) {
+  FastSlamOptions options;
+  options.particles = 20000;
+  options.motion_noise_dof = motion_noise_dof;
+  FastSlam filter(options, Pose2(), Eigen::Matrix3d::Zero());
+  filter.predict(increment);
+  filter.applyPendingMotion();
+  SampledShape shape;
+  for (int d = 0; d < 3; ++d) {
+    const double sigma = std::sqrt(increment.covariance(d, d));
+    std::vector<double> deviation;
+    double sum_squares = 0.0;
+    for (const Particle& p : filter.particles()) {
+      // From the origin, world_from_body is the sampled increment itself.
+      const double e = (p.world_from_body.vector() - increment.delta.vector())(d) / sigma;
+      deviation.push_back(std::abs(e));
+      sum_squares += e * e;
+    }
+    const auto n = static_cast<double>(deviation.size());
+    shape.variance_ratio(d) = sum_squares / n;
+    shape.beyond_3_sigma(d) = static_cast<double>(std::count_if(deviation.begin(), deviation.end(),
+                                                                [](double e) { return e > 3.0; })) / n;
+    std::nth_element(deviation.begin(), deviation.begin() + static_cast<std::ptrdiff_t>(deviation.size() / 2),
+                     deviation.end());
+    shape.median_abs_sigma(d) = deviation[deviation.size() / 2];
+  }
+  return shape;
+}
+
+TEST(FastSlam, StudentTOdometryNoiseKeepsTheModelCovarianceWithHeavierTails) {
+  PoseIncrement increment;
+  increment.delta = Pose2(0.3, 0.0, 0.1);
+  increment.covariance = Eigen::Vector3d(4e-4, 1e-4, 9e-4).asDiagonal();  // heading sigma 0.03 rad: sampled at once
+
+  const SampledShape gaussian = sampleOnce(0, increment);
+  const SampledShape student = sampleOnce(3, increment);
+  for (int d = 0; d < 3; ++d) {
+    // Gaussian: 0.27 % beyond 3 sigma, median |e| 0.674 sigma.
+    EXPECT_NEAR(gaussian.variance_ratio(d), 1.0, 0.05) << d;
+    EXPECT_NEAR(gaussian.beyond_3_sigma(d), 0.0027, 0.0015) << d;
+    EXPECT_NEAR(gaussian.median_abs_sigma(d), 0.674, 0.03) << d;
+    // Student-t, 3 dof, unit variance: t / sqrt(3), 1.4 % beyond 3 sigma (|t| > 5.2), median
+    // |e| 0.765 / sqrt(3) = 0.442 sigma. Its sample variance converges slowly (no fourth
+    // moment), hence the wider band.
+    EXPECT_NEAR(student.variance_ratio(d), 1.0, 0.25) << d;
+    EXPECT_NEAR(student.beyond_3_sigma(d), 0.014, 0.004) << d;
+    EXPECT_NEAR(student.median_abs_sigma(d), 0.442, 0.03) << d;
+  }
+}
+
 TEST(FastSlam, PendingHeadingUncertaintyIsSampledBeforeItOutgrowsTheLinearisation) {
   FastSlamOptions options;
   options.particles = 100;
@@ -456,6 +514,13 @@ TEST(FastSlam, OptionsComeFromTheRegistryAndAreChecked) {
   bad = FastSlamOptions{};
   bad.threads = 0;
   EXPECT_THROW(bad.check(), std::invalid_argument);
+  bad = FastSlamOptions{};
+  bad.motion_noise_dof = 2;  // a Student-t with 2 dof has no covariance to match
+  EXPECT_THROW(bad.check(), std::invalid_argument);
+
+  registry.setFromText("fastslam.motion_noise_dof", "4");
+  EXPECT_EQ(fastSlamOptionsFrom(registry).motion_noise_dof, 4);
+  EXPECT_EQ(FastSlamOptions{}.motion_noise_dof, 0);
 }
 
 }  // namespace

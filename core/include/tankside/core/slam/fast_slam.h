@@ -18,6 +18,11 @@
 //    `resample_threshold` * particles;
 //  - every random draw comes from a stream of (seed, step, particle), so a run is identical for
 //    a seed whatever the thread count;
+//  - odometry noise is Gaussian, or on request heavy-tailed (eq. 39 needs only a noise that
+//    can be sampled): a Student-t with `motion_noise_dof` degrees of freedom and the motion
+//    model's covariance, for odometry that is mostly better than its average error and now and
+//    then far worse (commanded velocities followed late, wheel slip). With Gaussian noise no
+//    particle is where such a burst puts the vehicle, and the next sightings leave a handful;
 //  - controls are composed (to first order, as in the EKF) and sampled into the particles once,
 //    when a measurement or resampling needs them or the pending heading sigma reaches 0.05 rad:
 //    odometry at 67 Hz between sightings at 3 Hz does not cost a pass over the particles each.
@@ -52,6 +57,10 @@ struct FastSlamOptions {
   // particle moves by its own lag times the increments' lag_error_per_s, so the filter
   // estimates a lag that commanded velocities (odom_vw) have; 0 estimates none.
   double velocity_lag_sigma_s = 0.0;
+  // Degrees of freedom of the Student-t odometry noise, >= 3 so that it has the model's
+  // covariance; 0: Gaussian. Gaussian by default: heavy tails let a particle of an own-
+  // association run jump to where it starts a second map of known landmarks.
+  int motion_noise_dof = 0;
   AssociationOptions association;
   LandmarkLifecycleOptions lifecycle;
 

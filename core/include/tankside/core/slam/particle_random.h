@@ -27,6 +27,9 @@ class ParticleRandom {
   // A draw from N(0, covariance) given a square root S (covariance = S S^T).
   Eigen::Vector3d normal3(const Eigen::Matrix3d& sqrt_covariance);
   Eigen::Vector2d normal2(const Eigen::Matrix2d& sqrt_covariance);
+  // The factor that turns a normal draw into a Student-t draw with `dof` degrees of freedom
+  // (dof >= 3) of the same covariance: sqrt((dof - 2) / chi-square(dof)).
+  double studentScale(int dof);
 
  private:
   std::uint64_t state_;
