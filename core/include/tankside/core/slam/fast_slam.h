@@ -18,10 +18,11 @@
 //    `resample_threshold` * particles;
 //  - every random draw comes from a stream of (seed, step, particle), so a run is identical for
 //    a seed whatever the thread count;
-//  - odometry noise is heavy-tailed (eq. 39 needs only a noise that can be sampled): a Student-t with `motion_noise_dof` degrees of freedom and the motion
-//    model's covariance, for odometry that is mostly better than its average error and now and
-//    then far worse (commanded velocities followed late, wheel slip). With Gaussian noise no
-//    particle is where such a burst puts the vehicle, and the next sightings leave a handful;
+//  - odometry noise is heavy-tailed (eq. 39 needs only a noise that can be sampled): a
+//    Student-t with `motion_noise_dof` degrees of freedom and the motion model's covariance,
+//    for odometry that is mostly better than its average error and now and then far worse
+//    (commanded velocities followed late, wheel slip). With Gaussian noise no particle is
+//    where such a burst puts the vehicle, and the next sightings leave a handful;
 //  - controls are composed (to first order, as in the EKF) and sampled into the particles once,
 //    when a measurement or resampling needs them or the pending heading sigma reaches 0.05 rad:
 //    odometry at 67 Hz between sightings at 3 Hz does not cost a pass over the particles each.

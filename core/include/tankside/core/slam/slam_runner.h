@@ -53,8 +53,9 @@ class SlamRunner {
   double scanMatchingSeconds() const { return scan_matching_seconds_; }
 
  private:
-  void advanceTo(double t_s);
-  void holdVelocity(double forward_mps, double yaw_rate_radps);  // from now on  // applies due delayed velocities, then predicts to t_s
+  void advanceTo(double t_s);  // applies due delayed velocities, then predicts to t_s
+  // Holds a velocity from now on, adding the change's timing error and lag error.
+  void holdVelocity(double forward_mps, double yaw_rate_radps);
   void predictTo(double t_s);
   void record(double t_s);
   Observation toObservation(const LandmarkSighting& sighting) const;
