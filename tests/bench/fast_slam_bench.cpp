@@ -32,6 +32,7 @@ void BM_FastSlamStep(benchmark::State& state) {
   options.threads = 1;
   options.lifecycle.confirm_sightings = 1;
   options.association.method = state.range(0) == 1 ? AssociationMethod::kKnownIds : AssociationMethod::kJoint;
+  options.motion_noise_dof = static_cast<int>(state.range(1));  // 4 is the default, 0 Gaussian
   FastSlam filter(options, Pose2(0.3, 0.4, 0.1), Eigen::Vector3d(1e-4, 1e-4, 1e-5).asDiagonal());
   std::vector<Observation> all;
   for (int j = 0; j < 500; ++j) all.push_back(seen(Pose2(0.3, 0.4, 0.1), j));
@@ -50,7 +51,16 @@ void BM_FastSlamStep(benchmark::State& state) {
   state.counters["landmarks"] = filter.landmarkCount();
   state.counters["resamplings"] = static_cast<double>(filter.resamplings());
 }
-BENCHMARK(BM_FastSlamStep)->Arg(1)->Arg(0)->ArgNames({"known_ids"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastSlamStep)
+    ->Args({1, 4})
+    ->Args({0, 4})
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->ArgNames({"known_ids", "noise_dof"})
+    // The filter's state (resamplings, how much of the maps the particles share) evolves
+    // with the steps: a fixed count makes every repetition the same workload.
+    ->Iterations(200)
+    ->Unit(benchmark::kMillisecond);
 
 struct TreeParticle {
   PersistentLandmarkMap<ParticleLandmark> map;
