@@ -266,7 +266,7 @@ SampledShape sampleOnce(int motion_noise_dof, const PoseIncrement& increment) {
   return shape;
 }
 
-TEST(FastSlam, StudentTOdometryNoiseKeepsTheModelCovarianceWithHeavierTails) {
+TEST(FastSlam, StudentNoiseKeepsTheModelCovarianceWithHeavierTails) {
   PoseIncrement increment;
   increment.delta = Pose2(0.3, 0.0, 0.1);
   increment.covariance = Eigen::Vector3d(4e-4, 1e-4, 9e-4).asDiagonal();  // heading sigma 0.03 rad: sampled at once
