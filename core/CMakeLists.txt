@@ -97,6 +97,7 @@ add_library(tankside_core
   src/vo/vo_options.cpp
   src/vo/vo_parameters.cpp
   src/vo/warp_refinement.cpp
+  src/vo/cubic_spline_image.cpp
 )
 add_library(tankside::core ALIAS tankside_core)
 target_include_directories(tankside_core PUBLIC

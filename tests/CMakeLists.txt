@@ -107,7 +107,7 @@ target_include_directories(tankside_vo_pairs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(tankside_vo_pairs PUBLIC tankside::core opencv_imgproc PRIVATE tankside_warnings)
 
 tankside_add_test(core_vo_test
-  SOURCES core/vo/laplacian_filter_test.cpp core/vo/shift_estimator_test.cpp
+  SOURCES core/vo/cubic_spline_image_test.cpp core/vo/laplacian_filter_test.cpp core/vo/shift_estimator_test.cpp
           core/vo/visual_odometry_stage_test.cpp core/vo/vo_parameters_test.cpp
   LIBS tankside::core tankside_vo_pairs opencv_imgproc LABELS core)
 

@@ -1,9 +1,11 @@
 #include "tankside/core/vo/prepared_frame.h"
 
+
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 
+#include "tankside/core/vo/cubic_spline_image.h"
 #include "tankside/core/vo/laplacian_filter.h"
 
 namespace tankside::core {
@@ -28,6 +30,7 @@ void FramePreparer::prepare(const cv::Mat& image, PreparedFrame& frame) {
   frame.resample_factor = factor;
   if (options_.method == VoMethod::kPaper) {
     frame.smoothed.release();
+    frame.spline.release();
     laplacianOfTableOne(grey, frame.filtered, box_sums_);
   } else {
     // The Laplacian's response is a pixel wide; smoothed with a sigma-1 Gaussian its bilinear
@@ -37,6 +40,7 @@ void FramePreparer::prepare(const cv::Mat& image, PreparedFrame& frame) {
     cv::GaussianBlur(grey, smooth_grey_, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REFLECT_101);
     laplacianOfTableOne(smooth_grey_, frame.filtered, box_sums_);
     frame.smoothed = frame.filtered;
+    cubicSplineCoefficients(frame.smoothed, frame.spline);  // where the alignment samples it
   }
   resampleByFactor(frame.filtered, factor, frame.resampled);
 }

@@ -130,9 +130,9 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     // A sparse pass brings the warp to a tenth of a pixel at a quarter of the cost; the
     // full pass then only has to polish it.
     const WarpRefinement sparse =
-        refineWarp(previous.smoothed, current.smoothed, region, candidate.initial, sparse_pass);
+        refineWarp(previous.smoothed, current.spline, region, candidate.initial, sparse_pass);
     const RigidWarp start = sparse.converged ? sparse.warp : candidate.initial;
-    candidate.refinement = refineWarp(previous.smoothed, current.smoothed, region, start, refine);
+    candidate.refinement = refineWarp(previous.smoothed, current.spline, region, start, refine);
     candidates.push_back(candidate);
   }
   const auto acceptable = [&](const Candidate& c) {

@@ -1,9 +1,12 @@
 #include "tankside/core/vo/warp_refinement.h"
 
+
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>
 #include <vector>
+
+#include "tankside/core/vo/cubic_spline_image.h"
 
 namespace tankside::core {
 
@@ -14,19 +17,6 @@ struct TemplatePixel {
   Eigen::Vector2f offset;    // from the template's centre
   Eigen::Vector3f steepest;  // gradient times the warp's Jacobian at identity
 };
-
-// Bilinear sample; false outside the image (a one-pixel margin keeps all four taps inside).
-bool sample(const cv::Mat& image, float u, float v, float& out) {
-  if (!(u >= 0.0f && v >= 0.0f && u < image.cols - 1 && v < image.rows - 1)) return false;
-  const int u0 = static_cast<int>(u);
-  const int v0 = static_cast<int>(v);
-  const float fu = u - u0;
-  const float fv = v - v0;
-  const float* r0 = image.ptr<float>(v0) + u0;
-  const float* r1 = image.ptr<float>(v0 + 1) + u0;
-  out = (1.0f - fv) * ((1.0f - fu) * r0[0] + fu * r0[1]) + fv * ((1.0f - fu) * r1[0] + fu * r1[1]);
-  return true;
-}
 
 Eigen::Matrix2d rotation(double angle_rad) {
   const double c = std::cos(angle_rad);
@@ -40,10 +30,10 @@ Eigen::Vector2d WarpRefinement::map(const Eigen::Vector2d& previous_px) const {
   return rotation(warp.rotation_rad) * (previous_px - centre_px) + centre_px + warp.translation_px;
 }
 
-WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current, const cv::Rect& region,
+WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current_spline, const cv::Rect& region,
                           const RigidWarp& initial, const WarpRefinementOptions& options) {
-  CV_Assert(previous.type() == CV_32FC1 && current.type() == CV_32FC1);
-  CV_Assert(previous.size() == current.size());
+  CV_Assert(previous.type() == CV_32FC1 && current_spline.type() == CV_32FC1);
+  CV_Assert(previous.size() == current_spline.size());
   const cv::Rect inner = region & cv::Rect(1, 1, previous.cols - 2, previous.rows - 2);
   WarpRefinement result;
   result.warp = initial;
@@ -91,7 +81,7 @@ WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current, const
     for (std::size_t k = 0; k < pixels.size(); ++k) {
       const TemplatePixel& px = pixels[k];
       const Eigen::Vector2f p = r * px.offset + origin;
-      inside[k] = sample(current, p.x(), p.y(), warped[k]);
+      inside[k] = sampleCubicSpline(current_spline, p.x(), p.y(), warped[k]);
       if (!inside[k]) {
         const Eigen::Vector3d sd = px.steepest.cast<double>();
         hessian.noalias() -= sd * sd.transpose();

@@ -15,6 +15,7 @@ struct PreparedFrame {
   cv::Mat filtered;   // CV_32F, Table 1 at full resolution (of the smoothed image: refined)
   cv::Mat resampled;  // CV_32F, `filtered` averaged over resample_factor blocks
   cv::Mat smoothed;   // CV_32F, Table 1 of the smoothed image (refined method only)
+  cv::Mat spline;     // CV_32F, cubic B-spline coefficients of `smoothed` (refined method only)
   int resample_factor = 1;
 };
 

@@ -38,9 +38,12 @@ struct WarpRefinement {
   Eigen::Vector2d map(const Eigen::Vector2d& previous_px) const;
 };
 
-// `previous` and `current` are CV_32F images of the same size (smooth enough for their
-// gradient to be meaningful); `region` lies inside `previous`. Starts from `initial`.
-WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current, const cv::Rect& region,
+// `previous` is a CV_32F image (smooth enough for its gradient to be meaningful), and
+// `current_spline` the cubic B-spline coefficients (cubicSplineCoefficients) of the current
+// one, of the same size: the current frame is sampled at the warped positions through its
+// spline, which leaves no bias that depends on the fraction of a pixel. `region` lies
+// inside `previous`. Starts from `initial`.
+WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current_spline, const cv::Rect& region,
                           const RigidWarp& initial, const WarpRefinementOptions& options);
 
 }  // namespace tankside::core
