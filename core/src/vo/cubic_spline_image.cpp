@@ -53,16 +53,20 @@ inline void splineWeights(float f, float w[4]) {
 
 }  // namespace
 
-void cubicSplineCoefficients(const cv::Mat& image, cv::Mat& coefficients) {
+void cubicSplineCoefficients(const cv::Mat& image, cv::Mat& coefficients, cv::Mat& scratch) {
   CV_Assert(image.type() == CV_32FC1);
   // Along the rows as along the columns of the transpose: the recursion then runs down
   // contiguous rows instead of along each row one sample at a time.
-  cv::Mat transposed;
-  cv::transpose(image, transposed);
-  prefilterColumns(transposed);
-  cv::transpose(transposed, coefficients);
+  cv::transpose(image, scratch);
+  prefilterColumns(scratch);
+  cv::transpose(scratch, coefficients);
   prefilterColumns(coefficients);
   coefficients *= 36.0;  // the two passes' gain of 6 each
+}
+
+void cubicSplineCoefficients(const cv::Mat& image, cv::Mat& coefficients) {
+  cv::Mat scratch;
+  cubicSplineCoefficients(image, coefficients, scratch);
 }
 
 bool sampleCubicSpline(const cv::Mat& coefficients, float u, float v, float& value) {

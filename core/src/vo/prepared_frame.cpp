@@ -40,7 +40,7 @@ void FramePreparer::prepare(const cv::Mat& image, PreparedFrame& frame) {
     cv::GaussianBlur(grey, smooth_grey_, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REFLECT_101);
     laplacianOfTableOne(smooth_grey_, frame.filtered, box_sums_);
     frame.smoothed = frame.filtered;
-    cubicSplineCoefficients(frame.smoothed, frame.spline);  // where the alignment samples it
+    cubicSplineCoefficients(frame.smoothed, frame.spline, spline_scratch_);  // where the alignment samples it
   }
   resampleByFactor(frame.filtered, factor, frame.resampled);
 }

@@ -16,6 +16,9 @@ namespace tankside::core {
 // The spline's coefficients of a CV_32FC1 image (a recursive prefilter along rows, then
 // columns, mirrored at the borders), into `coefficients` (reused when it fits).
 void cubicSplineCoefficients(const cv::Mat& image, cv::Mat& coefficients);
+// The same with a caller's scratch buffer (the transposed image), so that a stream of equally
+// sized frames allocates nothing.
+void cubicSplineCoefficients(const cv::Mat& image, cv::Mat& coefficients, cv::Mat& scratch);
 
 // The spline at (u, v), full-resolution pixels; false where its sixteen taps leave the image
 // (u or v within one pixel of the first, or two of the last, row or column).

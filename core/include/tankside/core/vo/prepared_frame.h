@@ -33,6 +33,7 @@ class FramePreparer {
   VoOptions options_;
   cv::Mat smooth_grey_;
   cv::Mat box_sums_;
+  cv::Mat spline_scratch_;
 };
 
 // One frame on its own. Throws std::invalid_argument as FramePreparer::prepare does.
