@@ -1,6 +1,5 @@
 #include "tankside/core/vo/prepared_frame.h"
 
-
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
@@ -33,7 +32,7 @@ void FramePreparer::prepare(const cv::Mat& image, PreparedFrame& frame) {
     frame.spline.release();
     laplacianOfTableOne(grey, frame.filtered, box_sums_);
   } else {
-    // The Laplacian's response is a pixel wide; smoothed with a sigma-1 Gaussian its bilinear
+    // The Laplacian's response is a pixel wide; smoothed with a sigma-1 Gaussian its spline
     // interpolation and its gradient follow the image between pixels. The two filters
     // commute, so the grey image is smoothed first, where it is cheapest; the resampled copy
     // is taken from the same image.

@@ -1,6 +1,5 @@
 #include "tankside/core/vo/warp_refinement.h"
 
-
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>
