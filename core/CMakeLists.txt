@@ -10,7 +10,6 @@ add_library(tankside_core
   src/model/range_scan.cpp
   src/model/sensor_event.cpp
   src/model/stamp.cpp
-  src/params/core_parameters.cpp
   src/params/parameter_registry.cpp
   src/params/parameter_spec.cpp
   src/params/preset_file.cpp
@@ -18,6 +17,7 @@ add_library(tankside_core
   src/logging/logger.cpp
   src/log/rblog_reader.cpp
   src/log/rblog_writer.cpp
+  src/eval/rangefinder_accuracy_study.cpp
   src/eval/trajectory_metrics.cpp
   src/slam/compass_gate.cpp
   src/slam/data_association.cpp
@@ -53,6 +53,7 @@ add_library(tankside_core
   src/log/mcap_record_encoder.cpp
   src/log/mcap_writer.cpp
   src/log/logged_calibration.cpp
+  src/pipeline/core_parameters.cpp
   src/pipeline/perception_stage.cpp
   src/pipeline/pipeline_worker.cpp
   src/pipeline/sensor_pipeline.cpp
@@ -67,7 +68,6 @@ add_library(tankside_core
   src/laser/laser_rangefinder.cpp
   src/laser/laser_scan.cpp
   src/laser/line_pair_search.cpp
-  src/laser/rangefinder_accuracy_study.cpp
   src/laser/two_group_partition.cpp
   src/laser/undistorted_column_sampler.cpp
   src/sim/checkerboard_renderer.cpp
@@ -106,6 +106,9 @@ target_include_directories(tankside_core PUBLIC
 target_link_libraries(tankside_core
   PUBLIC Eigen3::Eigen opencv_core Threads::Threads tankside::proto
   PRIVATE tankside_warnings yaml-cpp opencv_imgproc opencv_imgcodecs PkgConfig::ZSTD PkgConfig::LZ4)
+# bundledScenarioDirectories(): the source tree's scenarios, for programs run from a build tree.
+set_source_files_properties(src/sim/scenario_loader.cpp PROPERTIES COMPILE_DEFINITIONS
+  TANKSIDE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
 
 # tankside-cli: the headless command line; links neither Qt nor VTK.
 add_library(tankside_cli_app STATIC
@@ -123,7 +126,6 @@ add_library(tankside_cli_app STATIC
   cli/calibrate_command.cpp
   cli/laser_study_command.cpp
   cli/sim_command.cpp
-  cli/scenario_directories.cpp
   cli/eval_command.cpp
   cli/trajectory_output.cpp
   cli/frame_pair.cpp
@@ -136,11 +138,8 @@ target_link_libraries(tankside_cli_app
   PUBLIC tankside::core
   PRIVATE tankside_warnings nlohmann_json::nlohmann_json)
 
-# The sim command dumps frames as PNG and finds the bundled scenarios in the source tree
-# when it is run from a build directory.
+# The sim command dumps frames as PNG.
 target_link_libraries(tankside_cli_app PRIVATE opencv_imgcodecs opencv_calib3d opencv_imgproc)
-target_compile_definitions(tankside_cli_app PRIVATE
-  TANKSIDE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/scenarios DESTINATION share/tankside)
 
 add_executable(tankside-cli cli/main.cpp)

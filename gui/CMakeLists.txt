@@ -26,7 +26,6 @@ target_link_libraries(tankside_gui
 vtk_module_autoinit(TARGETS tankside_gui MODULES ${VTK_LIBRARIES})
 
 add_executable(tankside src/main.cpp)
-target_compile_definitions(tankside PRIVATE TANKSIDE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
 target_link_libraries(tankside PRIVATE tankside_gui tankside_warnings ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS tankside MODULES ${VTK_LIBRARIES})
 install(TARGETS tankside RUNTIME DESTINATION bin)

@@ -50,10 +50,14 @@ tankside_add_test(core_mcap_test
 
 tankside_add_test(core_slam_test
   SOURCES core/slam/models_test.cpp core/slam/ekf_slam_test.cpp core/slam/data_association_test.cpp
-          core/slam/slam_cli_test.cpp core/slam/slam_runner_test.cpp
-          core/slam/compass_gate_test.cpp
+          core/slam/slam_runner_test.cpp core/slam/compass_gate_test.cpp
           core/eval/trajectory_metrics_test.cpp
-  LIBS tankside::core tankside_cli_app nlohmann_json::nlohmann_json LABELS core)
+  LIBS tankside::core LABELS core)
+
+# `slam`, `eval` and `deadreckon` as the command line runs them (links the CLI, so labelled cli).
+tankside_add_test(core_slam_cli_test
+  SOURCES core/slam/slam_cli_test.cpp
+  LIBS tankside::core tankside_cli_app nlohmann_json::nlohmann_json LABELS cli)
 
 tankside_add_test(core_laser_test
   SOURCES core/laser/two_group_partition_test.cpp core/laser/laser_rangefinder_test.cpp

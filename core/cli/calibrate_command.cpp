@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "command_line.h"
+#include "number_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/camera/camera_calibration_file.h"
 
@@ -27,20 +28,10 @@ constexpr const char* kUsage =
     "\"distortion_coefficients\":[k1,k2,p1,p2,k3],\"images\":[{\"file\",\"found\",\"rms_px\"}],\"out\"}\n"
     "and with --out writes a ROS camera_info YAML that `laser --calib` reads.\n";
 
-int parsePositive(const CommandLine& command_line, const char* name) {
-  const auto text = command_line.value(name);
-  if (!text) throw UsageError(std::string("calibrate: ") + name + " is required");
-  std::size_t used = 0;
-  int value = 0;
-  try {
-    value = std::stoi(*text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text->size() || value < 2 || value > 1000) {
-    throw UsageError(std::string("calibrate: ") + name + " '" + *text + "' must be a whole number of inner corners in [2, 1000]");
-  }
-  return value;
+int innerCornerCount(const CommandLine& command_line, const char* name) {
+  if (!command_line.has(name)) throw UsageError(std::string("calibrate: ") + name + " is required");
+  // Inner corners of the pattern along one side.
+  return static_cast<int>(wholeNumberOption(command_line, "calibrate", name, 0, 2, 1000));
 }
 
 }  // namespace
@@ -61,8 +52,8 @@ int runCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   if (!pattern || *pattern != "chessboard") {
     throw UsageError("calibrate: --pattern chessboard is required (the only pattern supported)");
   }
-  const int rows = parsePositive(command_line, "--rows");
-  const int cols = parsePositive(command_line, "--cols");
+  const int rows = innerCornerCount(command_line, "--rows");
+  const int cols = innerCornerCount(command_line, "--cols");
   const auto square_text = command_line.value("--square-m");
   if (!square_text) throw UsageError("calibrate: --square-m is required");
   double square_m = 0.0;

@@ -13,7 +13,7 @@
 #include "tankside/core/log/mcap_reader.h"
 #include "tankside/core/log/mission_reader.h"
 #include "tankside/core/log/mission_topics.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/slam/slam_parameters.h"
 #include "tankside/core/slam/slam_runner.h"
 #include "tankside/core/vo/visual_odometry_stage.h"

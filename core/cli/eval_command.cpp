@@ -12,10 +12,9 @@
 #include "command_line.h"
 #include "number_arguments.h"
 #include "parameter_arguments.h"
-#include "scenario_directories.h"
 #include "subcommands.h"
 #include "tankside/core/eval/trajectory_metrics.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/pipeline/sensor_pipeline.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
@@ -149,7 +148,7 @@ int runEvalCommand(const std::vector<std::string>& args, std::ostream& out, std:
     if (f == "deadreckon") run.compass_use = core::CompassUse::kControl;
     filters.push_back(run);
   }
-  const core::Scenario scenario = core::loadScenarioFile(core::resolveScenario(*scenario_name, scenarioDirectories()));
+  const core::Scenario scenario = core::loadScenarioFile(core::resolveScenario(*scenario_name, core::bundledScenarioDirectories()));
 
   std::vector<std::vector<Run>> per_seed(static_cast<std::size_t>(seeds));
   std::vector<std::string> failures;

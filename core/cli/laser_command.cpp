@@ -12,7 +12,7 @@
 #include "tankside/core/camera/camera_calibration_file.h"
 #include "tankside/core/laser/laser_parameters.h"
 #include "tankside/core/laser/laser_rangefinder.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/sim/forward_camera_renderer.h"
 
 namespace tankside::cli {

@@ -10,8 +10,8 @@
 #include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/laser/laser_parameters.h"
-#include "tankside/core/laser/rangefinder_accuracy_study.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/eval/rangefinder_accuracy_study.h"
+#include "tankside/core/pipeline/core_parameters.h"
 
 namespace tankside::cli {
 

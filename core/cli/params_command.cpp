@@ -5,7 +5,7 @@
 #include "command_line.h"
 #include "parameter_arguments.h"
 #include "subcommands.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/params/preset_file.h"
 
 namespace tankside::cli {

@@ -11,11 +11,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "command_line.h"
+#include "number_arguments.h"
 #include "parameter_arguments.h"
-#include "scenario_directories.h"
 #include "subcommands.h"
 #include "tankside/core/log/mission_recorder.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
 #include "tankside/core/sim/simulated_trial.h"
@@ -154,15 +154,7 @@ int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::
   command_line.requirePositionals(0, 0, "no positional arguments");
   const auto scenario_name = command_line.value("--scenario");
   if (!scenario_name) throw UsageError("sim: --scenario NAME|FILE.yaml is required");
-  long stride = 1;
-  if (const auto text = command_line.value("--frame-stride")) {
-    try {
-      stride = std::stol(*text);
-    } catch (const std::exception&) {
-      stride = 0;
-    }
-    if (stride < 1) throw UsageError("sim: --frame-stride needs a whole number >= 1");
-  }
+  const long stride = wholeNumberOption(command_line, "sim", "--frame-stride", 1, 1, 1'000'000);
 
   core::ParameterRegistry registry;
   core::defineCoreParameters(registry);
@@ -173,7 +165,7 @@ int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::
     if (const auto seed = command_line.value("--seed")) registry.setFromText("sim.seed", *seed);
     if (const auto duration = command_line.value("--duration")) registry.setFromText("sim.duration_s", *duration);
     sim_options = core::simOptionsFrom(registry);
-    scenario = core::loadScenarioFile(core::resolveScenario(*scenario_name, scenarioDirectories()));
+    scenario = core::loadScenarioFile(core::resolveScenario(*scenario_name, core::bundledScenarioDirectories()));
   } catch (const std::exception& e) {
     err << "tankside-cli sim: " << e.what() << "\n";
     return kExitBadInput;

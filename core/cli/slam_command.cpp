@@ -1,15 +1,17 @@
 #include <chrono>
 #include <fstream>
+#include <limits>
 #include <ostream>
 
 #include <nlohmann/json.hpp>
 
 #include "command_line.h"
+#include "number_arguments.h"
 #include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/eval/trajectory_metrics.h"
 #include "slam_input.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/pipeline/sensor_pipeline.h"
 #include "tankside/core/slam/fast_slam.h"
 #include "trajectory_output.h"
@@ -65,13 +67,7 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   command_line.requirePositionals(1, 1, "one INPUT file");
   const std::string input = command_line.positionals().front();
   if (!command_line.has("--filter")) throw UsageError("slam: --filter ekf|fastslam|deadreckon is required");
-  if (const auto seed = command_line.value("--seed")) {
-    try {
-      static_cast<void>(std::stoull(*seed));
-    } catch (const std::exception&) {
-      throw UsageError("slam: --seed '" + *seed + "' is not a whole number >= 0");
-    }
-  }
+  static_cast<void>(wholeNumberOption(command_line, "slam", "--seed", 0, 0, std::numeric_limits<long>::max()));
 
   core::ParameterRegistry registry;
   core::defineCoreParameters(registry);

@@ -5,7 +5,7 @@
 #include "frame_pair.h"
 #include "parameter_arguments.h"
 #include "subcommands.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/params/preset_file.h"
 #include "tankside/core/vo/vo_parameters.h"
 

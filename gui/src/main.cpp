@@ -17,7 +17,7 @@
 #include "map_view.h"
 #include "station_parameters.h"
 #include "tankside/core/logging/log_parameters.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/params/preset_file.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
@@ -43,16 +43,6 @@ void describeOptions(QCommandLineParser& parser) {
   parser.addOption({"no-demo", "Start without the simulated trial."});
   parser.addOption({"screenshot-delay", "Wait this long before --screenshot grabs the window.",
                     "ms", "1500"});
-}
-
-// Where bundled scenarios are found: beside an installed binary, then the source tree.
-std::vector<std::filesystem::path> scenarioDirectories() {
-  std::vector<std::filesystem::path> dirs;
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) dirs.push_back(exe.parent_path().parent_path() / "share" / "tankside" / "scenarios");
-  dirs.emplace_back(TANKSIDE_SCENARIO_DIR);
-  return dirs;
 }
 
 // --help and --version answer without a display.
@@ -132,7 +122,7 @@ int main(int argc, char** argv) {
   if (!parser.isSet("no-demo")) {
     const QString name = parser.isSet("scenario") ? parser.value("scenario") : QStringLiteral("paper-room");
     try {
-      const auto path = tankside::core::resolveScenario(name.toStdString(), scenarioDirectories());
+      const auto path = tankside::core::resolveScenario(name.toStdString(), tankside::core::bundledScenarioDirectories());
       window.startDemo(std::make_unique<tankside::core::TrialPlayer>(
           tankside::core::loadScenarioFile(path), tankside::core::simOptionsFrom(registry)));
     } catch (const std::exception& e) {

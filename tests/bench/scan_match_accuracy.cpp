@@ -24,7 +24,7 @@
 
 #include "tankside/core/log/rblog_reader.h"
 #include "tankside/core/model/angle.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/scanmatch/scan_match_parameters.h"
 #include "tankside/core/slam/slam_parameters.h"
 

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "tankside/core/model/angle.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
 #include "tankside/core/sim/simulated_trial.h"

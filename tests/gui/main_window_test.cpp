@@ -13,7 +13,7 @@
 #include "parameter_panel.h"
 #include "station_parameters.h"
 #include "camera_view.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
 #include "tankside/core/sim/trial_player.h"

@@ -194,4 +194,17 @@ std::filesystem::path resolveScenario(std::string_view name_or_path,
                       (looked.empty() ? std::string("no directories") : looked) + ")");
 }
 
+std::vector<std::filesystem::path> bundledScenarioDirectories() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> dirs;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    dirs.push_back(exe.parent_path().parent_path() / "share" / "tankside" / "scenarios");
+    dirs.push_back(exe.parent_path() / "scenarios");
+  }
+  dirs.emplace_back(TANKSIDE_SCENARIO_DIR);
+  return dirs;
+}
+
 }  // namespace tankside::core

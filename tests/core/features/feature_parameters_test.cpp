@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 
 namespace tankside::core {
 namespace {

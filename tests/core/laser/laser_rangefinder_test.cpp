@@ -8,7 +8,7 @@
 
 #include "rendered_laser_frame.h"
 #include "tankside/core/laser/laser_parameters.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 
 namespace tankside::core {
 namespace {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "../sim/sim_test_scenarios.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/sim/sim_parameters.h"
 #include "tankside/core/sim/simulated_trial.h"
 

@@ -4,7 +4,7 @@
 
 #include "../sim/sim_test_scenarios.h"
 #include "tankside/core/eval/trajectory_metrics.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/sim/downward_camera_renderer.h"
 #include "tankside/core/sim/floor_texture.h"
 #include "tankside/core/sim/simulated_trial.h"

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "tankside/core/model/angle.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 
 namespace tankside::core {
 namespace {

@@ -10,7 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "../features/synthetic_scan.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/eval/trajectory_metrics.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/slam/fast_slam.h"
 #include "tankside/core/slam/range_bearing_model.h"
 

@@ -13,19 +13,9 @@
 #include <Eigen/Core>
 
 #include "tankside/core/model/pose2.h"
+#include "tankside/core/model/trajectory.h"
 
 namespace tankside::core {
-
-struct TrajectoryRow {
-  double t_s = 0.0;
-  Pose2 world_from_body{};
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-};
-
-struct TruthSample {
-  double t_s = 0.0;
-  Pose2 world_from_body{};
-};
 
 struct TrajectoryMetrics {
   std::size_t compared_rows = 0;

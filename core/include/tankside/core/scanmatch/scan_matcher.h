@@ -21,8 +21,8 @@
 
 #include <Eigen/Core>
 
+#include "tankside/core/model/pose_increment.h"
 #include "tankside/core/model/range_scan.h"
-#include "tankside/core/slam/motion_model.h"
 
 namespace tankside::core {
 

@@ -46,4 +46,9 @@ Scenario loadScenarioFile(const std::filesystem::path& path);
 std::filesystem::path resolveScenario(std::string_view name_or_path,
                                       const std::vector<std::filesystem::path>& directories);
 
+// Where the bundled scenarios (resources/scenarios/*.yaml) are, in the order to look: beside
+// the running program when it is installed (../share/tankside/scenarios, ./scenarios), then
+// the source tree it was built from. For resolveScenario().
+std::vector<std::filesystem::path> bundledScenarioDirectories();
+
 }  // namespace tankside::core

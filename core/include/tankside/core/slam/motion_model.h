@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "tankside/core/model/pose2.h"
+#include "tankside/core/model/pose_increment.h"
 
 namespace tankside::core {
 
@@ -30,16 +31,6 @@ struct OdometryNoise {
   double rotation_per_sqrt_s = 0.01;       // rad after 1 s
 
   void check() const;  // throws std::invalid_argument naming a negative or non-finite value
-};
-
-struct PoseIncrement {
-  Pose2 delta;  // previous_from_current, body frame
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  // The error of the increment per second by which its velocity changes took effect late, as
-  // a left perturbation in its start axes (the sum of the velocityChangeCovariance u vectors,
-  // moved into those axes): a filter that estimates the actuator lag tau moves by
-  // Pose2(tau * lag_error_per_s) * delta. Zero for odometry that is not commanded velocities.
-  Eigen::Vector3d lag_error_per_s = Eigen::Vector3d::Zero();
 };
 
 // A body-frame increment measured by odometry over `dt_s` seconds.

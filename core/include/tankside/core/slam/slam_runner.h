@@ -9,9 +9,9 @@
 #include <optional>
 #include <vector>
 
-#include "tankside/core/eval/trajectory_metrics.h"
 #include "tankside/core/features/feature_extractor.h"
 #include "tankside/core/model/sensor_event.h"
+#include "tankside/core/model/trajectory.h"
 #include "tankside/core/scanmatch/scan_matcher.h"
 #include "tankside/core/slam/compass_gate.h"
 #include "tankside/core/slam/slam_filter.h"

@@ -1,4 +1,4 @@
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 
 #include "tankside/core/features/feature_parameters.h"
 #include "tankside/core/laser/laser_parameters.h"

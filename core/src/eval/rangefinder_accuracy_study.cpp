@@ -1,4 +1,4 @@
-#include "tankside/core/laser/rangefinder_accuracy_study.h"
+#include "tankside/core/eval/rangefinder_accuracy_study.h"
 
 #include <algorithm>
 #include <chrono>
