@@ -1,5 +1,6 @@
 #include "cli_app.h"
 #include "command_line.h"
+#include "subcommands.h"
 
 #include <filesystem>
 #include <fstream>
@@ -36,11 +37,37 @@ TEST(Cli, VersionPrintsTheProjectVersion) {
   EXPECT_EQ(r.out, std::string("tankside-cli ") + core::kVersion + "\n");
 }
 
+// The subcommands that formats.md and the README name: outside tools call them.
+const std::vector<std::string> kDocumentedSubcommands = {
+    "params", "info", "export", "recover", "sim", "calibrate", "laser", "laser-study",
+    "eval", "slam", "vo", "vo-scale", "deadreckon"};
+
+bool listsCommand(const std::string& help, const std::string& name) {
+  // A listed command starts its own line, indented, followed by its summary.
+  return help.find("\n  " + name + " ") != std::string::npos;
+}
+
 TEST(Cli, HelpListsEverySubcommand) {
   const Result r = run({"--help"});
   EXPECT_EQ(r.code, 0);
-  EXPECT_NE(r.out.find("params"), std::string::npos);
   EXPECT_NE(r.out.find("Exit status"), std::string::npos);
+  for (const std::string& name : kDocumentedSubcommands) {
+    EXPECT_TRUE(listsCommand(r.out, name)) << name << " missing from:\n" << r.out;
+  }
+  for (const Subcommand& c : subcommands()) {
+    EXPECT_TRUE(listsCommand(r.out, c.name)) << c.name << " missing from:\n" << r.out;
+  }
+  EXPECT_FALSE(listsCommand(r.out, "frobnicate"));
+}
+
+TEST(Cli, EverySubcommandAnswersHelp) {
+  ASSERT_GE(subcommands().size(), kDocumentedSubcommands.size());
+  for (const Subcommand& c : subcommands()) {
+    const Result r = run({c.name, "--help"});
+    EXPECT_EQ(r.code, 0) << c.name << ": " << r.err;
+    EXPECT_NE(r.out.find(c.name), std::string::npos) << c.name << " --help does not name itself:\n" << r.out;
+    EXPECT_TRUE(r.err.empty()) << c.name << ": " << r.err;
+  }
 }
 
 TEST(Cli, NoArgumentsAndUnknownCommandsAreUsageErrors) {

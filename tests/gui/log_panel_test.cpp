@@ -30,10 +30,15 @@ TEST(LogPanel, ShowsRecordsLoggedFromAnyThread) {
 
 TEST(LogPanel, DetachesFromTheLoggerWhenDestroyed) {
   core::Logger logger;
-  { LogPanel panel(logger); }
-  logger.error("station", "after the panel is gone");  // must not reach a destroyed panel
+  const std::size_t sinks_before = logger.sinkCount();
+  {
+    LogPanel panel(logger);
+    EXPECT_EQ(logger.sinkCount(), sinks_before + 1);
+  }
+  EXPECT_EQ(logger.sinkCount(), sinks_before);
+  // Nothing may reach the destroyed panel (this would crash or be reported by ASan).
+  logger.error("station", "after the panel is gone");
   QCoreApplication::processEvents();
-  SUCCEED();
 }
 
 }  // namespace

@@ -91,7 +91,12 @@ TEST_F(ParameterPanelTest, FilterHidesOtherParameters) {
 }
 
 TEST_F(ParameterPanelTest, ListenerIsRemovedWithThePanel) {
-  { ParameterPanel panel(registry_); }
+  const std::size_t listeners_before = registry_.listenerCount();
+  {
+    ParameterPanel panel(registry_);
+    EXPECT_GT(registry_.listenerCount(), listeners_before);
+  }
+  EXPECT_EQ(registry_.listenerCount(), listeners_before);
   // With the panel gone a change must not reach it (this would crash or be reported by ASan).
   registry_.set("laser.segments", std::int64_t{12});
   QCoreApplication::processEvents();

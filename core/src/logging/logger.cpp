@@ -59,6 +59,11 @@ void Logger::removeSink(const std::shared_ptr<LogSink>& sink) {
   std::erase(sinks_, sink);
 }
 
+std::size_t Logger::sinkCount() const {
+  std::lock_guard lock(mutex_);
+  return sinks_.size();
+}
+
 void Logger::setMinimumLevel(LogLevel level) {
   std::lock_guard lock(mutex_);
   minimum_level_ = level;

@@ -201,6 +201,11 @@ void ParameterRegistry::removeListener(int handle) {
   listeners_.erase(handle);
 }
 
+std::size_t ParameterRegistry::listenerCount() const {
+  std::lock_guard lock(listeners_mutex_);
+  return listeners_.size();
+}
+
 void ParameterRegistry::notify(const std::vector<std::pair<std::string, ParameterValue>>& changes) {
   if (changes.empty()) return;
   std::vector<Listener> listeners;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 #include <random>
 
 #include <Eigen/Dense>
@@ -10,7 +12,7 @@
 #include "simulated_sighting.h"
 
 #include "tankside/core/model/angle.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/params/parameter_registry.h"
 #include "tankside/core/slam/ekf_slam.h"
 #include "tankside/core/slam/fast_slam_parameters.h"
@@ -38,15 +40,22 @@ struct LoopResult {
   int observations = 0;
   int rejected = 0;
   std::vector<Eigen::Vector3d> poses;  // per step, for determinism checks
+  // How often each true landmark (first) was applied to each filter landmark (second).
+  std::map<std::pair<int, int>, int> associations;
 };
+
+const std::vector<Eigen::Vector2d>& loopLandmarks() {
+  static const std::vector<Eigen::Vector2d> landmarks = {{2.5, -1.5}, {6.5, 2.5}, {2.5, 6.5}, {-1.5, 2.5},
+                                                         {6.0, -1.0}, {6.0, 6.0}, {-1.0, 6.0}, {-1.0, -1.0}};
+  return landmarks;
+}
 
 // The EKF test's 5 m square loop among 8 landmarks, driven by the same simulation for either
 // filter, so that their results are comparable seed for seed.
 LoopResult driveLoop(SlamFilter& filter, unsigned seed, double range_sigma_m = 0.05, double bearing_sigma_rad = 0.01) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
-  const std::vector<Eigen::Vector2d> landmarks = {{2.5, -1.5}, {6.5, 2.5}, {2.5, 6.5}, {-1.5, 2.5},
-                                                  {6.0, -1.0}, {6.0, 6.0}, {-1.0, 6.0}, {-1.0, -1.0}};
+  const std::vector<Eigen::Vector2d>& landmarks = loopLandmarks();
   const OdometryNoise noise;
   Pose2 truth;
   LoopResult result;
@@ -71,6 +80,9 @@ LoopResult driveLoop(SlamFilter& filter, unsigned seed, double range_sigma_m = 0
     const CorrectionReport report = filter.correct(set, Stamp::fromSeconds(k * 0.5));
     result.observations += static_cast<int>(set.size());
     result.rejected += report.rejected;
+    for (std::size_t i = 0; i < set.size() && i < report.landmark_ids.size(); ++i) {
+      if (report.landmark_ids[i] >= 0) ++result.associations[{*set[i].known_id, report.landmark_ids[i]}];
+    }
     const Eigen::Vector3d err(truth.x() - filter.pose().x(), truth.y() - filter.pose().y(),
                               wrapAngle(truth.theta() - filter.pose().theta()));
     nees_sum += err.dot(filter.poseCovariance().ldlt().solve(err));
@@ -121,21 +133,29 @@ TEST(FastSlam, ConsistentOnASimulatedLoopWithKnownIds) {
   EXPECT_LT(nees, 40.0);
 }
 
-TEST(FastSlam, HeavyTailedProposalStaysConsistentOnGaussianOdometry) {
+TEST(FastSlam, HeavyTailedProposalIsAsConsistentAsTheGaussianOnGaussianOdometry) {
   // The default Student-t proposal (4 dof) against odometry that really is Gaussian, at the
-  // default 1000 particles: measured mean NEES 8.1 over 10 runs (Gaussian proposal 6.9).
-  double nees = 0.0;
+  // default 1000 particles, beside the Gaussian proposal on the same runs. Both are somewhat
+  // overconfident here (FastSLAM 1.0's resampling thins the cloud; mean NEES above the 3 of a
+  // consistent 3-dof estimate); what the heavy tails may not do is make that clearly worse,
+  // nor hide it by spreading the cloud far wider than the odometry's covariance.
+  double nees_student = 0.0;
+  double nees_gaussian = 0.0;
   const int runs = 4;
   for (int run = 0; run < runs; ++run) {
     FastSlamOptions options = loopOptions(AssociationMethod::kKnownIds, 1000);
+    options.seed = 100 + static_cast<std::uint64_t>(run);
+    nees_gaussian += fastLoop(100 + static_cast<unsigned>(run), options).nees_mean;
     options.motion_noise_dof = FastSlamOptions{}.motion_noise_dof;
     ASSERT_EQ(options.motion_noise_dof, 4);
-    options.seed = 100 + static_cast<std::uint64_t>(run);
-    nees += fastLoop(100 + static_cast<unsigned>(run), options).nees_mean;
+    nees_student += fastLoop(100 + static_cast<unsigned>(run), options).nees_mean;
   }
-  nees /= runs;
-  EXPECT_GT(nees, 1.0);
-  EXPECT_LT(nees, 40.0);
+  nees_student /= runs;
+  nees_gaussian /= runs;
+  EXPECT_GT(nees_gaussian, 1.5);
+  EXPECT_LT(nees_gaussian, 12.0);
+  EXPECT_LT(nees_student, 1.3 * nees_gaussian) << "student " << nees_student << " gaussian " << nees_gaussian;
+  EXPECT_GT(nees_student, 0.7 * nees_gaussian) << "student " << nees_student << " gaussian " << nees_gaussian;
 }
 
 TEST(FastSlam, FinalErrorIsComparableToTheEkf) {
@@ -161,12 +181,36 @@ TEST(FastSlam, JointAssociationBuildsTheSameMapAsKnownIds) {
     FastSlamOptions options = loopOptions(AssociationMethod::kJoint, 300);
     options.seed = seed;
     const LoopResult joint = fastLoop(seed, options);
+    options.association.method = AssociationMethod::kKnownIds;
+    const LoopResult known = fastLoop(seed, options);
+    ASSERT_EQ(known.landmarks, 8) << seed;
     // The best particle may have missed one re-sighting at the loop closure and started a
     // duplicate; more would mean association is broken.
     EXPECT_GE(joint.landmarks, 8) << seed;
     EXPECT_LE(joint.landmarks, 9) << seed;
     EXPECT_LT(joint.rejected, joint.observations / 20) << seed;
     EXPECT_LT(joint.final_error_m, 1.0) << seed;
+    // Sighting by sighting, each true landmark is applied to one filter landmark of its own
+    // (a second one for the allowed duplicate, once in the run), and no filter landmark takes
+    // sightings of two true ones: a merge of two landmarks, or a split of one, fails here.
+    std::map<int, std::set<int>> filter_landmarks_of_true;
+    std::map<int, std::set<int>> true_landmarks_of_filter;
+    for (const auto& [pair, count] : joint.associations) {
+      filter_landmarks_of_true[pair.first].insert(pair.second);
+      true_landmarks_of_filter[pair.second].insert(pair.first);
+    }
+    EXPECT_EQ(filter_landmarks_of_true.size(), loopLandmarks().size()) << seed;
+    int splits = 0;
+    for (const auto& [truth, filter_ids] : filter_landmarks_of_true) {
+      EXPECT_LE(filter_ids.size(), 2u) << seed << " true landmark " << truth;
+      if (filter_ids.size() > 1) ++splits;
+    }
+    EXPECT_LE(splits, 1) << seed;
+    EXPECT_EQ(splits, joint.landmarks - known.landmarks) << seed;
+    for (const auto& [filter_id, truths] : true_landmarks_of_filter) {
+      EXPECT_EQ(truths.size(), 1u) << seed << " filter landmark " << filter_id << " took sightings of "
+                                   << truths.size() << " true landmarks";
+    }
   }
 }
 

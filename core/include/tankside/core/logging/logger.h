@@ -71,6 +71,7 @@ class Logger {
 
   void addSink(std::shared_ptr<LogSink> sink);
   void removeSink(const std::shared_ptr<LogSink>& sink);
+  std::size_t sinkCount() const;
   void setMinimumLevel(LogLevel level);
   LogLevel minimumLevel() const;
 

@@ -61,6 +61,7 @@ class ParameterRegistry {
   // Called after each change, on the thread that made it, outside the registry's lock.
   int addListener(Listener listener);
   void removeListener(int handle);
+  std::size_t listenerCount() const;
 
  private:
   struct Entry {
