@@ -1,6 +1,9 @@
 // FastSLAM costs: one filter step at the operating point (1000 particles, 500
-// landmarks, 5 sightings, one thread), and resampling with persistent tree maps against a
+// landmarks, 5 sightings, one thread), for a vehicle standing still (the same five landmarks
+// seen from the same pose: the particles hardly spread) and for one driving a circle (new
+// landmarks come into view, the cloud spreads with the odometry's noise), and resampling with persistent tree maps against a
 // resampler that copies every particle's map, measured side by side.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <vector>
@@ -60,6 +63,59 @@ BENCHMARK(BM_FastSlamStep)
     // The filter's state (resamplings, how much of the maps the particles share) evolves
     // with the steps: a fixed count makes every repetition the same workload.
     ->Iterations(200)
+    ->Unit(benchmark::kMillisecond);
+
+// A vehicle driving a circle of 3 m radius through the landmark grid at 0.05 m a step,
+// with noisy odometry, seeing the five landmarks nearest its true pose at every step. The
+// path and sightings are made before timing; the loop times predict + correct only.
+void BM_FastSlamStepMoving(benchmark::State& state) {
+  FastSlamOptions options;
+  options.particles = 1000;
+  options.threads = 1;
+  options.lifecycle.confirm_sightings = 1;
+  options.association.method = state.range(0) == 1 ? AssociationMethod::kKnownIds : AssociationMethod::kJoint;
+  options.motion_noise_dof = static_cast<int>(state.range(1));
+  const int steps = 200;
+  const double step_m = 0.05;
+  const double turn_rad = step_m / 3.0;
+  const Pose2 start(0.3, -2.6, 0.0);
+  FastSlam filter(options, start, Eigen::Vector3d(1e-4, 1e-4, 1e-5).asDiagonal());
+  std::vector<Observation> all;
+  for (int j = 0; j < 500; ++j) all.push_back(seen(start, j));
+  filter.correct(all, Stamp::fromSeconds(0.0));
+  ParticleRandom random(7, 0, 0);
+  std::vector<PoseIncrement> odometry;
+  std::vector<std::vector<Observation>> sightings;
+  Pose2 truth = start;
+  for (int k = 0; k < steps; ++k) {
+    const Pose2 delta(step_m, 0.0, turn_rad);
+    truth = truth * delta;
+    const Eigen::Vector3d sigma(0.01 * step_m, 0.005 * step_m, 0.02 * turn_rad + 1e-4);
+    const Pose2 noisy(delta.x() + sigma.x() * random.normal(), delta.y() + sigma.y() * random.normal(),
+                      delta.theta() + sigma.z() * random.normal());
+    odometry.push_back({noisy, sigma.cwiseAbs2().asDiagonal()});
+    std::vector<std::pair<double, int>> by_distance;
+    for (int j = 0; j < 500; ++j) by_distance.emplace_back((gridLandmark(j) - truth.translation()).norm(), j);
+    std::partial_sort(by_distance.begin(), by_distance.begin() + 5, by_distance.end());
+    std::vector<Observation> set;
+    for (int n = 0; n < 5; ++n) set.push_back(seen(truth, by_distance[static_cast<std::size_t>(n)].second));
+    sightings.push_back(std::move(set));
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    filter.predict(odometry[k]);
+    const CorrectionReport report = filter.correct(sightings[k], Stamp::fromSeconds(0.1 * static_cast<double>(k + 1)));
+    benchmark::DoNotOptimize(report);
+    ++k;
+  }
+  state.counters["landmarks"] = filter.landmarkCount();
+  state.counters["resamplings"] = static_cast<double>(filter.resamplings());
+}
+BENCHMARK(BM_FastSlamStepMoving)
+    ->Args({1, 4})
+    ->Args({0, 4})
+    ->ArgNames({"known_ids", "noise_dof"})
+    ->Iterations(200)  // = steps: one pass over the path per repetition
     ->Unit(benchmark::kMillisecond);
 
 struct TreeParticle {

@@ -104,24 +104,19 @@ void BM_RemapWholeFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_RemapWholeFrame)->Unit(benchmark::kMicrosecond);
 
-// The refined method's undistorted sampling alone: 23 segments x 6 columns x 2 pixel columns
-// over the rows where the lines can be.
+// The refined method's undistorted sampling alone: exactly the columns and rows that the
+// default rangefinder reads (its own sampler), without the line search.
 void BM_SampleColumnsOnly(benchmark::State& state) {
   const BenchFrame& frame = benchFrame();
-  const LaserRangefinderOptions options;
-  const LaserRangefinder rangefinder(frame.camera.camera(), options);
-  std::vector<double> columns;
-  for (int s = 0; s < options.segments; ++s) {
-    for (double u : rangefinder.columnsOf(s)) {
-      for (int w = 0; w < 2; ++w) columns.push_back(u + w - 0.5);
-    }
-  }
-  const UndistortedColumnSampler sampler(frame.camera.camera(), columns, 131, 346, 2);
+  const LaserRangefinder rangefinder(frame.camera.camera(), LaserRangefinderOptions{});
+  const UndistortedColumnSampler& sampler = rangefinder.sampler();
   std::vector<float> green;
   for (auto _ : state) {
     sampler.sampleGreen(frame.image, green);
     benchmark::DoNotOptimize(green.data());
   }
+  state.counters["columns"] = sampler.columnCount();
+  state.counters["rows"] = sampler.rowCount();
 }
 BENCHMARK(BM_SampleColumnsOnly)->Unit(benchmark::kMicrosecond);
 

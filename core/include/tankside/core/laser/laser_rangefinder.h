@@ -41,6 +41,9 @@ class LaserRangefinder {
   const CameraModel& camera() const { return camera_; }
   // Undistorted columns examined in segment `segment` (for overlays).
   std::vector<double> columnsOf(int segment) const;
+  // The pixels the refined method reads: its columns, over the rows where a wall between
+  // min_depth_m and max_depth_m can put the lines (benchmarks, overlays).
+  const UndistortedColumnSampler& sampler() const { return sampler_; }
 
  private:
   LaserScan measurePaper(const cv::Mat& frame_bgr);

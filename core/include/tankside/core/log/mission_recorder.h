@@ -8,7 +8,7 @@
 // capture time travels in each message. A free-disk-space guard ends the file cleanly, with
 // a warning, before the disk fills; after that every record is refused with the reason.
 //
-// Not thread-safe: the recorder thread owns it.
+// Not thread-safe: one thread at a time uses a recorder (the one that records).
 
 #include <cstdint>
 #include <functional>
