@@ -87,6 +87,7 @@ add_library(tankside_core
   src/sim/simulated_trial.cpp
   src/sim/trial_player.cpp
   src/sim/tank_geometry.cpp
+  src/sim/vehicle_disturbance.cpp
   src/sim/vehicle_model.cpp
   src/vo/body_motion.cpp
   src/vo/correlation_peak.cpp

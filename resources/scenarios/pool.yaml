@@ -1,5 +1,5 @@
 # An 8 m x 4 m pool: long walls far away, where the laser lines grow faint and the range
-# error grows with the square of the distance (seed paper, eq. 9).
+# error grows with the square of the distance (seed paper, eq. 9). A tiled floor, as pools have.
 name: pool
 description: 8 m x 4 m rectangular pool, one long loop
 walls:
@@ -17,3 +17,4 @@ route:
     - [1.0, 3.0]
     - [1.0, 1.3]
 duration_s: 140
+floor: tiles      # glazed tiles in a grid: little texture, a periodic pattern

@@ -133,7 +133,7 @@ TEST_F(VoCliTest, VoScaleMeasuresTheScaleAndWritesAPreset) {
 
 TEST_F(VoCliTest, DeadreckonIntegratesASimulatedTrialWithSlamsMetrics) {
   const Result sim = run({"sim", "--scenario", "paper-room", "--duration", "4", "--seed", "3",
-                          "--set", "sim.forward.enabled=false", "--out", path("trial.mcap")});
+                          "--set", "sim.forward.enabled=false", "--set", "sim.realism=clean", "--out", path("trial.mcap")});
   ASSERT_EQ(sim.code, 0) << sim.err;
   const Result r =
       run({"deadreckon", path("trial.mcap"), "--init-from-truth", "--trajectory", path("t.csv")});

@@ -61,8 +61,8 @@ cv::Mat finish(cv::Mat frame, double noise_dn, std::mt19937_64& rng) {
 
 std::vector<ShiftPair> simulatorFloorPairs(int count, std::uint64_t seed,
                                            const PairRanges& ranges) {
-  const core::FloorTexture floor(core::FloorTextureOptions{}, {0.0, 0.0}, {3.0, 3.0}, seed);
-  const core::DownwardCameraOptions options;
+  const core::FloorTexture floor(core::FloorTextureOptions::clean(), {0.0, 0.0}, {3.0, 3.0}, seed);
+  const core::DownwardCameraOptions options = core::DownwardCameraOptions::clean();
   core::DownwardCameraRenderer renderer(options, floor, seed + 1);
   std::mt19937_64 rng(seed + 2);
   const double s = options.metresPerPixel();

@@ -200,6 +200,9 @@ RangefinderStudyResult runRangefinderStudy(const RangefinderStudyOptions& option
   std::uint64_t condition_seed = options.seed;
   for (const RangefinderCondition& condition : conditions) {
     ForwardCameraOptions camera;
+    // The study measures finding the lines, against the geometry the rangefinder is
+    // calibrated with: the lasers mounted exactly so.
+    camera.laser.makeClean();
     camera.laser.peak_dn_at_1m = options.laser_peak_dn_at_1m;
     condition.apply(camera);
     LaserRangefinderOptions method_options[2] = {base, base};

@@ -33,6 +33,18 @@ void FloorTextureOptions::check() const {
   requireRange(stains_per_m2, 0.0, 100.0, "stains_per_m2");
   requireRange(smooth_fraction, 0.0, 1.0, "smooth_fraction");
   requireRange(max_megatexels, 1.0, 2000.0, "max_megatexels");
+  requireRange(unevenness, 0.0, 0.9, "unevenness");
+  requireRange(seam_spacing_m, 0.0, 100.0, "seam_spacing_m");
+  requireRange(seam_width_m, 0.0, 0.2, "seam_width_m");
+  requireRange(tile_m, 0.02, 2.0, "tile_m");
+  requireRange(grout_m, 0.0, 0.05, "grout_m");
+  if (grout_m >= tile_m) throw std::invalid_argument("floor texture: grout_m must be smaller than tile_m");
+}
+
+void FloorTextureOptions::makeClean() {
+  pattern = FloorPattern::kConcrete;
+  unevenness = 0.0;
+  seam_spacing_m = 0.0;
 }
 
 FloorTexture::FloorTexture(const FloorTextureOptions& options, const Eigen::Vector2d& bounds_min_m,
@@ -50,6 +62,11 @@ FloorTexture::FloorTexture(const FloorTextureOptions& options, const Eigen::Vect
                                 std::to_string(options_.max_megatexels) + "; use a larger texel_m");
   }
   auto texels = [texel](double metres) { return std::max(1.0, metres / texel); };
+  if (options_.pattern == FloorPattern::kTiles) {
+    image_ = tiles(size, seed);
+    applyUnevenness(size, seed);
+    return;
+  }
 
   // Colour variation of the pour itself: broad and medium undulations.
   cv::Mat field = latticeNoise(size, texels(0.35), 7.0, deriveSeed(seed, 20));
@@ -106,7 +123,66 @@ FloorTexture::FloorTexture(const FloorTextureOptions& options, const Eigen::Vect
     const int radius = std::max(1, static_cast<int>(random.uniform(0.0006, 0.0025) / texel));
     cv::circle(field, centre, radius, cv::Scalar(-random.uniform(15, 45)), cv::FILLED, cv::LINE_8);
   }
+  if (options_.seam_spacing_m > 0.0 && options_.seam_width_m > 0.0) {
+    // Slab joints: straight dark lines both ways, at a random offset.
+    SimRandom seams(deriveSeed(seed, 26));
+    const double spacing = options_.seam_spacing_m / texel;
+    const int thickness = std::max(1, static_cast<int>(std::lround(options_.seam_width_m / texel)));
+    const double dark = -0.35 * options_.mean_dn;
+    for (double c = seams.uniform(0.0, spacing); c < size.width; c += spacing) {
+      cv::line(field, cv::Point(static_cast<int>(c), 0), cv::Point(static_cast<int>(c), size.height - 1),
+               cv::Scalar(dark), thickness);
+    }
+    for (double r = seams.uniform(0.0, spacing); r < size.height; r += spacing) {
+      cv::line(field, cv::Point(0, static_cast<int>(r)), cv::Point(size.width - 1, static_cast<int>(r)),
+               cv::Scalar(dark), thickness);
+    }
+  }
   field.convertTo(image_, CV_8U, 1.0, options_.mean_dn);
+  applyUnevenness(size, seed);
+}
+
+cv::Mat FloorTexture::tiles(const cv::Size& size, std::uint64_t seed) const {
+  const double texel = options_.texel_m;
+  const double tile = options_.tile_m / texel;
+  const double grout = options_.grout_m / texel;
+  // Glaze: a faint speckle, about a quarter of concrete's grain.
+  cv::Mat field = grainNoise(size, 0.25 * options_.grain_dn, deriveSeed(seed, 27));
+  cv::add(field, latticeNoise(size, std::max(1.0, 0.004 / texel), 0.15 * options_.grain_dn, deriveSeed(seed, 28)),
+          field);
+  for (int r = 0; r < size.height; ++r) {
+    auto* f = field.ptr<std::int16_t>(r);
+    const double ty = r / tile;
+    const int tile_row = static_cast<int>(ty);
+    const bool grout_row = (ty - tile_row) * tile < grout;
+    for (int c = 0; c < size.width; ++c) {
+      const double tx = c / tile;
+      const int tile_col = static_cast<int>(tx);
+      const bool in_grout = grout_row || (tx - tile_col) * tile < grout;
+      // Each tile its own shade (a batch's spread), the grout darker and rougher.
+      const double shade = in_grout ? -0.4 * options_.mean_dn
+                                    : 14.0 * (latticeUniform(deriveSeed(seed, 29), tile_col, tile_row) - 0.5);
+      f[c] = static_cast<std::int16_t>(f[c] * (in_grout ? 2 : 1) + shade);
+    }
+  }
+  cv::Mat out;
+  field.convertTo(out, CV_8U, 1.0, options_.mean_dn);
+  return out;
+}
+
+void FloorTexture::applyUnevenness(const cv::Size& size, std::uint64_t seed) {
+  if (options_.unevenness <= 0.0) return;
+  // A broad gain field, about a metre across, of +/- unevenness.
+  const double cell = std::max(1.0, 1.0 / options_.texel_m);
+  const cv::Mat gain_field = latticeNoise(size, cell, 1000.0, deriveSeed(seed, 35));
+  const float k = static_cast<float>(options_.unevenness / 1000.0);
+  for (int r = 0; r < size.height; ++r) {
+    const auto* g = gain_field.ptr<std::int16_t>(r);
+    auto* p = image_.ptr<std::uint8_t>(r);
+    for (int c = 0; c < size.width; ++c) {
+      p[c] = cv::saturate_cast<std::uint8_t>(p[c] * (1.0f + k * g[c]));
+    }
+  }
 }
 
 }  // namespace tankside::core

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -87,6 +88,19 @@ void LaserOptions::check() const {
   requireRange(widening_px_per_m, 0.0, 20.0, "laser widening_px_per_m");
   requireRange(max_range_m, 0.05, 100.0, "laser max_range_m");
   requireRange(lower_power_ratio, 0.0, 10.0, "laser lower_power_ratio");
+  for (const auto& [value, name] : {std::pair{upper_pitch_rad, "laser upper_pitch_rad"},
+                                    std::pair{lower_pitch_rad, "laser lower_pitch_rad"},
+                                    std::pair{upper_roll_rad, "laser upper_roll_rad"},
+                                    std::pair{lower_roll_rad, "laser lower_roll_rad"}}) {
+    requireRange(value, -0.2, 0.2, name);
+  }
+}
+
+void LaserOptions::makeClean() {
+  upper_pitch_rad = 0.0;
+  lower_pitch_rad = 0.0;
+  upper_roll_rad = 0.0;
+  lower_roll_rad = 0.0;
 }
 
 void ForwardCameraOptions::check() const {
@@ -200,6 +214,8 @@ void ForwardCameraRenderer::castColumns(const Pose2& world_from_camera) {
   const double heights[2] = {laser.centre_offset_m + 0.5 * laser.baseline_m,
                              laser.centre_offset_m - 0.5 * laser.baseline_m};
   const double half_fan_tan = std::tan(0.5 * laser.fan_angle_rad);
+  const double tan_pitch[2] = {std::tan(laser.upper_pitch_rad), std::tan(laser.lower_pitch_rad)};
+  const double tan_roll[2] = {std::tan(laser.upper_roll_rad), std::tan(laser.lower_roll_rad)};
   const double c = options_.attenuation_per_m + 0.05;
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     Column& col = columns_[i];
@@ -229,7 +245,9 @@ void ForwardCameraRenderer::castColumns(const Pose2& world_from_camera) {
                                           (0.3 + 0.7 * hit->cos_incidence) * albedo *
                                           laser.min_sigma_px / sigma);
       col.inv_sigma[k] = static_cast<float>(1.0 / sigma);
-      col.line_y[k] = static_cast<float>(-heights[k] / col.depth_m);
+      // A tilted plane meets the wall higher by depth * tan(pitch) + lateral * tan(roll), with
+      // lateral = x * depth to the camera's right.
+      col.line_y[k] = static_cast<float>(-(heights[k] / col.depth_m) - (tan_pitch[k] + x * tan_roll[k]));
     }
   }
 }

@@ -90,7 +90,7 @@ class ScenarioParser {
 
   Scenario parse(const YAML::Node& root, const std::string& default_name) const {
     if (!root.IsMap()) fail(root, "a scenario is a mapping (name, walls, start, route, ...)");
-    requireKeys(root, {"name", "description", "walls", "pillars", "start", "route", "duration_s"},
+    requireKeys(root, {"name", "description", "walls", "pillars", "start", "route", "duration_s", "floor"},
                 "the scenario");
     Scenario s;
     s.name = default_name;
@@ -136,6 +136,12 @@ class ScenarioParser {
     if (root["duration_s"]) {
       s.duration_s = number(root["duration_s"], "duration_s");
       if (s.duration_s <= 0.0) fail(root["duration_s"], "duration_s must be positive");
+    }
+    if (const YAML::Node floor = root["floor"]) {
+      if (!floor.IsScalar() || (floor.Scalar() != "concrete" && floor.Scalar() != "tiles")) {
+        fail(floor, "floor: expected concrete or tiles");
+      }
+      s.tiled_floor = floor.Scalar() == "tiles";
     }
     if (!isInOpenWater(s, s.start.translation())) fail(start, "start is not in open water");
     try {

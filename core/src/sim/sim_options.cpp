@@ -17,12 +17,30 @@ void SimOptions::check() const {
   if (!(pilot_timeout_s > 0.0 && pilot_timeout_s <= 60.0)) {
     throw std::invalid_argument("sim: pilot_timeout_s must be in (0, 60]");
   }
+  if (!(timing_jitter_s >= 0.0 && timing_jitter_s <= 0.05)) {
+    throw std::invalid_argument("sim: timing_jitter_s must be in [0, 0.05]");
+  }
+  if (!(frame_drop_probability >= 0.0 && frame_drop_probability <= 0.9)) {
+    throw std::invalid_argument("sim: frame_drop_probability must be in [0, 0.9]");
+  }
   vehicle.check();
   route.check();
   forward.check();
   downward.check();
   floor.check();
   compass.check();
+  disturbance.check();
+}
+
+void SimOptions::makeClean() {
+  timing_jitter_s = 0.0;
+  frame_drop_probability = 0.0;
+  vehicle.makeClean();
+  forward.laser.makeClean();
+  downward.makeClean();
+  floor.makeClean();
+  compass.makeClean();
+  disturbance.makeClean();
 }
 
 }  // namespace tankside::core

@@ -70,6 +70,20 @@ const std::vector<SimParameter>& simParameters() {
            "thrust stops when no pilot command arrived for this long");
     t.flag("sim.forward.enabled", SIM_FIELD(forward_enabled), "render the forward laser camera");
     t.flag("sim.downward.enabled", SIM_FIELD(downward_enabled), "render the downward camera");
+    t.real("sim.timing_jitter_s", SIM_FIELD(timing_jitter_s), "s", 0, 0.05,
+           "each camera frame and compass reading is sampled this far (1 sigma) from its stamp");
+    t.real("sim.frame_drop_probability", SIM_FIELD(frame_drop_probability), "", 0, 0.9,
+           "share of camera frames lost on the way (their sequence numbers are skipped)");
+
+    t.real("sim.motion.altitude_oscillation_m", SIM_FIELD(disturbance.altitude_oscillation_m), "m", 0, 1, "amplitude of the depth controller's slow heave");
+    t.real("sim.motion.altitude_period_s", SIM_FIELD(disturbance.altitude_period_s), "s", 0.1, 1e4, "period of the heave");
+    t.real("sim.motion.altitude_drift_sigma_m", SIM_FIELD(disturbance.altitude_drift_sigma_m), "m", 0, 1, "slow drift of the altitude away from the calibrated height (1 sigma)");
+    t.real("sim.motion.altitude_drift_time_s", SIM_FIELD(disturbance.altitude_drift_time_s), "s", 0.1, 1e5, "typical period of the altitude drift");
+    t.real("sim.motion.pitch_sigma_rad", SIM_FIELD(disturbance.pitch_sigma_rad), "rad", 0, 0.5, "the vehicle's pitch (1 sigma)");
+    t.real("sim.motion.roll_sigma_rad", SIM_FIELD(disturbance.roll_sigma_rad), "rad", 0, 0.5, "the vehicle's roll (1 sigma)");
+    t.real("sim.motion.attitude_period_s", SIM_FIELD(disturbance.attitude_period_s), "s", 0.1, 1e4, "typical period of the pitch and roll");
+    t.real("sim.motion.current_sigma_mps", SIM_FIELD(disturbance.current_sigma_mps), "m/s", 0, 1, "varying water current, each world axis (1 sigma), beside sim.vehicle.current_*");
+    t.real("sim.motion.current_time_s", SIM_FIELD(disturbance.current_time_s), "s", 0.1, 1e5, "typical period of the current's changes");
 
     t.real("sim.vehicle.max_surge_mps", SIM_FIELD(vehicle.max_surge_mps), "m/s", 0.01, 5, "steady speed at full forward thrust");
     t.real("sim.vehicle.max_sway_mps", SIM_FIELD(vehicle.max_sway_mps), "m/s", 0.01, 5, "steady speed at full lateral thrust");
@@ -78,6 +92,8 @@ const std::vector<SimParameter>& simParameters() {
     t.real("sim.vehicle.hull_radius_m", SIM_FIELD(vehicle.hull_radius_m), "m", 0.01, 5, "the vehicle stops this close to a wall");
     t.real("sim.vehicle.current_x_mps", SIM_FIELD(vehicle.current_mps.x()), "m/s", -1, 1, "water current, world x");
     t.real("sim.vehicle.current_y_mps", SIM_FIELD(vehicle.current_mps.y()), "m/s", -1, 1, "water current, world y");
+    t.real("sim.vehicle.sway_from_surge", SIM_FIELD(vehicle.sway_from_surge), "", -1, 1, "thruster asymmetry: sway per unit surge command (share of full sway)");
+    t.real("sim.vehicle.yaw_from_surge", SIM_FIELD(vehicle.yaw_from_surge), "", -1, 1, "thruster asymmetry: yaw per unit surge command (share of full yaw rate)");
 
     t.real("sim.route.heading_gain_per_s", SIM_FIELD(route.heading_gain_per_s), "1/s", 0.01, 50, "commanded yaw rate per radian of heading error");
     t.real("sim.route.waypoint_tolerance_m", SIM_FIELD(route.waypoint_tolerance_m), "m", 0.01, 5, "a waypoint this close is reached");
@@ -110,7 +126,13 @@ const std::vector<SimParameter>& simParameters() {
     t.integer("sim.forward.green_distractors", SIM_FIELD(forward.green_distractors), "", 0, 1000, "green patches and stripes painted on the walls");
     t.real("sim.water.backscatter", SIM_FIELD(forward.backscatter), "", 0, 5, "veiling light: the water's own blue-green glow; 0 in air");
     t.real("sim.water.depth_m", SIM_FIELD(forward.water_depth_m), "m", 0.01, 20, "water depth: the walls end at the surface");
-    t.real("sim.water.attenuation_per_m", SIM_FIELD(forward.attenuation_per_m), "1/m", 0, 20, "turbidity: beam attenuation of green light");
+    // One water for both cameras: the downward camera's light path takes the same attenuation.
+    t.add({ParameterSpec::real("sim.water.attenuation_per_m", SimOptions{}.forward.attenuation_per_m, "1/m", 0, 20,
+                               "turbidity: beam attenuation of green light (both cameras)"),
+           [](SimOptions& o, const ParameterRegistry& r) {
+             o.forward.attenuation_per_m = r.real("sim.water.attenuation_per_m");
+             o.downward.attenuation_per_m = o.forward.attenuation_per_m;
+           }});
 
     t.real("sim.laser.baseline_m", SIM_FIELD(forward.laser.baseline_m), "m", 0.005, 2, "distance between the two laser planes (the truth, not the estimator's belief)");
     t.real("sim.laser.centre_offset_m", SIM_FIELD(forward.laser.centre_offset_m), "m", -1, 1, "midpoint of the laser planes above the optical axis");
@@ -120,6 +142,10 @@ const std::vector<SimParameter>& simParameters() {
     t.real("sim.laser.widening_px_per_m", SIM_FIELD(forward.laser.widening_px_per_m), "px/m", 0, 20, "growth of the line sigma with distance (scattering)");
     t.real("sim.laser.lower_power_ratio", SIM_FIELD(forward.laser.lower_power_ratio), "", 0, 10, "power of the lower laser relative to the upper one");
     t.real("sim.laser.max_range_m", SIM_FIELD(forward.laser.max_range_m), "m", 0.05, 100, "no line is seen beyond this distance");
+    t.real("sim.laser.upper_pitch_rad", SIM_FIELD(forward.laser.upper_pitch_rad), "rad", -0.2, 0.2, "mounting error: pitch of the upper plane against the calibration");
+    t.real("sim.laser.lower_pitch_rad", SIM_FIELD(forward.laser.lower_pitch_rad), "rad", -0.2, 0.2, "mounting error: pitch of the lower plane");
+    t.real("sim.laser.upper_roll_rad", SIM_FIELD(forward.laser.upper_roll_rad), "rad", -0.2, 0.2, "mounting error: roll of the upper plane");
+    t.real("sim.laser.lower_roll_rad", SIM_FIELD(forward.laser.lower_roll_rad), "rad", -0.2, 0.2, "mounting error: roll of the lower plane");
 
     t.real("sim.downward.rate_hz", SIM_FIELD(downward.rate_hz), "Hz", 0.1, 1000, "downward camera frame rate");
     t.integer("sim.downward.width_px", SIM_FIELD(downward.width_px), "px", 8, 8192, "downward image width");
@@ -133,6 +159,11 @@ const std::vector<SimParameter>& simParameters() {
     t.real("sim.downward.noise_sigma_dn", SIM_FIELD(downward.noise_sigma_dn), "DN", 0, 50, "sensor noise per pixel and channel");
     t.flag("sim.downward.motion_blur", SIM_FIELD(downward.motion_blur), "blur frames along the motion during the exposure");
     t.real("sim.downward.exposure_s", SIM_FIELD(downward.exposure_s), "s", 0, 1, "exposure time for the motion blur");
+    t.real("sim.downward.backscatter_dn", SIM_FIELD(downward.backscatter_dn), "DN", 0, 255, "the lamp's light scattered back by the water, as the path becomes opaque");
+    t.real("sim.downward.marine_snow_per_frame", SIM_FIELD(downward.marine_snow_per_frame), "", 0, 1000, "particles lit near the lens, on average per frame");
+    t.real("sim.downward.flicker_sigma", SIM_FIELD(downward.flicker_sigma), "", 0, 0.5, "relative frame-to-frame change of the lamp's output (1 sigma)");
+    t.flag("sim.downward.auto_exposure", SIM_FIELD(downward.auto_exposure), "the camera's gain follows the scene's mean brightness");
+    t.real("sim.downward.auto_exposure_time_s", SIM_FIELD(downward.auto_exposure_time_s), "s", 0.001, 60, "time constant of the auto-exposure");
 
     t.real("sim.floor.texel_m", SIM_FIELD(floor.texel_m), "m", 0.0002, 0.05, "floor texture resolution");
     t.real("sim.floor.margin_m", SIM_FIELD(floor.margin_m), "m", 0, 10, "floor texture beyond the walls");
@@ -142,12 +173,38 @@ const std::vector<SimParameter>& simParameters() {
     t.real("sim.floor.stains_per_m2", SIM_FIELD(floor.stains_per_m2), "1/m^2", 0, 100, "stains per square metre");
     t.real("sim.floor.smooth_fraction", SIM_FIELD(floor.smooth_fraction), "", 0, 1, "share of the floor that is smooth, low-texture concrete");
     t.real("sim.floor.max_megatexels", SIM_FIELD(floor.max_megatexels), "Mtexel", 1, 2000, "largest floor texture allowed (memory)");
+    t.add({ParameterSpec::choice("sim.floor.pattern", "scenario", {"scenario", "concrete", "tiles"},
+                                 "the floor: as the scenario says, poured concrete, or glazed tiles"),
+           [](SimOptions& o, const ParameterRegistry& r) {
+             const std::string v = r.text("sim.floor.pattern");
+             o.floor.pattern = v == "tiles"      ? FloorPattern::kTiles
+                               : v == "concrete" ? FloorPattern::kConcrete
+                                                 : FloorPattern::kScenario;
+           }});
+    t.real("sim.floor.unevenness", SIM_FIELD(floor.unevenness), "", 0, 0.9, "relative brightness variation of the floor over about a metre");
+    t.real("sim.floor.seam_spacing_m", SIM_FIELD(floor.seam_spacing_m), "m", 0, 100, "joints between concrete slabs, this far apart; 0 for none");
+    t.real("sim.floor.seam_width_m", SIM_FIELD(floor.seam_width_m), "m", 0, 0.2, "width of a slab joint");
+    t.real("sim.floor.tile_m", SIM_FIELD(floor.tile_m), "m", 0.02, 2, "side of a floor tile (tiled floors)");
+    t.real("sim.floor.grout_m", SIM_FIELD(floor.grout_m), "m", 0, 0.05, "width of the grout between tiles");
 
     t.real("sim.compass.rate_hz", SIM_FIELD(compass.rate_hz), "Hz", 0.1, 1000, "compass rate");
     t.real("sim.compass.noise_sigma_rad", SIM_FIELD(compass.noise_sigma_rad), "rad", 0, 0.99, "white heading noise (1 degree by default)");
     t.real("sim.compass.bias_rad", SIM_FIELD(compass.bias_rad), "rad", -kPi, kPi, "constant heading bias");
     t.real("sim.compass.wall_disturbance_rad", SIM_FIELD(compass.wall_disturbance_rad), "rad", 0, 3, "magnetic disturbance amplitude at a wall; 0 disables it");
     t.real("sim.compass.disturbance_range_m", SIM_FIELD(compass.disturbance_range_m), "m", 0.01, 100, "how far from a wall the disturbance reaches (e-folding)");
+    t.real("sim.compass.hard_iron_rad", SIM_FIELD(compass.hard_iron_rad), "rad", 0, 0.99, "deviation once per turn (hard iron): its amplitude");
+    t.real("sim.compass.soft_iron_rad", SIM_FIELD(compass.soft_iron_rad), "rad", 0, 0.99, "deviation twice per turn (soft iron): its amplitude");
+    t.real("sim.compass.bias_walk_sigma_rad", SIM_FIELD(compass.bias_walk_sigma_rad), "rad", 0, 0.99, "slowly wandering bias (1 sigma)");
+    t.real("sim.compass.bias_walk_time_s", SIM_FIELD(compass.bias_walk_time_s), "s", 0.01, 1e5, "correlation time of the wandering bias");
+    t.real("sim.compass.latency_s", SIM_FIELD(compass.latency_s), "s", 0, 1, "a reading describes the heading this long before its stamp");
+    // Last, so that it overrides what the parameters above set.
+    t.add({ParameterSpec::choice("sim.realism", "real", {"real", "clean"},
+                                 "real: every sim.* effect as set; clean: the idealised sensors of earlier "
+                                 "versions (no attitude, current, asymmetry, deviation, latency, jitter, drops, "
+                                 "floor seams or unevenness, camera effects, laser misalignment)"),
+           [](SimOptions& o, const ParameterRegistry& r) {
+             if (r.text("sim.realism") == "clean") o.makeClean();
+           }});
     return t.entries();
   }();
   return kTable;

@@ -1,13 +1,16 @@
 #include "tankside/core/sim/simulated_trial.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "tankside/core/model/angle.h"
 #include "tankside/core/sim/compass_model.h"
 #include "tankside/core/sim/downward_camera_renderer.h"
 #include "tankside/core/sim/floor_texture.h"
 #include "tankside/core/sim/forward_camera_renderer.h"
 #include "tankside/core/sim/route_follower.h"
+#include "tankside/core/sim/vehicle_disturbance.h"
 
 namespace tankside::core {
 
@@ -24,6 +27,8 @@ struct SimulatedTrial::Renderers {
   std::unique_ptr<ForwardCameraRenderer> forward;
   std::unique_ptr<FloorTexture> floor;
   std::unique_ptr<DownwardCameraRenderer> downward;
+  VehicleDisturbance disturbance;
+  SimRandom timing;  // jitter and dropped frames
 };
 
 SimulatedTrial::SimulatedTrial(const Scenario& scenario, const SimOptions& options)
@@ -34,15 +39,20 @@ SimulatedTrial::SimulatedTrial(const Scenario& scenario, const SimOptions& optio
   options_.check();
   const std::uint64_t seed = options_.seed;
   renderers_ = std::make_unique<Renderers>(Renderers{
-      std::nullopt, CompassModel(options_.compass, deriveSeed(seed, 10)), nullptr, nullptr, nullptr});
+      std::nullopt, CompassModel(options_.compass, deriveSeed(seed, 10)), nullptr, nullptr, nullptr,
+      VehicleDisturbance(options_.disturbance, deriveSeed(seed, 14)), SimRandom(deriveSeed(seed, 15))});
   const double cruise = options_.cruise_speed_mps > 0.0 ? options_.cruise_speed_mps : scenario_.cruise_speed_mps;
   renderers_->route.emplace(scenario_.waypoints_m, cruise, options_.vehicle, options_.route);
   if (options_.forward_enabled) {
     renderers_->forward = std::make_unique<ForwardCameraRenderer>(options_.forward, tank_, deriveSeed(seed, 11));
   }
   if (options_.downward_enabled) {
-    renderers_->floor = std::make_unique<FloorTexture>(options_.floor, tank_.boundsMin(), tank_.boundsMax(),
-                                                       deriveSeed(seed, 12));
+    FloorTextureOptions floor = options_.floor;
+    if (floor.pattern == FloorPattern::kScenario) {
+      floor.pattern = scenario_.tiled_floor ? FloorPattern::kTiles : FloorPattern::kConcrete;
+    }
+    renderers_->floor =
+        std::make_unique<FloorTexture>(floor, tank_.boundsMin(), tank_.boundsMax(), deriveSeed(seed, 12));
     renderers_->downward =
         std::make_unique<DownwardCameraRenderer>(options_.downward, *renderers_->floor, deriveSeed(seed, 13));
   }
@@ -56,6 +66,12 @@ SimulatedTrial::SimulatedTrial(const Scenario& scenario, const SimOptions& optio
   enabled_[kDownward] = options_.downward_enabled;
   state_.world_from_body = scenario_.start;
   event_state_ = state_;
+  history_margin_ns_ = std::llround(3.0 * options_.timing_jitter_s * 1e9);
+  history_span_ns_ = history_margin_ns_ + std::llround(options_.compass.latency_s * 1e9);
+  if (keepsHistory()) {
+    history_span_ns_ += 2 * kGridStepNs;
+    history_.emplace_back(grid_time_, state_);
+  }
 }
 
 SimulatedTrial::~SimulatedTrial() = default;
@@ -97,16 +113,56 @@ void SimulatedTrial::setPilotCommand(const PilotCommand& command) {
   has_pilot_command_ = true;
 }
 
+void SimulatedTrial::stepGrid() {
+  command_ = commandFor(state_);
+  const Eigen::Vector2d current = renderers_->disturbance.currentAt(grid_time_.seconds());
+  const VehicleState next = vehicle_model_.step(state_, command_, kGridStepNs * 1e-9, current);
+  distance_m_ += (next.world_from_body.translation() - state_.world_from_body.translation()).norm();
+  state_ = next;
+  grid_time_ = grid_time_ + kGridStepNs;
+}
+
 void SimulatedTrial::advanceTo(Stamp t) {
-  while (t - grid_time_ >= kGridStepNs) {
-    command_ = commandFor(state_);
-    const VehicleState next = vehicle_model_.step(state_, command_, kGridStepNs * 1e-9);
-    distance_m_ += (next.world_from_body.translation() - state_.world_from_body.translation()).norm();
-    state_ = next;
-    grid_time_ = grid_time_ + kGridStepNs;
+  if (keepsHistory()) {
+    const Stamp ahead = t + (history_margin_ns_ + kGridStepNs);
+    while (ahead - grid_time_ >= kGridStepNs) {
+      stepGrid();
+      history_.emplace_back(grid_time_, state_);
+    }
+    while (history_.size() > 2 && t - history_[1].first > history_span_ns_) history_.pop_front();
+    event_state_ = stateAt(t);
+    return;
   }
+  while (t - grid_time_ >= kGridStepNs) stepGrid();
   const std::int64_t rest_ns = t - grid_time_;
   event_state_ = rest_ns > 0 ? vehicle_model_.step(state_, commandFor(state_), rest_ns * 1e-9) : state_;
+}
+
+VehicleState SimulatedTrial::stateAt(Stamp t) const {
+  // Before the trial started the vehicle was where it started.
+  if (t <= history_.front().first) return history_.front().second;
+  if (t >= history_.back().first) return history_.back().second;
+  // Grid points are 1 ms apart: the index is found directly.
+  const std::size_t i = std::min(history_.size() - 2,
+                                 static_cast<std::size_t>((t - history_.front().first) / kGridStepNs));
+  const auto& [t0, s0] = history_[i];
+  const auto& [t1, s1] = history_[i + 1];
+  const double f = static_cast<double>(t - t0) / static_cast<double>(t1 - t0);
+  VehicleState s = s0;
+  const Pose2& p0 = s0.world_from_body;
+  const Pose2& p1 = s1.world_from_body;
+  s.world_from_body = Pose2(p0.x() + f * (p1.x() - p0.x()), p0.y() + f * (p1.y() - p0.y()),
+                            wrapAngle(p0.theta() + f * wrapAngle(p1.theta() - p0.theta())));
+  s.surge_mps += f * (s1.surge_mps - s0.surge_mps);
+  s.sway_mps += f * (s1.sway_mps - s0.sway_mps);
+  s.yaw_rate_radps += f * (s1.yaw_rate_radps - s0.yaw_rate_radps);
+  return s;
+}
+
+std::int64_t SimulatedTrial::jitterNs() {
+  if (options_.timing_jitter_s <= 0.0) return 0;
+  const double j = std::clamp(renderers_->timing.gaussian(), -3.0, 3.0) * options_.timing_jitter_s;
+  return std::llround(j * 1e9);
 }
 
 EventHeader SimulatedTrial::headerFor(Stamp capture, int stream) {
@@ -121,24 +177,42 @@ EventHeader SimulatedTrial::headerFor(Stamp capture, int stream) {
 std::optional<TrialEvent> SimulatedTrial::next() {
   int stream = -1;
   Stamp t = Stamp::fromNanoseconds(kNever);
-  for (int s = 0; s < kStreamCount; ++s) {
-    const Stamp ts = streamTime(s);
-    if (ts < t) {
-      t = ts;
-      stream = s;
+  while (true) {
+    stream = -1;
+    t = Stamp::fromNanoseconds(kNever);
+    for (int s = 0; s < kStreamCount; ++s) {
+      const Stamp ts = streamTime(s);
+      if (ts < t) {
+        t = ts;
+        stream = s;
+      }
     }
+    if (stream < 0 || t > end_) return std::nullopt;
+    const bool camera = stream == kForward || stream == kDownward;
+    if (!camera || options_.frame_drop_probability <= 0.0 ||
+        !renderers_->timing.bernoulli(options_.frame_drop_probability)) {
+      break;
+    }
+    ++counts_[stream];  // lost: its sequence number is skipped
   }
-  if (stream < 0 || t > end_) return std::nullopt;
   advanceTo(t);
   now_ = t;
-  const Pose2& pose = event_state_.world_from_body;
+  // What the sensor itself sampled: the same instant unless its timing jitters (or, for the
+  // compass, lags).
+  VehicleState sensed = event_state_;
+  if (keepsHistory() && stream != kLandmarks && stream != kTruth) {
+    std::int64_t offset_ns = jitterNs();
+    if (stream == kHeading) offset_ns -= std::llround(options_.compass.latency_s * 1e9);
+    sensed = stateAt(t + offset_ns);
+  }
+  const Pose2& pose = sensed.world_from_body;
   switch (stream) {
     case kLandmarks: {
       const CornerLandmark& corner = tank_.corners()[static_cast<std::size_t>(counts_[kLandmarks])];
       return TrialEvent{GroundTruthLandmark{headerFor(t, stream), corner.id, corner.position_m}, {}, {}};
     }
     case kTruth:
-      return TrialEvent{GroundTruthPose{headerFor(t, stream), pose}, {}, {}};
+      return TrialEvent{GroundTruthPose{headerFor(t, stream), event_state_.world_from_body}, {}, {}};
     case kHeading: {
       HeadingMeasurement heading{headerFor(t, stream), 0.0, 0.0};
       heading.heading_rad = renderers_->compass.measure(pose.theta(), tank_.distanceToWalls(pose.translation()));
@@ -150,18 +224,21 @@ std::optional<TrialEvent> SimulatedTrial::next() {
       return TrialEvent{std::move(frame), std::move(truth), {}};
     }
     default: {
-      const Eigen::Vector2d velocity(event_state_.surge_mps, event_state_.sway_mps);
-      DownwardFrame frame{headerFor(t, stream), renderers_->downward->render(pose, velocity)};
+      const Eigen::Vector2d velocity(sensed.surge_mps, sensed.sway_mps);
+      const VehicleAttitude attitude = renderers_->disturbance.attitudeAt(t.seconds());
+      const DownwardView view{attitude.altitude_offset_m, attitude.pitch_rad, attitude.roll_rad};
+      DownwardFrame frame{headerFor(t, stream), renderers_->downward->render(pose, velocity, view)};
       DownwardFrameTruth truth;
       truth.capture = t;
       truth.sequence = frame.header.sequence;
       truth.world_from_body = pose;
-      truth.m_per_px = options_.downward.metresPerPixel();
+      truth.m_per_px = renderers_->downward->metresPerPixel(view);
       if (previous_downward_pose_) {
         truth.has_previous = true;
-        truth.shift = renderers_->downward->trueShift(*previous_downward_pose_, pose);
+        truth.shift = renderers_->downward->trueShift(*previous_downward_pose_, pose, previous_downward_view_, view);
       }
       previous_downward_pose_ = pose;
+      previous_downward_view_ = view;
       return TrialEvent{std::move(frame), {}, std::move(truth)};
     }
   }

@@ -28,6 +28,13 @@ void VehicleOptions::check() const {
   requirePositive(response_time_s, "response_time_s");
   requirePositive(hull_radius_m, "hull_radius_m");
   if (!current_mps.allFinite()) throw std::invalid_argument("vehicle: current_mps is not finite");
+  if (!(std::abs(sway_from_surge) <= 1.0)) throw std::invalid_argument("vehicle: sway_from_surge must be in [-1, 1]");
+  if (!(std::abs(yaw_from_surge) <= 1.0)) throw std::invalid_argument("vehicle: yaw_from_surge must be in [-1, 1]");
+}
+
+void VehicleOptions::makeClean() {
+  sway_from_surge = 0.0;
+  yaw_from_surge = 0.0;
 }
 
 VehicleModel::VehicleModel(const VehicleOptions& options, const TankGeometry* tank)
@@ -36,21 +43,24 @@ VehicleModel::VehicleModel(const VehicleOptions& options, const TankGeometry* ta
 }
 
 VehicleState VehicleModel::step(const VehicleState& state, const ThrustCommand& command,
-                                double dt_s) const {
+                                double dt_s, const Eigen::Vector2d& extra_current_mps) const {
   const double decay = std::exp(-dt_s / options_.response_time_s);
   auto respond = [decay](double now, double target) { return target + (now - target) * decay; };
   VehicleState next = state;
-  next.surge_mps = respond(state.surge_mps, std::clamp(command.surge, -1.0, 1.0) * options_.max_surge_mps);
-  next.sway_mps = respond(state.sway_mps, std::clamp(command.sway, -1.0, 1.0) * options_.max_sway_mps);
-  next.yaw_rate_radps =
-      respond(state.yaw_rate_radps, std::clamp(command.yaw_rate, -1.0, 1.0) * options_.max_yaw_rate_radps);
+  const double surge = std::clamp(command.surge, -1.0, 1.0);
+  next.surge_mps = respond(state.surge_mps, surge * options_.max_surge_mps);
+  next.sway_mps = respond(state.sway_mps, (std::clamp(command.sway, -1.0, 1.0) + options_.sway_from_surge * surge) *
+                                              options_.max_sway_mps);
+  next.yaw_rate_radps = respond(state.yaw_rate_radps, (std::clamp(command.yaw_rate, -1.0, 1.0) +
+                                                       options_.yaw_from_surge * surge) *
+                                                          options_.max_yaw_rate_radps);
 
   const Pose2& pose = state.world_from_body;
   const double mid_theta = pose.theta() + 0.25 * (state.yaw_rate_radps + next.yaw_rate_radps) * dt_s;
   const Eigen::Vector2d body_velocity(0.5 * (state.surge_mps + next.surge_mps),
                                       0.5 * (state.sway_mps + next.sway_mps));
   const Eigen::Vector2d world_velocity =
-      Eigen::Rotation2Dd(mid_theta) * body_velocity + options_.current_mps;
+      Eigen::Rotation2Dd(mid_theta) * body_velocity + options_.current_mps + extra_current_mps;
   const Eigen::Vector2d position = pose.translation() + world_velocity * dt_s;
   const double theta = pose.theta() + 0.5 * (state.yaw_rate_radps + next.yaw_rate_radps) * dt_s;
 

@@ -23,7 +23,7 @@ void writeText(const fs::path& path, const std::string& text) { std::ofstream(pa
 
 TEST(CliLaser, MeasuresARenderedWallAsFormatsSays) {
   const fs::path dir = freshDirectory("cli-laser");
-  const auto frame = core::testing::renderWall(core::ForwardCameraOptions(), 1.6);
+  const auto frame = core::testing::renderWall(core::ForwardCameraOptions::clean(), 1.6);
   const fs::path image = dir / "wall.png";
   ASSERT_TRUE(cv::imwrite(image.string(), frame.image));
   const Result r = run({"laser", image.string()});

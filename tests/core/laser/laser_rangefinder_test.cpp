@@ -51,7 +51,7 @@ Errors errorsOf(const LaserScan& scan, const std::vector<double>& depths) {
 // The lasers as bright as in the accuracy study (rangefinder_accuracy_study.h): seen at 5 m
 // in clear water, saturated up close.
 ForwardCameraOptions camera() {
-  ForwardCameraOptions o;
+  ForwardCameraOptions o = ForwardCameraOptions::clean();
   o.glint_rate_hz = 0.0;
   o.laser.peak_dn_at_1m = 2500.0;
   return o;
@@ -84,7 +84,7 @@ TEST(LaserRangefinder, FlatWallAtKnownDistances) {
 
 TEST(LaserRangefinder, DefaultSimulatedLasersOutToTwoAndAHalfMetres) {
   ForwardCameraOptions options = camera();
-  options.laser.peak_dn_at_1m = ForwardCameraOptions().laser.peak_dn_at_1m;
+  options.laser.peak_dn_at_1m = ForwardCameraOptions::clean().laser.peak_dn_at_1m;
   LaserRangefinder rangefinder(options.camera(), LaserRangefinderOptions{});
   for (double depth : {0.6, 1.5, 2.5}) {
     const auto frame = renderWall(options, depth);

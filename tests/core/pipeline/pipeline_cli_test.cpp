@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 TEST(CliSlamMission, RunsTheWholePipelineFromTheLogsImages) {
   const fs::path dir = freshDirectory("slam-mission");
   const std::string log = (dir / "trial.mcap").string();
-  ASSERT_EQ(run({"sim", "--scenario", "paper-room", "--duration", "12", "--seed", "3", "--out", log}).code, 0);
+  ASSERT_EQ(run({"sim", "--scenario", "paper-room", "--duration", "12", "--seed", "3", "--set", "sim.realism=clean", "--out", log}).code, 0);
   const Result r = run({"slam", log, "--filter", "ekf", "--init-from-truth", "--trajectory", (dir / "t.csv").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto json = nlohmann::json::parse(r.out);
@@ -37,7 +37,7 @@ TEST(CliSlamMission, RunsTheWholePipelineFromTheLogsImages) {
 
 TEST(CliEval, OneShortSeedPerFilter) {
   const Result r = run({"eval", "--scenario", "paper-room", "--seeds", "2", "--duration", "4", "--jobs", "2",
-                        "--filter", "ekf", "--filter", "deadreckon"});
+                        "--set", "sim.realism=clean", "--filter", "ekf", "--filter", "deadreckon"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto json = nlohmann::json::parse(r.out);
   EXPECT_EQ(json.at("runs").size(), 4u);
@@ -48,7 +48,7 @@ TEST(CliEval, OneShortSeedPerFilter) {
   EXPECT_TRUE(json.at("summary").at("ekf").at("final_error_m").at("median").is_number());
   // The same seeds give the same numbers, however many jobs run them (all but the timing).
   const Result again = run({"eval", "--scenario", "paper-room", "--seeds", "2", "--duration", "4", "--jobs", "1",
-                            "--filter", "ekf", "--filter", "deadreckon"});
+                            "--set", "sim.realism=clean", "--filter", "ekf", "--filter", "deadreckon"});
   ASSERT_EQ(again.code, 0) << again.err;
   auto untimed = [](nlohmann::json runs) {
     for (auto& run : runs) run.erase("runtime_s");

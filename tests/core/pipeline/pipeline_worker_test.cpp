@@ -14,7 +14,7 @@ TEST(PipelineWorker, ProcessesEveryEventOnItsThreadAndPublishes) {
   ParameterRegistry registry;
   defineCoreParameters(registry);
   const Scenario scenario = test::bundledScenario("paper-room");
-  SimOptions sim;
+  SimOptions sim = SimOptions::clean();
   sim.duration_s = 4.0;
   SimulatedTrial trial(scenario, sim);
   PipelineWorker worker(registry, sim.forward.camera(), scenario.start);

@@ -22,7 +22,7 @@ SensorPipelineOptions defaults(const std::string& filter) {
 // The first seconds of the paper-room trial through the whole pipeline: images in, pose out.
 TEST(SensorPipeline, RunsTheSimulatedTrialFromItsImages) {
   const Scenario scenario = test::bundledScenario("paper-room");
-  SimOptions sim;
+  SimOptions sim = SimOptions::clean();
   sim.seed = 5;
   sim.duration_s = 25.0;
   SimulatedTrial trial(scenario, sim);
@@ -57,8 +57,8 @@ TEST(SensorPipeline, RunsTheSimulatedTrialFromItsImages) {
 TEST(PerceptionStage, TheVisualOdometrysTurnReachesTheOdometryEvent) {
   PerceptionOptions options = defaults("ekf").perception;
   PerceptionStage perception(options);
-  const FloorTexture floor(FloorTextureOptions{}, {0.0, 0.0}, {2.0, 2.0}, 3);
-  DownwardCameraRenderer camera(DownwardCameraOptions{}, floor, 4);
+  const FloorTexture floor(FloorTextureOptions::clean(), {0.0, 0.0}, {2.0, 2.0}, 3);
+  DownwardCameraRenderer camera(DownwardCameraOptions::clean(), floor, 4);
   const Pose2 a(1.0, 1.0, -0.4);
   const Pose2 b = a * Pose2(0.004, 0.001, 0.015);
   EXPECT_FALSE(perception.process(SensorEvent(DownwardFrame{{}, camera.render(a)})).has_value());

@@ -13,7 +13,7 @@ namespace tankside::core {
 namespace {
 
 FloorTexture smallFloor(std::uint64_t seed = 4) {
-  return FloorTexture(FloorTextureOptions{}, {0.0, 0.0}, {2.0, 2.0}, seed);
+  return FloorTexture(FloorTextureOptions::clean(), {0.0, 0.0}, {2.0, 2.0}, seed);
 }
 
 cv::Mat toFloatGrey(const cv::Mat& bgr) {
@@ -40,7 +40,7 @@ cv::Point2d measuredShift(const cv::Mat& a, const cv::Mat& b) {
 }
 
 TEST(DownwardCameraRenderer, MetresPerPixelFollowsHeightAndFocalLength) {
-  DownwardCameraOptions options;
+  DownwardCameraOptions options = DownwardCameraOptions::clean();
   options.height_above_floor_m = 0.3;
   options.focal_px = 600.0;
   EXPECT_DOUBLE_EQ(options.metresPerPixel(), 0.0005);
@@ -48,7 +48,7 @@ TEST(DownwardCameraRenderer, MetresPerPixelFollowsHeightAndFocalLength) {
 
 TEST(DownwardCameraRenderer, TrueShiftFollowsThePoseChange) {
   const FloorTexture floor = smallFloor();
-  DownwardCameraOptions options;
+  DownwardCameraOptions options = DownwardCameraOptions::clean();
   options.offset_x_m = 0.1;
   const DownwardCameraRenderer renderer(options, floor, 1);
   const double s = options.metresPerPixel();
@@ -70,7 +70,7 @@ TEST(DownwardCameraRenderer, TrueShiftFollowsThePoseChange) {
 
 TEST(DownwardCameraRenderer, FramesShiftByTheTrueShift) {
   const FloorTexture floor = smallFloor();
-  const DownwardCameraOptions options;
+  const DownwardCameraOptions options = DownwardCameraOptions::clean();
   DownwardCameraRenderer renderer(options, floor, 2);
   const Pose2 a(1.0, 1.0, 0.3);
   const Pose2 motions[] = {Pose2(0.006, 0.0, 0.0), Pose2(0.0, -0.004, 0.0), Pose2(0.0071, 0.0033, 0.0),
@@ -89,7 +89,7 @@ TEST(DownwardCameraRenderer, FramesShiftByTheTrueShift) {
 TEST(DownwardCameraRenderer, FloorPointsAppearWherePixelOfSaysAfterRotation) {
   // Render with no noise and compare a patch around a floor point's predicted position in two
   // frames taken with the vehicle turned between them.
-  DownwardCameraOptions options;
+  DownwardCameraOptions options = DownwardCameraOptions::clean();
   options.noise_sigma_dn = 0.0;
   options.vignetting = 0.0;
   const FloorTexture floor = smallFloor();
@@ -112,7 +112,7 @@ TEST(DownwardCameraRenderer, FloorPointsAppearWherePixelOfSaysAfterRotation) {
 }
 
 TEST(DownwardCameraRenderer, VignettingDarkensTheCorners) {
-  DownwardCameraOptions options;
+  DownwardCameraOptions options = DownwardCameraOptions::clean();
   options.noise_sigma_dn = 0.0;
   const FloorTexture floor = smallFloor();
   DownwardCameraRenderer renderer(options, floor, 3);
@@ -124,7 +124,7 @@ TEST(DownwardCameraRenderer, VignettingDarkensTheCorners) {
 }
 
 TEST(DownwardCameraRenderer, MotionBlurSmearsAlongTheMotion) {
-  DownwardCameraOptions options;
+  DownwardCameraOptions options = DownwardCameraOptions::clean();
   options.noise_sigma_dn = 0.0;
   options.motion_blur = true;
   options.exposure_s = 0.05;
@@ -155,9 +155,92 @@ TEST(FloorTexture, IsConcreteLikeAndDeterministicPerSeed) {
 }
 
 TEST(FloorTexture, RefusesAFloorTooLargeForItsBudget) {
-  FloorTextureOptions options;
+  FloorTextureOptions options = FloorTextureOptions::clean();
   options.max_megatexels = 10.0;
   EXPECT_THROW(FloorTexture(options, {0.0, 0.0}, {10.0, 10.0}, 1), std::invalid_argument);
+}
+
+TEST(DownwardCameraRenderer, AltitudeSetsTheTrueScaleAndPitchMovesTheView) {
+  const FloorTexture floor = smallFloor();
+  const DownwardCameraOptions options = DownwardCameraOptions::clean();
+  DownwardCameraRenderer renderer(options, floor, 6);
+  const DownwardView higher{0.02, 0.0, 0.0};
+  // 2 cm above the calibrated 0.4 m: 5 % more metres per pixel, so a 12 mm move is 5 % fewer
+  // pixels than the calibrated scale would say.
+  EXPECT_NEAR(renderer.metresPerPixel(higher), 0.42 / options.focal_px, 1e-15);
+  const Pose2 a(1.0, 1.0, 0.2);
+  const Pose2 b = a * Pose2(0.012, 0.0, 0.0);
+  EXPECT_NEAR(renderer.trueShift(a, b, higher, higher).dv_px, 0.012 / renderer.metresPerPixel(higher), 1e-9);
+  // Pitching nose up by 1 degree without moving looks further back: the floor seems to move
+  // forward, up the image, by height * tan(pitch).
+  const DownwardView pitched{0.0, 0.0174533, 0.0};
+  const DownwardShift shift = renderer.trueShift(a, a, DownwardView{}, pitched);
+  EXPECT_NEAR(shift.dv_px, -0.4 * std::tan(0.0174533) / options.metresPerPixel(), 1e-9);
+  EXPECT_NEAR(shift.du_px, 0.0, 1e-9);
+  // And the rendered frames agree with that shift.
+  const cv::Point2d measured = measuredShift(renderer.render(a), renderer.render(a, {0.0, 0.0}, pitched));
+  EXPECT_NEAR(measured.y, shift.dv_px, 0.2);
+  EXPECT_NEAR(measured.x, 0.0, 0.2);
+}
+
+TEST(DownwardCameraRenderer, TurbidWaterFlickerAndSnowChangeTheFrameCleanDoesNot) {
+  const FloorTexture floor = smallFloor();
+  DownwardCameraOptions clean = DownwardCameraOptions::clean();
+  clean.noise_sigma_dn = 0.0;
+  DownwardCameraOptions real;
+  real.noise_sigma_dn = 0.0;
+  real.auto_exposure = false;
+  real.marine_snow_per_frame = 30.0;
+  DownwardCameraRenderer a(clean, floor, 1);
+  DownwardCameraRenderer b(clean, floor, 1);
+  DownwardCameraRenderer c(real, floor, 1);
+  const Pose2 pose(1.0, 1.0, 0.0);
+  const cv::Mat fa = a.render(pose);
+  EXPECT_EQ(cv::norm(fa, b.render(pose), cv::NORM_INF), 0.0);
+  cv::Mat grey_clean;
+  cv::Mat grey_real;
+  cv::cvtColor(fa, grey_clean, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(c.render(pose), grey_real, cv::COLOR_BGR2GRAY);
+  // Snow: bright specks well above anything the floor has.
+  cv::Mat brighter = grey_real - grey_clean;
+  double largest = 0.0;
+  cv::minMaxLoc(brighter, nullptr, &largest);
+  EXPECT_GT(largest, 25.0);
+  // Water over 0.8 m of path: the floor's contrast drops (the veil adds a constant).
+  cv::Scalar mean_clean;
+  cv::Scalar sigma_clean;
+  cv::Scalar mean_real;
+  cv::Scalar sigma_real;
+  cv::meanStdDev(grey_clean(cv::Rect(200, 150, 240, 180)), mean_clean, sigma_clean);
+  cv::meanStdDev(grey_real(cv::Rect(200, 150, 240, 180)), mean_real, sigma_real);
+  EXPECT_LT(sigma_real[0], 0.97 * sigma_clean[0]);
+}
+
+TEST(FloorTexture, TilesArePeriodicWithDarkGrout) {
+  FloorTextureOptions options = FloorTextureOptions::clean();
+  options.pattern = FloorPattern::kTiles;
+  options.tile_m = 0.15;
+  options.grout_m = 0.004;
+  const FloorTexture tiles(options, {0.0, 0.0}, {1.0, 1.0}, 3);
+  // Column means: the grout columns, every 150 texels, are far darker than the tiles.
+  cv::Mat column_mean;
+  cv::reduce(tiles.image(), column_mean, 0, cv::REDUCE_AVG, CV_64F);
+  const double grout = column_mean.at<double>(0, 301);
+  const double tile = column_mean.at<double>(0, 375);
+  EXPECT_LT(grout, tile - 30.0);
+  EXPECT_NEAR(column_mean.at<double>(0, 451), grout, 8.0) << "the next grout line, one tile later";
+}
+
+TEST(FloorTexture, SeamsAndUnevennessAreOffWhenClean) {
+  FloorTextureOptions real;
+  real.pattern = FloorPattern::kConcrete;
+  const FloorTexture a(real, {0.0, 0.0}, {2.0, 2.0}, 4);
+  const FloorTexture b(FloorTextureOptions::clean(), {0.0, 0.0}, {2.0, 2.0}, 4);
+  EXPECT_GT(cv::norm(a.image(), b.image(), cv::NORM_L1), 0.0);
+  cv::Scalar mean;
+  cv::Scalar sigma;
+  cv::meanStdDev(a.image(), mean, sigma);
+  EXPECT_NEAR(mean[0], 128.0, 15.0);
 }
 
 }  // namespace

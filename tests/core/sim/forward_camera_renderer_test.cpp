@@ -111,7 +111,7 @@ double median(std::vector<double> v) {
 }
 
 ForwardCameraOptions cleanOptions() {
-  ForwardCameraOptions options;
+  ForwardCameraOptions options = ForwardCameraOptions::clean();
   options.noise_sigma_dn = 0.0;
   options.glint_rate_hz = 0.0;
   // Geometry alone: lasers in a dark tank. Walls, light and noise are the next tests'.
@@ -155,7 +155,7 @@ TEST_P(ForwardLaserDepth, LineSeparationGivesTheTrueDepthWithinATenthOfAPixel) {
 INSTANTIATE_TEST_SUITE_P(Depths, ForwardLaserDepth, ::testing::Values(0.6, 1.0, 2.0, 3.0));
 
 TEST(ForwardCameraRenderer, WithNoiseAndGlintsTheMedianSeparationStaysWithinATenthOfAPixel) {
-  const ForwardCameraOptions options;  // defaults: noise, glints, the works
+  const ForwardCameraOptions options = ForwardCameraOptions::clean();  // defaults: noise, glints, the works
   WallAtDepth scene(1.5, options);
   ForwardCameraRenderer renderer(options, scene.tank, 9);
   for (int frame = 0; frame < 3; ++frame) {
@@ -242,7 +242,7 @@ TEST(ForwardCameraRenderer, TurbidWaterDimsTheLines) {
 }
 
 TEST(ForwardCameraRenderer, SameSeedSameFrameDifferentSeedDifferentNoise) {
-  const ForwardCameraOptions options;
+  const ForwardCameraOptions options = ForwardCameraOptions::clean();
   WallAtDepth scene(2.0, options);
   ForwardCameraRenderer a(options, scene.tank, 77);
   ForwardCameraRenderer b(options, scene.tank, 77);
@@ -255,7 +255,7 @@ TEST(ForwardCameraRenderer, SameSeedSameFrameDifferentSeedDifferentNoise) {
 }
 
 TEST(ForwardCameraRenderer, RefusesBadOptions) {
-  ForwardCameraOptions options;
+  ForwardCameraOptions options = ForwardCameraOptions::clean();
   options.laser.baseline_m = 0.0;
   const TankGeometry tank(test::boxScenario(4.0, 4.0, Pose2(2.0, 2.0, 0.0)));
   EXPECT_THROW(ForwardCameraRenderer(options, tank, 1), std::invalid_argument);

@@ -36,7 +36,7 @@ fs::path freshDirectory(const std::string& name) {
 TEST(CliSim, RunsABundledScenarioAndSummarisesIt) {
   const fs::path frames = freshDirectory("sim-frames");
   const Result r = run({"sim", "--scenario", "paper-room", "--duration", "0.5", "--seed", "7",
-                        "--frames", frames.string(), "--frame-stride", "5", "--set",
+                        "--frames", frames.string(), "--frame-stride", "5", "--set", "sim.realism=clean", "--set",
                         "sim.floor.texel_m=0.002", "--set", "sim.downward.height_above_floor_m=0.8"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
@@ -67,7 +67,7 @@ TEST(CliSim, SameSeedSameSummaryDifferentSeedDifferentFrames) {
   auto frameBytes = [](const std::string& seed) {
     const fs::path dir = freshDirectory("sim-seed-" + seed);
     const Result r = run({"sim", "--scenario", "pool", "--duration", "0.1", "--seed", seed,
-                          "--frames", dir.string(), "--set", "sim.downward.enabled=false"});
+                          "--frames", dir.string(), "--set", "sim.downward.enabled=false", "--set", "sim.realism=clean"});
     EXPECT_EQ(r.code, 0) << r.err;
     std::ifstream in(dir / "forward_000002.png", std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
@@ -115,7 +115,7 @@ TEST(CliSim, RecordsAMissionLogThatInfoReadsBack) {
   const fs::path dir = freshDirectory("sim-mission");
   const std::string path = (dir / "trial.mcap").string();
   const std::vector<std::string> args = {"sim", "--scenario", "paper-room", "--duration", "0.5", "--seed", "3",
-                                         "--out", path, "--set", "sim.floor.texel_m=0.002"};
+                                         "--out", path, "--set", "sim.floor.texel_m=0.002", "--set", "sim.realism=clean"};
   const Result first = run(args);
   ASSERT_EQ(first.code, 0) << first.err;
   const auto summary = nlohmann::json::parse(first.out);

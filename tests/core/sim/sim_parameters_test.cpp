@@ -53,5 +53,39 @@ TEST(SimParameters, RefusesOutOfRangeValuesAndBadCombinations) {
   EXPECT_THROW(simOptionsFrom(registry), std::invalid_argument);
 }
 
+TEST(SimParameters, RealismCleanOverridesEveryEffectAndKeepsTheRest) {
+  ParameterRegistry registry;
+  defineSimParameters(registry);
+  registry.applyAssignment("sim.compass.hard_iron_rad=0.2");
+  registry.applyAssignment("sim.motion.pitch_sigma_rad=0.1");
+  registry.applyAssignment("sim.laser.baseline_m=0.12");
+  registry.applyAssignment("sim.water.attenuation_per_m=0.5");
+  const SimOptions real = simOptionsFrom(registry);
+  EXPECT_DOUBLE_EQ(real.compass.hard_iron_rad, 0.2);
+  EXPECT_DOUBLE_EQ(real.disturbance.pitch_sigma_rad, 0.1);
+  EXPECT_DOUBLE_EQ(real.downward.attenuation_per_m, 0.5) << "one water for both cameras";
+  registry.applyAssignment("sim.realism=clean");
+  const SimOptions clean = simOptionsFrom(registry);
+  EXPECT_EQ(clean.compass.hard_iron_rad, 0.0);
+  EXPECT_EQ(clean.disturbance.pitch_sigma_rad, 0.0);
+  EXPECT_EQ(clean.downward.attenuation_per_m, 0.0);
+  EXPECT_DOUBLE_EQ(clean.forward.attenuation_per_m, 0.5);
+  EXPECT_DOUBLE_EQ(clean.forward.laser.baseline_m, 0.12);
+  EXPECT_THROW(registry.applyAssignment("sim.realism=dirty"), ParameterError);
+}
+
+TEST(SimParameters, DefaultsAreTheRealPresetAndMatchSimOptions) {
+  ParameterRegistry registry;
+  defineCoreParameters(registry);
+  EXPECT_EQ(registry.text("sim.realism"), "real");
+  const SimOptions options = simOptionsFrom(registry);
+  const SimOptions defaults;
+  EXPECT_EQ(options.compass.hard_iron_rad, defaults.compass.hard_iron_rad);
+  EXPECT_EQ(options.disturbance.altitude_drift_sigma_m, defaults.disturbance.altitude_drift_sigma_m);
+  EXPECT_EQ(options.downward.marine_snow_per_frame, defaults.downward.marine_snow_per_frame);
+  EXPECT_EQ(options.floor.pattern, FloorPattern::kScenario);
+  EXPECT_EQ(options.timing_jitter_s, defaults.timing_jitter_s);
+}
+
 }  // namespace
 }  // namespace tankside::core

@@ -14,8 +14,9 @@
 namespace tankside::core {
 namespace {
 
+// The clean simulator: these tests count events and compare against exact geometry.
 SimOptions quickOptions(std::uint64_t seed = 1) {
-  SimOptions options;
+  SimOptions options = SimOptions::clean();
   options.seed = seed;
   options.floor.texel_m = 0.002;  // a coarser floor keeps the tests quick
   options.downward.height_above_floor_m = 0.8;  // and matches it at 2 mm per pixel
@@ -206,6 +207,103 @@ TEST(SimulatedTrial, EndsAtTheDuration) {
   EXPECT_TRUE(trial.finished());
   EXPECT_FALSE(trial.next().has_value());
   EXPECT_GT(n, 30);
+}
+
+TEST(SimulatedTrial, RealOptionsDropFramesJitterTheCamerasAndDelayTheCompass) {
+  SimOptions options = quickOptions(5);
+  options.forward_enabled = false;
+  options.frame_drop_probability = 0.2;
+  options.timing_jitter_s = 0.004;
+  options.compass = CompassOptions::clean();
+  options.compass.noise_sigma_rad = 0.0;
+  options.compass.latency_s = 0.2;
+  SimulatedTrial trial(test::bundledScenario("paper-room"), options);
+  // The first corner's turn comes at about 40 s.
+  std::vector<TrialEvent> events = trial.runUntil(Stamp::fromSeconds(60.0));
+  std::uint64_t frames = 0;
+  std::uint64_t last_sequence = 0;
+  double largest_offset_m = 0.0;
+  std::vector<std::pair<double, Pose2>> truth;
+  for (const auto& e : events) {
+    if (const auto* t = std::get_if<GroundTruthPose>(&e.event)) truth.emplace_back(t->header.capture.seconds(), t->world_from_body);
+  }
+  auto truthAt = [&truth](double t_s) {
+    const auto it = std::lower_bound(truth.begin(), truth.end(), t_s,
+                                     [](const auto& row, double t) { return row.first < t; });
+    return it == truth.end() ? truth.back().second : it->second;
+  };
+  double largest_error_delayed = 0.0;
+  double largest_error_now = 0.0;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const auto& e = events[i];
+    if (std::holds_alternative<DownwardFrame>(e.event)) {
+      ++frames;
+      last_sequence = headerOf(e.event).sequence;
+      // The frame was taken near its stamp, not at it.
+      const double t = headerOf(e.event).capture.seconds();
+      if (std::fmod(t * 100.0, 1.0) < 1e-6 || std::fmod(t * 100.0, 1.0) > 1.0 - 1e-6) {
+        largest_offset_m = std::max(largest_offset_m, (e.downward_truth->world_from_body.translation() -
+                                                        truthAt(t).translation()).norm());
+      }
+    }
+    if (const auto* h = std::get_if<HeadingMeasurement>(&e.event)) {
+      // A compass without noise or deviation reads the heading of 0.2 s before its stamp
+      // (to the jitter's and the truth's 10 ms resolution), not the heading at the stamp.
+      const double t = h->header.capture.seconds();
+      if (t > 1.0) {
+        largest_error_delayed =
+            std::max(largest_error_delayed, std::abs(wrapAngle(h->heading_rad - truthAt(t - 0.2).theta())));
+        largest_error_now = std::max(largest_error_now, std::abs(wrapAngle(h->heading_rad - truthAt(t).theta())));
+      }
+    }
+  }
+  const double dropped = static_cast<double>(last_sequence + 1 - frames) / static_cast<double>(last_sequence + 1);
+  EXPECT_NEAR(dropped, 0.2, 0.04) << "a fifth of the frames lost, their numbers skipped";
+  EXPECT_GT(largest_offset_m, 1e-5) << "frames are not taken exactly at their stamps";
+  EXPECT_LT(largest_offset_m, 0.012 * 0.1 + 1e-4) << "but within 3 sigma of jitter at cruise speed";
+  EXPECT_LT(largest_error_delayed, 0.015);
+  EXPECT_GT(largest_error_now, 0.05) << "while turning";
+}
+
+TEST(SimulatedTrial, DownwardTruthCarriesTheTrueScaleAtTheVehiclesAltitude) {
+  SimOptions options = quickOptions(6);
+  options.forward_enabled = false;
+  options.disturbance = VehicleDisturbanceOptions{};
+  SimulatedTrial trial(test::bundledScenario("paper-room"), options);
+  double low = 1.0;
+  double high = 0.0;
+  while (auto e = trial.next()) {
+    if (trial.now() > Stamp::fromSeconds(20.0)) break;
+    if (e->downward_truth) {
+      low = std::min(low, e->downward_truth->m_per_px);
+      high = std::max(high, e->downward_truth->m_per_px);
+    }
+  }
+  const double nominal = options.downward.metresPerPixel();
+  EXPECT_GT(high - low, 0.005 * nominal) << "the scale varies along the trial";
+  EXPECT_LT(high - low, 0.25 * nominal);
+}
+
+TEST(SimulatedTrial, CleanOptionsLeaveEveryEffectOff) {
+  SimOptions real;
+  SimOptions clean = SimOptions::clean();
+  EXPECT_GT(real.timing_jitter_s, 0.0);
+  EXPECT_GT(real.frame_drop_probability, 0.0);
+  EXPECT_GT(real.disturbance.altitude_drift_sigma_m, 0.0);
+  EXPECT_TRUE(real.downward.motion_blur);
+  EXPECT_EQ(clean.timing_jitter_s, 0.0);
+  EXPECT_EQ(clean.frame_drop_probability, 0.0);
+  EXPECT_EQ(clean.disturbance.altitude_drift_sigma_m, 0.0);
+  EXPECT_EQ(clean.disturbance.pitch_sigma_rad, 0.0);
+  EXPECT_EQ(clean.vehicle.sway_from_surge, 0.0);
+  EXPECT_EQ(clean.compass.hard_iron_rad, 0.0);
+  EXPECT_FALSE(clean.downward.motion_blur);
+  EXPECT_EQ(clean.floor.pattern, FloorPattern::kConcrete);
+  EXPECT_EQ(clean.forward.laser.upper_pitch_rad, 0.0);
+  // What earlier versions had stays as it was.
+  EXPECT_EQ(clean.compass.noise_sigma_rad, real.compass.noise_sigma_rad);
+  EXPECT_EQ(clean.downward.noise_sigma_dn, real.downward.noise_sigma_dn);
+  EXPECT_EQ(clean.forward.attenuation_per_m, real.forward.attenuation_per_m);
 }
 
 }  // namespace

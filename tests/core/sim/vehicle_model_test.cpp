@@ -20,7 +20,7 @@ VehicleState run(const VehicleModel& model, VehicleState state, const ThrustComm
 }
 
 TEST(VehicleModel, SpeedFollowsAFirstOrderResponse) {
-  VehicleOptions options;
+  VehicleOptions options = VehicleOptions::clean();
   options.max_surge_mps = 0.2;
   options.response_time_s = 0.5;
   const VehicleModel model(options, nullptr);
@@ -36,7 +36,7 @@ TEST(VehicleModel, SpeedFollowsAFirstOrderResponse) {
 }
 
 TEST(VehicleModel, SwayAndYawFollowTheirCommands) {
-  VehicleOptions options;
+  VehicleOptions options = VehicleOptions::clean();
   const VehicleModel model(options, nullptr);
   VehicleState start;
   start.world_from_body = Pose2(0.0, 0.0, kPi / 2);
@@ -49,7 +49,7 @@ TEST(VehicleModel, SwayAndYawFollowTheirCommands) {
 }
 
 TEST(VehicleModel, CurrentCarriesTheVehicle) {
-  VehicleOptions options;
+  VehicleOptions options = VehicleOptions::clean();
   options.current_mps = {0.01, -0.02};
   const VehicleModel model(options, nullptr);
   const VehicleState s = run(model, {}, {}, 10.0);
@@ -59,7 +59,7 @@ TEST(VehicleModel, CurrentCarriesTheVehicle) {
 
 TEST(VehicleModel, StopsAtAWallInsteadOfPassingThrough) {
   const TankGeometry tank(test::boxScenario(3.0, 3.0, Pose2(1.5, 1.5, 0.0)));
-  VehicleOptions options;
+  VehicleOptions options = VehicleOptions::clean();
   options.hull_radius_m = 0.2;
   const VehicleModel model(options, &tank);
   VehicleState state;
@@ -71,7 +71,7 @@ TEST(VehicleModel, StopsAtAWallInsteadOfPassingThrough) {
 }
 
 TEST(VehicleModel, RefusesBadOptions) {
-  VehicleOptions options;
+  VehicleOptions options = VehicleOptions::clean();
   options.response_time_s = 0.0;
   EXPECT_THROW(VehicleModel(options, nullptr), std::invalid_argument);
 }

@@ -15,7 +15,7 @@ namespace {
 class VisualOdometryStageTest : public ::testing::Test {
  protected:
   VisualOdometryStageTest()
-      : floor_(FloorTextureOptions{}, {0.0, 0.0}, {2.0, 2.0}, 8), renderer_(camera_, floor_, 9) {}
+      : floor_(FloorTextureOptions::clean(), {0.0, 0.0}, {2.0, 2.0}, 8), renderer_(camera_, floor_, 9) {}
 
   DownwardFrame frameAt(const Pose2& pose, std::uint64_t sequence) {
     DownwardFrame frame;
@@ -25,7 +25,7 @@ class VisualOdometryStageTest : public ::testing::Test {
     return frame;
   }
 
-  DownwardCameraOptions camera_;
+  DownwardCameraOptions camera_ = DownwardCameraOptions::clean();
   FloorTexture floor_;
   DownwardCameraRenderer renderer_;
 };

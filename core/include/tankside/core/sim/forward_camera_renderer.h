@@ -32,8 +32,16 @@ struct LaserOptions {
   double widening_px_per_m = 0.5;    // forward scattering widens the line with distance
   double max_range_m = 8.0;          // no line is seen beyond this
   double lower_power_ratio = 1.0;    // the lower laser's power relative to the upper one's
+  // Mounting errors against the calibrated geometry (horizontal, parallel planes): each
+  // plane's pitch (its height grows by depth * tan(pitch), positive up) and roll (by lateral
+  // offset * tan(roll), positive: higher on the camera's right), upper and lower plane.
+  double upper_pitch_rad = 0.0005;
+  double lower_pitch_rad = -0.0005;
+  double upper_roll_rad = 0.001;
+  double lower_roll_rad = -0.0005;
 
   void check() const;
+  void makeClean();  // planes exactly as calibrated
 };
 
 struct ForwardCameraOptions {
@@ -58,6 +66,12 @@ struct ForwardCameraOptions {
   LaserOptions laser;
 
   void check() const;
+  void makeClean() { laser.makeClean(); }  // the lasers mounted exactly as calibrated
+  static ForwardCameraOptions clean() {
+    ForwardCameraOptions options;
+    options.makeClean();
+    return options;
+  }
   CameraModel camera() const { return CameraModel(intrinsics, distortion); }
 };
 

@@ -22,6 +22,7 @@ struct Scenario {
   std::vector<Eigen::Vector2d> waypoints_m;  // driven in order from the start pose
   double cruise_speed_mps = 0.1;
   double duration_s = 120.0;         // how long a trial of this scenario runs by default
+  bool tiled_floor = false;          // the floor is tiles (a pool), not poured concrete
 
   // Throws std::invalid_argument naming what is wrong: fewer than 3 vertices, a
   // self-intersecting wall, a pillar outside the walls or crossing a wall or another pillar,

@@ -16,6 +16,7 @@
 //     cruise_speed_mps: 0.1
 //     waypoints: [[2.9, 0.6], [2.9, 2.4]]
 //   duration_s: 150
+//   floor: tiles                          # optional: concrete (default) or tiles (a pool)
 //
 // A file that cannot be used (YAML syntax, an unknown key, an open or self-intersecting
 // polygon, fewer than 3 vertices, a start or waypoint in a wall, ...) is refused with

@@ -10,8 +10,14 @@
 //
 // Per-frame truth (true depths, true floor shift) comes beside the event that it describes,
 // never inside a SensorEvent, so nothing that consumes events can read it by accident.
+//
+// With timing jitter or compass latency (sim_options.h), a sensor samples the vehicle at an
+// instant other than its stamp: the trial then integrates a few milliseconds ahead of the
+// events it hands out and keeps the recent states, interpolating between grid points. Ground
+// truth poses stay exact at their stamps.
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -67,6 +73,12 @@ class SimulatedTrial {
 
   Stamp streamTime(int stream) const;
   void advanceTo(Stamp t);
+  void stepGrid();
+  // The vehicle at `t`, from the kept history (only when keepsHistory()).
+  VehicleState stateAt(Stamp t) const;
+  bool keepsHistory() const { return history_margin_ns_ > 0 || history_span_ns_ > 0; }
+  // A camera frame or compass reading's offset from its stamp (0 without jitter).
+  std::int64_t jitterNs();
   ThrustCommand commandFor(const VehicleState& state);
   EventHeader headerFor(Stamp capture, int stream);
 
@@ -93,6 +105,11 @@ class SimulatedTrial {
   bool has_pilot_command_ = false;
 
   std::optional<Pose2> previous_downward_pose_;
+  DownwardView previous_downward_view_;
+
+  std::int64_t history_margin_ns_ = 0;  // the grid runs this far ahead of the events
+  std::int64_t history_span_ns_ = 0;    // and keeps this much behind them
+  std::deque<std::pair<Stamp, VehicleState>> history_;
 };
 
 }  // namespace tankside::core

@@ -20,8 +20,19 @@ struct VehicleOptions {
   double response_time_s = 0.8;      // first-order time constant of all three axes
   Eigen::Vector2d current_mps = Eigen::Vector2d::Zero();  // world frame
   double hull_radius_m = 0.2;        // closer to a wall than this, the vehicle is stopped
+  // Thruster asymmetry: unequal port and starboard thrusters and a hull that is not quite
+  // symmetric turn part of a surge command into sway and yaw (fractions of the full sway
+  // speed and yaw rate per unit surge command).
+  double sway_from_surge = 0.03;
+  double yaw_from_surge = 0.02;
 
   void check() const;
+  void makeClean();  // symmetric thrusters
+  static VehicleOptions clean() {
+    VehicleOptions options;
+    options.makeClean();
+    return options;
+  }
 };
 
 // Normalised thruster commands, each in [-1, 1] (clamped).
@@ -47,7 +58,9 @@ class VehicleModel {
   // integrated exactly; the pose with the mid-step velocity. A step that would bring the hull
   // closer to a wall than hull_radius_m is not taken and the body velocities drop to zero
   // (the vehicle bumps and stops), so a pilot cannot drive through walls.
-  VehicleState step(const VehicleState& state, const ThrustCommand& command, double dt_s) const;
+  // `extra_current_mps` (world frame) adds to the options' steady current.
+  VehicleState step(const VehicleState& state, const ThrustCommand& command, double dt_s,
+                    const Eigen::Vector2d& extra_current_mps = Eigen::Vector2d::Zero()) const;
 
   const VehicleOptions& options() const { return options_; }
 
