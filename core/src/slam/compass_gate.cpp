@@ -1,5 +1,6 @@
 #include "tankside/core/slam/compass_gate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -9,8 +10,11 @@
 
 namespace tankside::core {
 
-CompassGate::CompassGate(double window_s, double gate_probability, double shared_sigma_rad)
-    : window_s_(window_s), shared_variance_rad2_(shared_sigma_rad * shared_sigma_rad) {
+CompassGate::CompassGate(double window_s, double gate_probability, double shared_sigma_rad, double shared_time_s)
+    : window_s_(window_s), shared_variance_rad2_(shared_sigma_rad * shared_sigma_rad), shared_time_s_(shared_time_s) {
+  if (!(shared_time_s >= 0.0) || !std::isfinite(shared_time_s)) {
+    throw std::invalid_argument("compass shared time " + std::to_string(shared_time_s) + " s must be >= 0");
+  }
   if (!(shared_sigma_rad >= 0.0) || !std::isfinite(shared_sigma_rad)) {
     throw std::invalid_argument("compass shared sigma " + std::to_string(shared_sigma_rad) +
                                 " rad must be >= 0");
@@ -40,7 +44,13 @@ std::optional<HeadingFix> CompassGate::add(double t_s, double reading_rad, doubl
 
   const double n = static_cast<double>(readings_);
   const double mean_rad = innovation_sum_rad_ / n;
-  const double mean_variance_rad2 = variance_sum_rad2_ / (n * n) + shared_variance_rad2_;
+  // The window's length: from the end of the previous one (the readings between the two are
+  // in this one), or from its own first reading.
+  const double start_s = previous_window_end_s_.value_or(*window_start_s_);
+  previous_window_end_s_ = t_s;
+  const double length_s = t_s - start_s;
+  const double repeats = shared_time_s_ > 0.0 ? std::max(1.0, shared_time_s_ / std::max(length_s, 1e-3)) : 1.0;
+  const double mean_variance_rad2 = variance_sum_rad2_ / (n * n) + shared_variance_rad2_ * repeats;
   HeadingFix fix{wrapAngle(estimate_rad + mean_rad), std::sqrt(mean_variance_rad2), readings_};
   const bool inside =
       mean_rad * mean_rad <= gate_nis_ * (estimate_variance_rad2 + mean_variance_rad2);

@@ -31,6 +31,13 @@ Eigen::Matrix3d incrementCovariance(double translation_m, double rotation_rad, d
   return cov;
 }
 
+// The scale error's variance along the translation d: q^2 |d| (d / |d|)(d / |d|)^T.
+Eigen::Matrix2d scaleCovariance(const Eigen::Vector2d& delta_m, const OdometryNoise& n) {
+  const double length = delta_m.norm();
+  if (length <= 0.0 || n.vo_scale_per_sqrt_m <= 0.0) return Eigen::Matrix2d::Zero();
+  return (n.vo_scale_per_sqrt_m * n.vo_scale_per_sqrt_m / length) * (delta_m * delta_m.transpose());
+}
+
 }  // namespace
 
 void OdometryNoise::check() const {
@@ -40,6 +47,7 @@ void OdometryNoise::check() const {
   requireNonNegative(rotation_per_sqrt_m, "rotation_per_sqrt_m");
   requireNonNegative(translation_per_sqrt_s, "translation_per_sqrt_s");
   requireNonNegative(rotation_per_sqrt_s, "rotation_per_sqrt_s");
+  requireNonNegative(vo_scale_per_sqrt_m, "vo_scale_per_sqrt_m");
 }
 
 PoseIncrement incrementFromDelta(const Pose2& delta, double dt_s, const OdometryNoise& noise) {
@@ -94,8 +102,8 @@ PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,
   const double travelled = delta_m.norm();
   inc.covariance = incrementCovariance(travelled, 0.0, dt_s, noise);
   if (!covariance_m2.isZero()) {
-    // The source measured its own uncertainty: use it for the translation.
-    inc.covariance.topLeftCorner<2, 2>() = covariance_m2;
+    // The source measured its own uncertainty: use it for the translation, with the scale's.
+    inc.covariance.topLeftCorner<2, 2>() = covariance_m2 + scaleCovariance(delta_m, noise);
   }
   return inc;
 }
@@ -106,7 +114,7 @@ PoseIncrement incrementFromVisualOdometry(const Eigen::Vector2d& delta_m,
                                           const OdometryNoise& noise) {
   Eigen::Matrix3d measured =
       incrementCovariance(delta_m.norm(), std::abs(rotation_rad), dt_s, noise);
-  if (!covariance_m2.isZero()) measured.topLeftCorner<2, 2>() = covariance_m2;
+  if (!covariance_m2.isZero()) measured.topLeftCorner<2, 2>() = covariance_m2 + scaleCovariance(delta_m, noise);
   if (rotation_variance_rad2 > 0.0) measured(2, 2) = rotation_variance_rad2;
   const double c = std::cos(rotation_rad);
   const double s = std::sin(rotation_rad);

@@ -28,6 +28,9 @@ void SlamRunOptions::check() const {
   if (!(compass_shared_sigma_rad >= 0.0 && compass_shared_sigma_rad <= 1.0)) {
     throw std::invalid_argument("slam compass_shared_sigma_rad must be in [0, 1]");
   }
+  if (!(compass_shared_time_s >= 0.0 && compass_shared_time_s <= 3600.0)) {
+    throw std::invalid_argument("slam compass_shared_time_s must be in [0, 3600]");
+  }
   if (!(compass_window_s >= 0.0 && compass_window_s <= 60.0)) {
     throw std::invalid_argument("slam compass_window_s = " + std::to_string(compass_window_s) + " must be in [0, 60]");
   }
@@ -94,6 +97,9 @@ void defineSlamParameters(ParameterRegistry& r) {
   r.define(ParameterSpec::real("slam.compass_shared_sigma_rad", d.compass_shared_sigma_rad, "rad", 0.0, 1.0,
                                "compass measurements: the error a window's readings share (a disturbance, a "
                                "deviation), which their mean keeps (one sigma)"));
+  r.define(ParameterSpec::real("slam.compass_shared_time_s", d.compass_shared_time_s, "s", 0.0, 3600.0,
+                               "compass measurements: how long the shared error holds; the windows within this "
+                               "time tell it once between them, not once each (0: within a window only)"));
   r.define(ParameterSpec::real("slam.compass_gate_probability", d.compass_gate_probability, "", 0.5, 0.999999,
                                "compass measurements: a window's mean innovation outside this chi-square gate of "
                                "the heading is refused"));
@@ -131,6 +137,9 @@ void defineSlamParameters(ParameterRegistry& r) {
                                0.0, 10.0, "translation random walk (slip, lag) per square-root second"));
   r.define(ParameterSpec::real("motion.rotation_per_sqrt_s", n.rotation_per_sqrt_s, "rad/sqrt(s)", 0.0,
                                10.0, "rotation random walk per square-root second"));
+  r.define(ParameterSpec::real("motion.vo_scale_per_sqrt_m", n.vo_scale_per_sqrt_m, "m/sqrt(m)", 0.0, 10.0,
+                               "visual odometry's scale error along the motion after 1 m travelled (random walk: "
+                               "relative scale error times the root of the distance it holds over)"));
 
   r.define(ParameterSpec::real("motion.velocity_delay_s", d.velocity_delay_s, "s", 0.0, 10.0,
                                "odom_vw velocities take effect this long after their time stamp "
@@ -163,6 +172,7 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.compass_sigma_rad = r.real("slam.compass_sigma_rad");
   o.compass_window_s = r.real("slam.compass_window_s");
   o.compass_shared_sigma_rad = r.real("slam.compass_shared_sigma_rad");
+  o.compass_shared_time_s = r.real("slam.compass_shared_time_s");
   o.compass_gate_probability = r.real("slam.compass_gate_probability");
   o.range_sigma_m = r.real("slam.range_sigma_m");
   o.range_sigma_per_m = r.real("slam.range_sigma_per_m");
@@ -177,6 +187,7 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.odometry.rotation_per_sqrt_m = r.real("motion.rotation_per_sqrt_m");
   o.odometry.translation_per_sqrt_s = r.real("motion.translation_per_sqrt_s");
   o.odometry.rotation_per_sqrt_s = r.real("motion.rotation_per_sqrt_s");
+  o.odometry.vo_scale_per_sqrt_m = r.real("motion.vo_scale_per_sqrt_m");
   o.velocity_delay_s = r.real("motion.velocity_delay_s");
   o.velocity_timing_sigma_s = r.real("motion.velocity_timing_sigma_s");
   o.scan_matching = r.flag("slam.scan_matching");

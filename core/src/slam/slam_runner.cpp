@@ -38,7 +38,8 @@ SlamRunner::SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose,
       rangefinder_features_(options.rangefinder_features),
       dense_features_(options.dense_features),
       scan_matcher_(options.scan_matcher),
-      compass_gate_(options.compass_window_s, options.compass_gate_probability, options.compass_shared_sigma_rad) {
+      compass_gate_(options.compass_window_s, options.compass_gate_probability, options.compass_shared_sigma_rad,
+                    options.compass_shared_time_s) {
   options_.check();
   Eigen::Matrix3d initial = Eigen::Matrix3d::Zero();
   initial(0, 0) = initial(1, 1) = options_.initial_position_sigma_m * options_.initial_position_sigma_m;

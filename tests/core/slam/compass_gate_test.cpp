@@ -1,5 +1,8 @@
 #include "tankside/core/slam/compass_gate.h"
 
+#include <cmath>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -80,6 +83,28 @@ TEST(CompassGate, RefusesBadSettingsAndReadings) {
   CompassGate gate(1.0, 0.99);
   EXPECT_THROW(gate.add(0.0, std::nan(""), 0.01, 0.0, 1e-4), std::invalid_argument);
   EXPECT_THROW(gate.add(0.0, 0.0, 0.0, 0.0, 1e-4), std::invalid_argument);
+}
+
+TEST(CompassGate, ASharedErrorThatOutlastsTheWindowIsToldOncePerItsDuration) {
+  // 2 degrees shared for 30 s, 5 s windows: each window carries six times the shared
+  // variance, so the six windows of 30 s together are worth one shared-error measurement.
+  CompassGate gate(5.0, 0.99, 0.035, 30.0);
+  std::vector<HeadingFix> fixes;
+  for (int k = 0; k <= 400; ++k) {
+    if (auto fix = gate.add(0.05 * k, 1.0, 0.0175, 1.0, 1e-2)) fixes.push_back(*fix);
+  }
+  ASSERT_GE(fixes.size(), 3u);
+  // The first window runs from its first reading (5 s), the next ones from the previous
+  // window's last reading (5.05 s: a reading every 50 ms).
+  for (std::size_t i = 0; i < fixes.size(); ++i) {
+    const double n = static_cast<double>(fixes[i].readings);
+    const double length_s = i == 0 ? 5.0 : 5.05;
+    const double expected = std::sqrt(0.0175 * 0.0175 / n + 0.035 * 0.035 * 30.0 / length_s);
+    EXPECT_NEAR(fixes[i].sigma_rad, expected, 1e-3 * expected) << i;
+  }
+  // Six windows together: about the shared 2 degrees, not 2 / sqrt(6).
+  EXPECT_NEAR(fixes[1].sigma_rad / std::sqrt(6.0), 0.035, 0.002);
+  EXPECT_THROW(CompassGate(5.0, 0.99, 0.035, -1.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -166,7 +166,8 @@ TEST(MotionModel, AbsoluteHeadingFollowsTheSeedsOdometryEquations) {
 }
 
 TEST(MotionModel, VisualOdometryWithATurnTakesItsTranslationIntoTheStartsAxes) {
-  const OdometryNoise noise;
+  OdometryNoise noise;
+  noise.vo_scale_per_sqrt_m = 0.0;  // the measured covariance alone, to follow it through
   // Measured in the end's axes: 2 cm forward after turning 0.3 rad left.
   const Eigen::Vector2d delta(0.02, 0.001);
   Eigen::Matrix2d translation_covariance;
@@ -202,6 +203,33 @@ TEST(MotionModel, RefusesNegativeNoise) {
   OdometryNoise noise;
   noise.rotation_per_sqrt_s = -0.1;
   EXPECT_THROW(noise.check(), std::invalid_argument);
+}
+
+TEST(MotionModel, VisualOdometryScaleErrorLiesAlongTheMotionAndGrowsWithDistance) {
+  OdometryNoise noise;
+  noise.vo_scale_per_sqrt_m = 0.1;
+  const Eigen::Matrix2d measured = Eigen::Vector2d(1e-8, 2e-8).asDiagonal();
+  // 3 mm forward and 4 mm left: 5 mm along (0.6, 0.8).
+  const Eigen::Vector2d delta(0.003, 0.004);
+  const PoseIncrement inc = incrementFromTranslation(delta, measured, 0.033, noise);
+  const Eigen::Vector2d along(0.6, 0.8);
+  const Eigen::Vector2d across(-0.8, 0.6);
+  const Eigen::Matrix2d added = inc.covariance.topLeftCorner<2, 2>() - measured;
+  EXPECT_NEAR(along.dot(added * along), 0.01 * 0.005, 1e-15);
+  EXPECT_NEAR(across.dot(added * across), 0.0, 1e-15);
+  // The same along the turn-carrying path, in the end's axes.
+  const PoseIncrement straight = incrementFromVisualOdometry(delta, measured, 0.0, 1e-8, 0.033, noise);
+  EXPECT_NEAR(along.dot((straight.covariance.topLeftCorner<2, 2>() - measured) * along), 0.01 * 0.005, 1e-15);
+  // A random walk: a hundred increments give the variance of one increment a hundred times as
+  // long, whatever the frame rate.
+  PoseIncrement sum = incrementFromTranslation(delta, measured, 0.033, noise);
+  for (int i = 1; i < 100; ++i) sum = composeIncrements(sum, incrementFromTranslation(delta, measured, 0.033, noise));
+  EXPECT_NEAR(along.dot(sum.covariance.topLeftCorner<2, 2>() * along) - 100.0 * along.dot(measured * along),
+              0.01 * 0.5, 1e-9);
+  // Without a measured covariance the model's own translation noise stands, unchanged.
+  const PoseIncrement bare = incrementFromTranslation(delta, Eigen::Matrix2d::Zero(), 0.033, noise);
+  noise.vo_scale_per_sqrt_m = 0.0;
+  EXPECT_TRUE(bare.covariance.isApprox(incrementFromTranslation(delta, Eigen::Matrix2d::Zero(), 0.033, noise).covariance));
 }
 
 }  // namespace

@@ -11,6 +11,13 @@
 // it is too small to stand out, the shared variance says how far the mean may still be off.
 // With window_s = 0 every reading is its own window.
 //
+// The shared error also outlasts a window: a deviation that depends on the heading holds as
+// long as the heading does, a wandering bias for its correlation time. Consecutive windows
+// then repeat the same error, and taking each as new evidence would make the filter believe
+// the compass far better than it is. With shared_time_s, a window shorter than that carries
+// the shared variance multiplied by shared_time_s / its length: the windows within one
+// correlation time together tell the shared error once, not once each.
+//
 // Radians, wrapped to (-pi, pi].
 
 #include <cstddef>
@@ -30,7 +37,8 @@ class CompassGate {
   // disturbance, a deviation left by the calibration), which their mean keeps. Throws
   // std::invalid_argument for window_s < 0, shared_sigma_rad < 0 or gate_probability outside
   // [0.5, 1).
-  CompassGate(double window_s, double gate_probability, double shared_sigma_rad = 0.0);
+  // shared_time_s: how long that shared error persists (0: within a window only).
+  CompassGate(double window_s, double gate_probability, double shared_sigma_rad = 0.0, double shared_time_s = 0.0);
 
   // One reading at t_s with its noise, and the filter's heading and heading variance then.
   // Returns the measurement when this reading closes a window whose mean passes the gate;
@@ -45,7 +53,9 @@ class CompassGate {
   double window_s_;
   double gate_nis_;
   double shared_variance_rad2_;
+  double shared_time_s_;
   std::optional<double> window_start_s_;
+  std::optional<double> previous_window_end_s_;
   double innovation_sum_rad_ = 0.0;
   double variance_sum_rad2_ = 0.0;
   std::size_t readings_ = 0;

@@ -28,6 +28,11 @@ struct OdometryNoise {
   double rotation_per_sqrt_m = 0.05;       // rad after 1 m travelled
   double translation_per_sqrt_s = 0.01;    // m after 1 s (slip, actuator lag)
   double rotation_per_sqrt_s = 0.01;       // rad after 1 s
+  // Visual odometry's scale: the camera's metres per pixel follow the vehicle's altitude,
+  // which wanders around the height the scale was calibrated at, so its translations carry an
+  // error along the motion that a per-frame covariance leaves out. As a random walk: relative
+  // scale error times the square root of the distance over which it holds (5 % over 4 m).
+  double vo_scale_per_sqrt_m = 0.10;       // m after 1 m travelled, along the motion
 
   void check() const;  // throws std::invalid_argument naming a negative or non-finite value
 };
@@ -67,7 +72,8 @@ Eigen::Vector3d velocityChangeLagError(double from_forward_mps, double from_yaw_
 Eigen::Vector3d perturbationAtStart(const Pose2& first, const Eigen::Vector3d& e);
 
 // A body-frame translation (visual odometry) with its own covariance; the rotation is left to
-// the heading sensor, so only the per-second rotation walk is added.
+// the heading sensor, so only the per-second rotation walk is added. A measured covariance
+// gets the scale's error added along the translation (vo_scale_per_sqrt_m).
 PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,
                                        const Eigen::Matrix2d& covariance_m2, double dt_s,
                                        const OdometryNoise& noise);
@@ -75,7 +81,8 @@ PoseIncrement incrementFromTranslation(const Eigen::Vector2d& delta_m,
 // Visual odometry that measured the turn as well. The translation is measured in the axes of
 // the body at the end of the increment, so the increment's (in the axes at its start) is
 // R(rotation) * delta_m; the covariance is propagated through that rotation. A zero
-// translation covariance or rotation variance means the source gave none: the model's is used.
+// translation covariance or rotation variance means the source gave none: the model's is used;
+// a measured translation covariance gets the scale's error added, as above.
 PoseIncrement incrementFromVisualOdometry(const Eigen::Vector2d& delta_m,
                                           const Eigen::Matrix2d& covariance_m2, double rotation_rad,
                                           double rotation_variance_rad2, double dt_s,

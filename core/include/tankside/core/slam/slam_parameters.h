@@ -29,7 +29,13 @@ struct SlamRunOptions {
   // refused outside this chi-square gate (1 dof) of the heading (see compass_gate.h): a
   // disturbed compass (steel near a wall) is not believed against the odometry.
   double compass_window_s = 5.0;
-  double compass_shared_sigma_rad = 0.035;  // of the error a window's readings share (2 degrees)
+  // The compass error that readings share: deviation left by the calibration (a function of
+  // the heading, hard and soft iron), a wandering bias, disturbances. About 3 degrees RMS for a
+  // small vehicle's compass calibrated in the tank (see the README's simulator section).
+  double compass_shared_sigma_rad = 0.055;
+  // ... and how long it holds: the deviation while the heading does (a leg of a tank trial
+  // lasts tens of seconds), the bias for its correlation time.
+  double compass_shared_time_s = 30.0;
   double compass_gate_probability = 0.99;
   double range_sigma_m = 0.10;            // sighting noise where the source gives none
   double range_sigma_per_m = 0.02;        // ... growing with range
