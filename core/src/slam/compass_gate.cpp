@@ -44,14 +44,18 @@ std::optional<HeadingFix> CompassGate::add(double t_s, double reading_rad, doubl
 
   const double n = static_cast<double>(readings_);
   const double mean_rad = innovation_sum_rad_ / n;
-  // The window's length: from the end of the previous one (the readings between the two are
-  // in this one), or from its own first reading.
-  const double start_s = previous_window_end_s_.value_or(*window_start_s_);
+  // How far the mean may be off: the gate's test.
+  const double mean_variance_rad2 = variance_sum_rad2_ / (n * n) + shared_variance_rad2_;
+  // How much it tells the filter: the shared error counted once per shared_time_s. The
+  // window's length runs from the end of the previous one (the readings between the two are
+  // in this one); the first window, with nothing before it, counts once.
+  double repeats = 1.0;
+  if (shared_time_s_ > 0.0 && previous_window_end_s_) {
+    repeats = std::max(1.0, shared_time_s_ / std::max(t_s - *previous_window_end_s_, 1e-3));
+  }
   previous_window_end_s_ = t_s;
-  const double length_s = t_s - start_s;
-  const double repeats = shared_time_s_ > 0.0 ? std::max(1.0, shared_time_s_ / std::max(length_s, 1e-3)) : 1.0;
-  const double mean_variance_rad2 = variance_sum_rad2_ / (n * n) + shared_variance_rad2_ * repeats;
-  HeadingFix fix{wrapAngle(estimate_rad + mean_rad), std::sqrt(mean_variance_rad2), readings_};
+  const double told_variance_rad2 = variance_sum_rad2_ / (n * n) + shared_variance_rad2_ * repeats;
+  HeadingFix fix{wrapAngle(estimate_rad + mean_rad), std::sqrt(told_variance_rad2), readings_};
   const bool inside =
       mean_rad * mean_rad <= gate_nis_ * (estimate_variance_rad2 + mean_variance_rad2);
   if (!inside) {

@@ -94,16 +94,22 @@ TEST(CompassGate, ASharedErrorThatOutlastsTheWindowIsToldOncePerItsDuration) {
     if (auto fix = gate.add(0.05 * k, 1.0, 0.0175, 1.0, 1e-2)) fixes.push_back(*fix);
   }
   ASSERT_GE(fixes.size(), 3u);
-  // The first window runs from its first reading (5 s), the next ones from the previous
-  // window's last reading (5.05 s: a reading every 50 ms).
+  // The first window counts once; the next ones run from the previous window's last reading
+  // (5.05 s: a reading every 50 ms).
   for (std::size_t i = 0; i < fixes.size(); ++i) {
     const double n = static_cast<double>(fixes[i].readings);
-    const double length_s = i == 0 ? 5.0 : 5.05;
-    const double expected = std::sqrt(0.0175 * 0.0175 / n + 0.035 * 0.035 * 30.0 / length_s);
+    const double repeats = i == 0 ? 1.0 : 30.0 / 5.05;
+    const double expected = std::sqrt(0.0175 * 0.0175 / n + 0.035 * 0.035 * repeats);
     EXPECT_NEAR(fixes[i].sigma_rad, expected, 1e-3 * expected) << i;
   }
   // Six windows together: about the shared 2 degrees, not 2 / sqrt(6).
   EXPECT_NEAR(fixes[1].sigma_rad / std::sqrt(6.0), 0.035, 0.002);
+  // The gate tests the shared error as it is: 4 sigma of it is refused, however long it holds.
+  CompassGate strict(5.0, 0.99, 0.035, 30.0);
+  std::optional<HeadingFix> refused;
+  for (int k = 0; k <= 100; ++k) refused = strict.add(0.05 * k, 1.14, 0.0175, 1.0, 1e-6);
+  EXPECT_FALSE(refused.has_value());
+  EXPECT_EQ(strict.refusedWindows(), 1u);
   EXPECT_THROW(CompassGate(5.0, 0.99, 0.035, -1.0), std::invalid_argument);
 }
 

@@ -14,9 +14,11 @@
 // The shared error also outlasts a window: a deviation that depends on the heading holds as
 // long as the heading does, a wandering bias for its correlation time. Consecutive windows
 // then repeat the same error, and taking each as new evidence would make the filter believe
-// the compass far better than it is. With shared_time_s, a window shorter than that carries
-// the shared variance multiplied by shared_time_s / its length: the windows within one
-// correlation time together tell the shared error once, not once each.
+// the compass far better than it is. With shared_time_s, a window shorter than that tells
+// the filter the shared variance multiplied by shared_time_s / its length (the time since the
+// previous window closed; the first window counts once): the windows within one correlation
+// time together tell the shared error once, not once each. The gate itself still tests the
+// mean against the shared error as it is, so a disturbance stands out as before.
 //
 // Radians, wrapped to (-pi, pi].
 
