@@ -206,13 +206,20 @@ TEST(DownwardCameraRenderer, TurbidWaterFlickerAndSnowChangeTheFrameCleanDoesNot
   double largest = 0.0;
   cv::minMaxLoc(brighter, nullptr, &largest);
   EXPECT_GT(largest, 25.0);
-  // Water over 0.8 m of path: the floor's contrast drops (the veil adds a constant).
+  // Water over 0.8 m of path: the floor's contrast drops (the veil adds a constant). Seen
+  // without snow, whose specks would add contrast of their own.
+  DownwardCameraOptions water = real;
+  water.marine_snow_per_frame = 0.0;
+  water.flicker_sigma = 0.0;
+  DownwardCameraRenderer d(water, floor, 1);
+  cv::Mat grey_water;
+  cv::cvtColor(d.render(pose), grey_water, cv::COLOR_BGR2GRAY);
   cv::Scalar mean_clean;
   cv::Scalar sigma_clean;
   cv::Scalar mean_real;
   cv::Scalar sigma_real;
   cv::meanStdDev(grey_clean(cv::Rect(200, 150, 240, 180)), mean_clean, sigma_clean);
-  cv::meanStdDev(grey_real(cv::Rect(200, 150, 240, 180)), mean_real, sigma_real);
+  cv::meanStdDev(grey_water(cv::Rect(200, 150, 240, 180)), mean_real, sigma_real);
   EXPECT_LT(sigma_real[0], 0.97 * sigma_clean[0]);
 }
 
