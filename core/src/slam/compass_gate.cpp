@@ -1,5 +1,6 @@
 #include "tankside/core/slam/compass_gate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -9,8 +10,11 @@
 
 namespace tankside::core {
 
-CompassGate::CompassGate(double window_s, double gate_probability, double shared_sigma_rad)
-    : window_s_(window_s), shared_variance_rad2_(shared_sigma_rad * shared_sigma_rad) {
+CompassGate::CompassGate(double window_s, double gate_probability, double shared_sigma_rad, double shared_time_s)
+    : window_s_(window_s), shared_variance_rad2_(shared_sigma_rad * shared_sigma_rad), shared_time_s_(shared_time_s) {
+  if (!(shared_time_s >= 0.0) || !std::isfinite(shared_time_s)) {
+    throw std::invalid_argument("compass shared time " + std::to_string(shared_time_s) + " s must be >= 0");
+  }
   if (!(shared_sigma_rad >= 0.0) || !std::isfinite(shared_sigma_rad)) {
     throw std::invalid_argument("compass shared sigma " + std::to_string(shared_sigma_rad) +
                                 " rad must be >= 0");
@@ -40,8 +44,18 @@ std::optional<HeadingFix> CompassGate::add(double t_s, double reading_rad, doubl
 
   const double n = static_cast<double>(readings_);
   const double mean_rad = innovation_sum_rad_ / n;
+  // How far the mean may be off: the gate's test.
   const double mean_variance_rad2 = variance_sum_rad2_ / (n * n) + shared_variance_rad2_;
-  HeadingFix fix{wrapAngle(estimate_rad + mean_rad), std::sqrt(mean_variance_rad2), readings_};
+  // How much it tells the filter: the shared error counted once per shared_time_s. The
+  // window's length runs from the end of the previous one (the readings between the two are
+  // in this one); the first window, with nothing before it, counts once.
+  double repeats = 1.0;
+  if (shared_time_s_ > 0.0 && previous_window_end_s_) {
+    repeats = std::max(1.0, shared_time_s_ / std::max(t_s - *previous_window_end_s_, 1e-3));
+  }
+  previous_window_end_s_ = t_s;
+  const double told_variance_rad2 = variance_sum_rad2_ / (n * n) + shared_variance_rad2_ * repeats;
+  HeadingFix fix{wrapAngle(estimate_rad + mean_rad), std::sqrt(told_variance_rad2), readings_};
   const bool inside =
       mean_rad * mean_rad <= gate_nis_ * (estimate_variance_rad2 + mean_variance_rad2);
   if (!inside) {
