@@ -10,6 +10,9 @@ add_library(tankside_core
   src/model/range_scan.cpp
   src/model/sensor_event.cpp
   src/model/stamp.cpp
+  src/model/input_file.cpp
+  src/model/output_file.cpp
+  src/model/reading_check.cpp
   src/params/core_parameters.cpp
   src/params/parameter_registry.cpp
   src/params/parameter_spec.cpp

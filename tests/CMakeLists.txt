@@ -18,6 +18,7 @@ endfunction()
 tankside_add_test(core_model_test
   SOURCES core/model/pose2_test.cpp core/model/stamp_test.cpp core/model/angle_test.cpp
           core/model/sensor_event_test.cpp core/model/range_scan_test.cpp
+          core/model/input_file_test.cpp core/model/reading_check_test.cpp
   LIBS tankside::core LABELS core)
 
 tankside_add_test(core_params_test
