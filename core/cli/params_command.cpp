@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <ostream>
 
 #include <nlohmann/json.hpp>
@@ -49,7 +50,9 @@ int runParamsCommand(const std::vector<std::string>& args, std::ostream& out, st
   }
 
   if (const auto path = command_line.value("--save")) {
-    core::savePresetFile(registry, *path, command_line.has("--changed-only"));
+    const std::vector<std::string>& presets = command_line.values("--params");
+    core::savePresetFile(registry, *path, command_line.has("--changed-only"),
+                         std::vector<std::filesystem::path>(presets.begin(), presets.end()));
   }
 
   nlohmann::json list = nlohmann::json::array();

@@ -1,5 +1,7 @@
 #include "tankside/core/params/parameter_registry.h"
 
+#include "tankside/core/model/input_file.h"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -47,10 +49,13 @@ void ParameterRegistry::define(ParameterSpec spec) {
 const ParameterRegistry::Entry& ParameterRegistry::entryLocked(std::string_view name) const {
   const auto it = entries_.find(name);
   if (it != entries_.end()) return it->second;
-  std::string message = "unknown parameter '" + std::string(name) + "'";
+  std::string message = "unknown parameter '" + excerpt(name) + "'";
   std::string best;
   std::size_t best_distance = 4;  // suggest only near misses
+  // A name far longer than any known one is no near miss (and the distance costs its length).
+  constexpr std::size_t kLongestSuggestible = 80;
   for (const auto& [known, entry] : entries_) {
+    if (name.size() > kLongestSuggestible) break;
     const std::size_t d = editDistance(name, known);
     if (d < best_distance) {
       best_distance = d;
@@ -139,7 +144,7 @@ void ParameterRegistry::setFromText(std::string_view name, std::string_view text
 void ParameterRegistry::applyAssignment(std::string_view assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0) {
-    throw ParameterError("'" + std::string(assignment) + "' is not of the form key=value");
+    throw ParameterError("'" + excerpt(assignment) + "' is not of the form key=value");
   }
   std::string_view key = assignment.substr(0, eq);
   while (!key.empty() && (key.back() == ' ' || key.back() == '\t')) key.remove_suffix(1);

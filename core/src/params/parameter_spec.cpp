@@ -1,5 +1,7 @@
 #include "tankside/core/params/parameter_spec.h"
 
+#include "tankside/core/model/input_file.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -140,7 +142,7 @@ std::optional<std::string> validateParameterValue(const ParameterSpec& spec,
       const auto* text = std::get_if<std::string>(&value);
       if (text == nullptr) return n + ": expected one of " + joinChoices(spec.choices);
       if (std::find(spec.choices.begin(), spec.choices.end(), *text) == spec.choices.end()) {
-        return n + ": '" + *text + "' is not one of " + joinChoices(spec.choices);
+        return n + ": '" + excerpt(*text) + "' is not one of " + joinChoices(spec.choices);
       }
       return std::nullopt;
     }
@@ -182,7 +184,7 @@ ParameterValue normaliseParameterValue(const ParameterSpec& spec, const Paramete
 ParameterValue parseParameterValue(const ParameterSpec& spec, std::string_view raw) {
   const std::string text = trimmed(raw);
   const auto fail = [&](const std::string& expected) {
-    return ParameterError(spec.name + ": '" + text + "' is not " + expected);
+    return ParameterError(spec.name + ": '" + excerpt(text) + "' is not " + expected);
   };
   switch (spec.type) {
     case ParameterType::kFlag: {

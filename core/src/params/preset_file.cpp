@@ -8,24 +8,42 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "tankside/core/model/input_file.h"
+#include "tankside/core/model/output_file.h"
+
 namespace tankside::core {
 
 namespace {
+
+// Parameter names have at most a few dots; deeper nesting is a mistake or an alias that
+// refers to itself (`a: &a` / `  b: *a`), which would otherwise be walked without end.
+constexpr int kMaxPresetDepth = 8;
+// Entries visited in one preset, aliases counted each time they are used: a handful of
+// aliases to aliases must not make a small file cost an exponential walk.
+constexpr std::size_t kMaxPresetEntries = 10000;
 
 class PresetParser {
  public:
   PresetParser(const ParameterRegistry& registry, std::string_view source)
       : registry_(registry), source_(source) {}
 
-  void walk(const YAML::Node& node, const std::string& prefix) {
+  void walk(const YAML::Node& node, const std::string& prefix, int depth) {
     for (auto it = node.begin(); it != node.end(); ++it) {
       const YAML::Node key_node = it->first;  // copies: the iterator hands out temporaries
       const YAML::Node value_node = it->second;
       const int line = key_node.Mark().line + 1;
+      if (++entries_ > kMaxPresetEntries) {
+        fail(line, "more than " + std::to_string(kMaxPresetEntries) +
+                       " entries (aliases counted where used); not a preset");
+      }
       if (!key_node.IsScalar() || key_node.Scalar().empty()) fail(line, "a key must be a name");
       const std::string key = prefix.empty() ? key_node.Scalar() : prefix + "." + key_node.Scalar();
       if (value_node.IsMap()) {
-        walk(value_node, key);
+        if (depth + 1 >= kMaxPresetDepth) {
+          fail(line, excerpt(key, 60) + ": nested deeper than " + std::to_string(kMaxPresetDepth) +
+                         " levels (an alias that contains itself?)");
+        }
+        walk(value_node, key, depth + 1);
         continue;
       }
       if (!registry_.contains(key)) {
@@ -35,9 +53,9 @@ class PresetParser {
           fail(line, e.what());
         }
       }
-      if (!seen_.insert(key).second) fail(line, key + ": set twice in this file");
-      if (value_node.IsNull()) fail(line, key + ": no value given");
-      if (!value_node.IsScalar()) fail(line, key + ": expected a single value, not a list");
+      if (!seen_.insert(key).second) fail(line, excerpt(key, 60) + ": set twice in this file");
+      if (value_node.IsNull()) fail(line, excerpt(key, 60) + ": no value given");
+      if (!value_node.IsScalar()) fail(line, excerpt(key, 60) + ": expected a single value, not a list or mapping");
       const ParameterSpec spec = registry_.spec(key);
       ParameterValue value;
       try {
@@ -53,13 +71,15 @@ class PresetParser {
   std::vector<std::pair<std::string, ParameterValue>> take() { return std::move(values_); }
 
   [[noreturn]] void fail(int line, const std::string& reason) const {
-    throw PresetError(std::string(source_) + ":" + std::to_string(line) + ": " + reason);
+    // Whatever built the reason, one line of a message stays readable.
+    throw PresetError(std::string(source_) + ":" + std::to_string(line) + ": " + excerpt(reason, 180));
   }
 
  private:
   const ParameterRegistry& registry_;
   std::string_view source_;
   std::set<std::string> seen_;
+  std::size_t entries_ = 0;
   std::vector<std::pair<std::string, ParameterValue>> values_;
 };
 
@@ -94,31 +114,37 @@ std::vector<std::pair<std::string, ParameterValue>> parsePreset(const ParameterR
   PresetParser parser(registry, source_name);
   YAML::Node root;
   try {
-    root = YAML::Load(std::string(text));
+    const std::vector<YAML::Node> documents = YAML::LoadAll(std::string(text));
+    if (documents.size() > 1) {
+      parser.fail(documents[1].Mark().line + 1,
+                  "a second YAML document ('---'): a preset is one document, " +
+                      std::to_string(documents.size()) + " found");
+    }
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::Exception& e) {
-    parser.fail(e.mark.line + 1, "YAML syntax: " + e.msg);
+    parser.fail(e.mark.line + 1, "YAML syntax: " + excerpt(e.msg, 120));
   }
   if (root.IsNull()) return {};  // an empty preset sets nothing
   if (!root.IsMap()) {
     parser.fail(root.Mark().line + 1, "a preset is a mapping of parameter names to values");
   }
   try {
-    parser.walk(root, "");
+    parser.walk(root, "", 0);
   } catch (const YAML::Exception& e) {
-    parser.fail(e.mark.line + 1, "YAML: " + e.msg);
+    parser.fail(e.mark.line + 1, "YAML: " + excerpt(e.msg, 120));
   }
   return parser.take();
 }
 
 std::size_t loadPresetFile(ParameterRegistry& registry, const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const std::error_code ec(errno, std::generic_category());
-    throw PresetError(path.string() + ":0: cannot open: " + ec.message());
+  std::string text;
+  try {
+    text = readInputFile(path, "preset", kMaxTextFileBytes);
+  } catch (const InputFileError& e) {
+    // "PATH:0: reason", the form of every preset error.
+    throw PresetError(path.string() + ":0:" + std::string(e.what()).substr(path.string().size() + 1));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  const auto values = parsePreset(registry, text.str(), path.string());
+  const auto values = parsePreset(registry, text, path.string());
   registry.setAll(values);
   return values.size();
 }
@@ -152,24 +178,12 @@ std::string formatPreset(const ParameterRegistry& registry, bool only_changed) {
 }
 
 void savePresetFile(const ParameterRegistry& registry, const std::filesystem::path& path,
-                    bool only_changed) {
+                    bool only_changed, const std::vector<std::filesystem::path>& inputs) {
   const std::string text = formatPreset(registry, only_changed);
-  std::filesystem::path temporary = path;
-  temporary += ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      const std::error_code ec(errno, std::generic_category());
-      throw PresetError(path.string() + ":0: cannot write: " + ec.message());
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::filesystem::remove(temporary);
-    throw PresetError(path.string() + ":0: cannot replace: " + ec.message());
+  try {
+    writeOutputFile(path, text, inputs, "preset");
+  } catch (const OutputFileError& e) {
+    throw PresetError(path.string() + ":0:" + std::string(e.what()).substr(path.string().size() + 1));
   }
 }
 

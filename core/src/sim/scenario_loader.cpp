@@ -8,6 +8,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "tankside/core/model/input_file.h"
+
 namespace tankside::core {
 
 namespace {
@@ -169,14 +171,13 @@ Scenario parseScenario(std::string_view text, std::string_view source_name) {
 }
 
 Scenario loadScenarioFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const std::error_code ec(errno, std::generic_category());
-    throw ScenarioError(path.string() + ":0: cannot open: " + ec.message());
+  std::string text;
+  try {
+    text = readInputFile(path, "scenario", kMaxTextFileBytes);
+  } catch (const InputFileError& e) {
+    throw ScenarioError(path.string() + ":0:" + std::string(e.what()).substr(path.string().size() + 1));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseScenario(text.str(), path.string());
+  return parseScenario(text, path.string());
 }
 
 std::filesystem::path resolveScenario(std::string_view name_or_path,
@@ -184,13 +185,21 @@ std::filesystem::path resolveScenario(std::string_view name_or_path,
   const std::filesystem::path given(name_or_path);
   std::error_code ec;
   if (std::filesystem::is_regular_file(given, ec)) return given;
+  if (std::filesystem::exists(given, ec)) {
+    // A directory, FIFO or device by that name: say so rather than "not found".
+    try {
+      checkInputFile(given, "scenario", kMaxTextFileBytes);
+    } catch (const InputFileError& e) {
+      throw ScenarioError(e.what());
+    }
+  }
   std::string looked;
   for (const auto& dir : directories) {
     const std::filesystem::path candidate = dir / (std::string(name_or_path) + ".yaml");
     if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
     looked += (looked.empty() ? "" : ", ") + candidate.string();
   }
-  throw ScenarioError("scenario '" + std::string(name_or_path) + "' not found (looked at " +
+  throw ScenarioError("scenario '" + excerpt(name_or_path) + "' not found (looked at " +
                       (looked.empty() ? std::string("no directories") : looked) + ")");
 }
 

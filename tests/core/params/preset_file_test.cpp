@@ -121,5 +121,61 @@ TEST_F(PresetFile, EmptyPresetSetsNothing) {
   EXPECT_TRUE(parsePreset(r_, "# only a comment\n", "c.yaml").empty());
 }
 
+// Hostile presets: each is refused with its line and a reason, never walked without end.
+TEST_F(PresetFile, AnAliasThatContainsItselfIsRefused) {
+  const std::string m = expectError("a: &a\n  b: *a\n");
+  EXPECT_NE(m.find("trial.yaml:"), std::string::npos) << m;
+  EXPECT_NE(m.find("nested deeper than 8 levels"), std::string::npos) << m;
+  // The same through a longer cycle and under a group that exists.
+  EXPECT_NE(expectError("laser: &l\n  x: &x\n    y: *l\n").find("deeper"), std::string::npos);
+}
+
+TEST_F(PresetFile, AliasesThatMultiplyTheWalkAreCut) {
+  // Each level refers to the previous one ten times: 10^6 entries from seven lines.
+  std::string text = "l0: &l0 {}\n";  // empty mappings: no name to refuse on the way
+  for (int i = 1; i <= 6; ++i) {
+    text += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " {";
+    for (int k = 0; k < 10; ++k) text += (k ? ", " : "") + std::string("k") + std::to_string(k) + ": *l" + std::to_string(i - 1);
+    text += "}\n";
+  }
+  const std::string m = expectError(text);
+  EXPECT_NE(m.find("more than 10000 entries"), std::string::npos) << m;
+}
+
+TEST_F(PresetFile, ASecondDocumentIsRefused) {
+  const std::string m = expectError("laser.segments: 5\n---\nlaser.segments: 9\n");
+  EXPECT_NE(m.find("trial.yaml:3: a second YAML document"), std::string::npos) << m;
+}
+
+TEST_F(PresetFile, ADirectoryOrAFifoIsNoPreset) {
+  const auto dir = testOutputDirectory() / "preset_dir.yaml";
+  std::filesystem::create_directories(dir);
+  try {
+    loadPresetFile(r_, dir);
+    ADD_FAILURE() << "a directory was taken as a preset";
+  } catch (const PresetError& e) {
+    EXPECT_NE(std::string(e.what()).find(":0: preset must be a regular file, this is a directory"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_THROW(loadPresetFile(r_, "/dev/zero"), PresetError);
+}
+
+TEST_F(PresetFile, AHugeTokenIsCutInTheReason) {
+  const std::string m = expectError("laser.segments: " + std::string(10'000'000, '7') + "x\n");
+  EXPECT_LT(m.size(), 200u + std::string("trial.yaml:1: ").size());
+  EXPECT_NE(m.find("chars)"), std::string::npos) << m;
+  const std::string key = expectError(std::string(5'000'000, 'k') + ": 1\n");
+  EXPECT_LT(key.size(), 220u) << key.substr(0, 300);
+}
+
+TEST_F(PresetFile, SaveRefusesToOverwriteAPresetItRead) {
+  const auto path = testOutputDirectory() / "preset_input.yaml";
+  savePresetFile(r_, path);
+  const auto before = std::filesystem::file_size(path);
+  EXPECT_THROW(savePresetFile(r_, path, true, {path}), PresetError);
+  EXPECT_EQ(std::filesystem::file_size(path), before);
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace tankside::core

@@ -32,7 +32,10 @@ std::vector<std::pair<std::string, ParameterValue>> parsePreset(const ParameterR
                                                                 std::string_view text,
                                                                 std::string_view source_name);
 
-// Reads and applies a preset file; returns how many values it set.
+// Reads and applies a preset file; returns how many values it set. Only a regular file of
+// at most kMaxTextFileBytes is read (a directory, FIFO or device is refused), holding one
+// YAML document, nested at most 8 levels and with at most 10000 entries (aliases counted
+// where they are used, so an alias that contains itself is refused, not walked for ever).
 std::size_t loadPresetFile(ParameterRegistry& registry, const std::filesystem::path& path);
 
 // The registry's values as preset text, grouped, each with its description, unit and range
@@ -40,8 +43,10 @@ std::size_t loadPresetFile(ParameterRegistry& registry, const std::filesystem::p
 std::string formatPreset(const ParameterRegistry& registry, bool only_changed = false);
 
 // Writes formatPreset() to `path` through a temporary file, so a failed write leaves any
-// previous file intact. Throws PresetError naming the path.
+// previous file intact; refuses a `path` that is one of `inputs` (the presets just read, say)
+// through any link. Throws PresetError naming the path.
 void savePresetFile(const ParameterRegistry& registry, const std::filesystem::path& path,
-                    bool only_changed = false);
+                    bool only_changed = false,
+                    const std::vector<std::filesystem::path>& inputs = {});
 
 }  // namespace tankside::core
