@@ -65,6 +65,7 @@ add_library(tankside_core
   src/camera/camera_model.cpp
   src/camera/normalised_coordinate_map.cpp
   src/camera/camera_calibration_file.cpp
+  src/camera/image_file.cpp
   src/laser/laser_options.cpp
   src/laser/laser_parameters.cpp
   src/laser/laser_rangefinder.cpp

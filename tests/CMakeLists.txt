@@ -76,7 +76,8 @@ target_include_directories(core_pipeline_cli_test PRIVATE support)
 
 tankside_add_test(core_camera_test
   SOURCES core/camera/camera_model_test.cpp core/camera/camera_calibration_file_test.cpp
-  LIBS tankside::core opencv_calib3d LABELS core)
+          core/camera/image_file_test.cpp
+  LIBS tankside::core opencv_calib3d opencv_imgcodecs LABELS core)
 
 tankside_add_test(core_sim_test
   SOURCES core/sim/scenario_loader_test.cpp core/sim/tank_geometry_test.cpp

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <ostream>
 
@@ -8,6 +9,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "command_line.h"
+#include "tankside/core/camera/image_file.h"
+#include "tankside/core/model/input_file.h"
 #include "subcommands.h"
 #include "tankside/core/camera/camera_calibration_file.h"
 
@@ -74,7 +77,7 @@ int runCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
     square_m = 0.0;
   }
   if (!(square_m > 0.0 && square_m < 10.0)) {
-    throw UsageError("calibrate: --square-m '" + *square_text + "' must be a length in metres in (0, 10)");
+    throw UsageError("calibrate: --square-m '" + core::excerpt(*square_text) + "' must be a length in metres in (0, 10)");
   }
   command_line.requirePositionals(1, 100000, "checkerboard images");
 
@@ -91,13 +94,19 @@ int runCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   std::vector<std::string> used_files;
   nlohmann::json images = nlohmann::json::array();
   for (const std::string& path : command_line.positionals()) {
-    if (!std::ifstream(path).good()) {
-      err << "tankside-cli calibrate: " << path << ": cannot open the image\n";
+    cv::Mat grey;
+    try {
+      grey = core::readImageFile(path, cv::IMREAD_GRAYSCALE);
+    } catch (const std::exception& e) {
+      err << "tankside-cli calibrate: " << core::excerpt(e.what(), 300) << "\n";
       return kExitBadInput;
     }
-    const cv::Mat grey = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (grey.empty()) {
-      err << "tankside-cli calibrate: " << path << ": not an image OpenCV can read\n";
+    // The corner search needs room for the board: a square of a few pixels per inner corner.
+    constexpr int kMinPixelsPerSquare = 4;
+    if (grey.cols < (cols + 1) * kMinPixelsPerSquare || grey.rows < (rows + 1) * kMinPixelsPerSquare) {
+      err << "tankside-cli calibrate: " << path << ": the image is " << grey.cols << "x" << grey.rows
+          << ", too small for a " << rows << "x" << cols << " inner-corner board (at least "
+          << (cols + 1) * kMinPixelsPerSquare << "x" << (rows + 1) * kMinPixelsPerSquare << ")\n";
       return kExitBadInput;
     }
     if (size.empty()) size = grey.size();
@@ -107,14 +116,25 @@ int runCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
       return kExitBadInput;
     }
     std::vector<cv::Point2f> found;
-    const bool ok = cv::findChessboardCorners(grey, board, found,
-                                              cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+    bool ok = false;
+    try {
+      ok = cv::findChessboardCorners(grey, board, found,
+                                     cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+      if (ok) {
+        cv::cornerSubPix(grey, found, cv::Size(5, 5), cv::Size(-1, -1),
+                         cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-4));
+      }
+    } catch (const cv::Exception&) {
+      // OpenCV's assertion text names its own internals, not the user's input.
+      err << "tankside-cli calibrate: " << path << ": the board search failed on this " << grey.cols
+          << "x" << grey.rows << " image; is it a picture of a " << rows << "x" << cols
+          << " inner-corner chessboard?\n";
+      return kExitBadInput;
+    }
     if (!ok) {
       images.push_back({{"file", path}, {"found", false}, {"rms_px", nullptr}});
       continue;
     }
-    cv::cornerSubPix(grey, found, cv::Size(5, 5), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-4));
     object_points.push_back(corners_m);
     image_points.push_back(found);
     used_files.push_back(path);
@@ -132,8 +152,19 @@ int runCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   std::vector<cv::Mat> rotations;
   std::vector<cv::Mat> translations;
   const int flags = command_line.has("--k3") ? 0 : cv::CALIB_FIX_K3;
-  const double rms = cv::calibrateCamera(object_points, image_points, size, camera_matrix, distortion, rotations,
-                                         translations, flags);
+  double rms = 0.0;
+  try {
+    rms = cv::calibrateCamera(object_points, image_points, size, camera_matrix, distortion, rotations,
+                              translations, flags);
+  } catch (const cv::Exception&) {
+    err << "tankside-cli calibrate: the calibration did not converge on the " << image_points.size()
+        << " images where the board was found (too few views, or all from one angle?)\n";
+    return kExitBadInput;
+  }
+  if (!std::isfinite(rms)) {
+    err << "tankside-cli calibrate: the calibration gave no finite error; the views do not constrain it\n";
+    return kExitBadInput;
+  }
   // Per image, the RMS distance between the corners found and the calibrated model's.
   std::size_t used = 0;
   for (auto& entry : images) {
@@ -169,7 +200,9 @@ int runCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
       {"images", images},
       {"out", nullptr}};
   if (const auto out_path = command_line.value("--out")) {
-    core::writeRosCameraInfo(*out_path, model, "camera");
+    const std::vector<std::string>& given = command_line.positionals();
+    core::writeRosCameraInfo(*out_path, model, "camera",
+                             std::vector<std::filesystem::path>(given.begin(), given.end()));
     result["out"] = *out_path;
   }
   out << result.dump() << "\n";

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
+#include "tankside/core/camera/image_file.h"
 #include "tankside/core/vo/prepared_frame.h"
 
 namespace tankside::cli {
@@ -12,17 +13,8 @@ namespace tankside::cli {
 namespace {
 
 cv::Mat readImage(const std::string& path) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error))
-    throw std::runtime_error(path + ": no such file");
-  cv::Mat image;
-  try {
-    image = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot read as an image (" + e.what() + ")");
-  }
-  if (image.empty())
-    throw std::runtime_error(path + ": cannot read as an image (not a format OpenCV reads)");
+  // Header first (size limits), then decoding; errors name the path once.
+  cv::Mat image = core::readImageFile(path, cv::IMREAD_UNCHANGED);
   if (image.depth() != CV_8U) throw std::runtime_error(path + ": only 8-bit images are used");
   return image;
 }

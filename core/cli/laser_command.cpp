@@ -7,6 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "command_line.h"
+#include "tankside/core/camera/image_file.h"
+#include "tankside/core/model/input_file.h"
 #include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/camera/camera_calibration_file.h"
@@ -87,19 +89,12 @@ int runLaserCommand(const std::vector<std::string>& args, std::ostream& out, std
   core::CameraModel camera = core::ForwardCameraOptions().camera();
   if (const auto calib = command_line.value("--calib")) camera = core::readCameraCalibration(*calib);
 
-  if (!std::ifstream(path).good()) {
-    err << "tankside-cli laser: " << path << ": cannot open the image\n";
-    return kExitBadInput;
-  }
   cv::Mat image;
   try {
-    image = cv::imread(path, cv::IMREAD_COLOR);
-  } catch (const cv::Exception& e) {
-    err << "tankside-cli laser: " << path << ": not a readable image (" << e.err << ")\n";
-    return kExitBadInput;
-  }
-  if (image.empty()) {
-    err << "tankside-cli laser: " << path << ": not an image OpenCV can read\n";
+    // The header is checked before decoding: a small file can declare a huge picture.
+    image = core::readImageFile(path, cv::IMREAD_COLOR);
+  } catch (const std::exception& e) {
+    err << "tankside-cli laser: " << core::excerpt(e.what(), 300) << "\n";
     return kExitBadInput;
   }
   const core::CameraIntrinsics& k = camera.intrinsics();

@@ -9,6 +9,9 @@
 #include <opencv2/core.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "tankside/core/model/input_file.h"
+#include "tankside/core/model/output_file.h"
+
 namespace tankside::core {
 
 namespace {
@@ -210,12 +213,13 @@ CameraModel parseCameraCalibration(const std::string& text, const std::string& s
 }
 
 CameraModel readCameraCalibration(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot open the calibration file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) fail(path, "cannot read the calibration file");
-  return parseCameraCalibration(text.str(), path);
+  std::string text;
+  try {
+    text = readInputFile(path, "calibration file", kMaxTextFileBytes);
+  } catch (const InputFileError& e) {
+    fail(path, std::string(e.what()).substr(path.size() + 2));
+  }
+  return parseCameraCalibration(text, path);
 }
 
 std::string rosCameraInfoYaml(const CameraModel& camera, const std::string& camera_name) {
@@ -248,12 +252,13 @@ std::string rosCameraInfoYaml(const CameraModel& camera, const std::string& came
 }
 
 void writeRosCameraInfo(const std::string& path, const CameraModel& camera,
-                        const std::string& camera_name) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) fail(path, "cannot create the calibration file");
-  out << rosCameraInfoYaml(camera, camera_name);
-  out.flush();
-  if (!out) fail(path, "cannot write the calibration file");
+                        const std::string& camera_name,
+                        const std::vector<std::filesystem::path>& inputs) {
+  try {
+    writeOutputFile(path, rosCameraInfoYaml(camera, camera_name), inputs, "calibration file");
+  } catch (const OutputFileError& e) {
+    fail(path, std::string(e.what()).substr(path.size() + 2));
+  }
 }
 
 }  // namespace tankside::core

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include "line_pair_search.h"
 #include "tankside/core/laser/two_group_partition.h"
@@ -35,6 +37,18 @@ LaserRangefinder::LaserRangefinder(const CameraModel& camera, const LaserRangefi
   options_.check();
   const CameraIntrinsics& k = camera_.intrinsics();
   column_width_px_ = options_.method == LaserMethod::kRefined ? options_.profile_width_px : 1;
+  // Each strip must have columns of its own: more strips than the image can hold would share
+  // pixels and report the same lines as many "valid" ranges.
+  const long columns_needed =
+      static_cast<long>(options_.segments) * options_.columns_per_segment * column_width_px_;
+  if (columns_needed > k.width_px) {
+    throw std::invalid_argument(
+        "laser.segments " + std::to_string(options_.segments) + " x laser.columns_per_segment " +
+        std::to_string(options_.columns_per_segment) +
+        (column_width_px_ > 1 ? " x laser.profile_width_px " + std::to_string(column_width_px_) : "") +
+        " needs " + std::to_string(columns_needed) + " image columns, the image has " +
+        std::to_string(k.width_px));
+  }
   std::vector<double> columns;
   for (int s = 0; s < options_.segments; ++s) {
     for (double u : columnsOf(s)) {

@@ -185,5 +185,50 @@ TEST(CliCalibrate, RefusesTooFewBoardsAndBadOptions) {
   EXPECT_EQ(run({"calibrate", "--pattern", "chessboard", "--rows", "6", "--cols", "9", "--square-m", "-1", "x.png"}).code, 2);
 }
 
+// Hostile inputs: a small file declaring a huge picture, more strips than columns, an image
+// too small for the board. Each is refused with a reason of its own, not OpenCV's.
+TEST(CliLaser, AnImageDeclaringAHugeSizeIsRefusedFromItsHeader) {
+  const fs::path dir = freshDirectory("cli-laser-huge");
+  std::vector<std::uint8_t> png;
+  ASSERT_TRUE(cv::imencode(".png", cv::Mat::zeros(8, 8, CV_8UC3), png));
+  for (std::size_t at : {16u, 20u}) {  // IHDR width and height: 20000 each
+    png[at] = 0; png[at + 1] = 0; png[at + 2] = 0x4e; png[at + 3] = 0x20;
+  }
+  std::ofstream(dir / "huge.png", std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
+                                                          static_cast<std::streamsize>(png.size()));
+  const Result r = run({"laser", (dir / "huge.png").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("huge.png: png declares 20000x20000 pixels, beyond the limit"), std::string::npos) << r.err;
+  const Result vo = run({"vo", (dir / "huge.png").string(), (dir / "huge.png").string()});
+  EXPECT_EQ(vo.code, 1);
+  EXPECT_NE(vo.err.find("declares 20000x20000"), std::string::npos) << vo.err;
+}
+
+TEST(CliLaser, MoreSegmentsThanTheFrameHasColumnsAreRefused) {
+  const fs::path dir = freshDirectory("cli-laser-segments");
+  const auto frame = core::testing::renderWall(core::ForwardCameraOptions(), 1.6);
+  ASSERT_TRUE(cv::imwrite((dir / "wall.png").string(), frame.image));
+  for (const char* method : {"refined", "paper"}) {
+    const Result r = run({"laser", (dir / "wall.png").string(), "--set", "laser.segments=1000", "--set",
+                          std::string("laser.method=") + method});
+    EXPECT_EQ(r.code, 1) << method << ": " << r.out.substr(0, 200);
+    EXPECT_NE(r.err.find("laser.segments 1000"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("the image has 640"), std::string::npos) << r.err;
+  }
+}
+
+TEST(CliCalibrate, ATinyImageGetsAReasonNotAnOpenCvAssertion) {
+  const fs::path dir = freshDirectory("cli-calibrate-tiny");
+  ASSERT_TRUE(cv::imwrite((dir / "dot.png").string(), cv::Mat(1, 1, CV_8UC3, cv::Scalar(1, 2, 3))));
+  const Result r = run({"calibrate", "--pattern", "chessboard", "--rows", "6", "--cols", "9", "--square-m", "0.03",
+                        (dir / "dot.png").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("dot.png: the image is 1x1, too small for a 6x9 inner-corner board"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("OpenCV"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("ssertion"), std::string::npos) << r.err;
+  EXPECT_LT(r.err.size(), 250u) << r.err;
+}
+
 }  // namespace
 }  // namespace tankside::cli

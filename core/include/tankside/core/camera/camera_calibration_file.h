@@ -7,7 +7,9 @@
 // camera matrix without skew and 4 or 5 distortion coefficients (k1 k2 p1 p2 [k3]).
 
 #include <stdexcept>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "tankside/core/camera/camera_model.h"
 
@@ -28,8 +30,10 @@ CameraModel parseCameraCalibration(const std::string& text, const std::string& s
 
 // ROS camera_info YAML for `camera`, with an identity rectification and P = [K | 0].
 std::string rosCameraInfoYaml(const CameraModel& camera, const std::string& camera_name);
-// Throws CalibrationFileError when the file cannot be written.
+// Writes through a temporary file renamed into place; refuses a `path` that is one of
+// `inputs` through any link. Throws CalibrationFileError when the file cannot be written.
 void writeRosCameraInfo(const std::string& path, const CameraModel& camera,
-                        const std::string& camera_name);
+                        const std::string& camera_name,
+                        const std::vector<std::filesystem::path>& inputs = {});
 
 }  // namespace tankside::core

@@ -30,7 +30,9 @@ struct LaserRidgeScratch {
 
 class LaserRangefinder {
  public:
-  // Throws std::invalid_argument for options that check() refuses.
+  // Throws std::invalid_argument for options that check() refuses, and when the strips need
+  // more columns (segments x columns_per_segment, x profile_width_px for refined) than the
+  // camera's image has.
   LaserRangefinder(const CameraModel& camera, const LaserRangefinderOptions& options);
 
   // Throws std::invalid_argument when the frame is not 8-bit BGR of the calibration's size.
