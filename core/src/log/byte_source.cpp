@@ -12,12 +12,13 @@
 namespace tankside::core::log {
 
 FileByteSource::FileByteSource(const std::string& path) : path_(path) {
-  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO with no writer would otherwise block the open; it is refused below.
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd_ < 0) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
   struct stat st {};
   if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd_);
-    throw std::runtime_error(path + ": not a regular file");
+    throw std::runtime_error(path + ": not a regular file (a directory, FIFO or device)");
   }
   size_ = static_cast<std::uint64_t>(st.st_size);
 }

@@ -8,6 +8,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "foxglove/CompressedImage.pb.h"
+#include "tankside/core/camera/image_file.h"
+#include "tankside/core/model/input_file.h"
+#include "tankside/core/model/reading_check.h"
 #include "tankside/core/log/mission_topics.h"
 #include "tankside/operator.pb.h"
 #include "tankside/sensors.pb.h"
@@ -214,16 +217,19 @@ DecodedEvent decodeEvent(const std::string& schema_name, const std::string& topi
     const bool downward = m.frame_id() == kDownwardCameraFrame ||
                           (m.frame_id().empty() && topic == kDownwardImageTopic);
     if (!forward && !downward) {
-      result.why = "image of frame '" + m.frame_id() + "' is from neither Tankside camera";
+      result.why = "image of frame '" + excerpt(m.frame_id()) + "' is from neither Tankside camera";
       return result;
     }
-    const std::vector<std::uint8_t> bytes(m.data().begin(), m.data().end());
-    cv::Mat image = bytes.empty() ? cv::Mat()
-                                  : cv::imdecode(bytes, forward ? cv::IMREAD_COLOR
-                                                                : cv::IMREAD_UNCHANGED);
+    // The header is checked against the limits before anything is decoded: a few hundred
+    // bytes can declare a picture of gigabytes.
+    std::string why;
+    cv::Mat image = decodeImageBytes(reinterpret_cast<const std::uint8_t*>(m.data().data()),
+                                     m.data().size(),
+                                     forward ? cv::IMREAD_COLOR : cv::IMREAD_UNCHANGED,
+                                     ImageLimits{}, why);
     if (image.empty()) {
-      result.why = "image: " + std::to_string(bytes.size()) + " bytes of '" + m.format() +
-                   "' do not decode";
+      result.why = "image of " + std::to_string(m.data().size()) + " bytes ('" +
+                   excerpt(m.format(), 16) + "'): " + why;
       return result;
     }
     const EventHeader header = headerFrom(m.timestamp(), receive_ns, sequence);
@@ -316,7 +322,15 @@ DecodedEvent decodeEvent(const std::string& schema_name, const std::string& topi
     result.event = GroundTruthLandmark{headerFrom(m.timestamp(), receive_ns, sequence), m.id(),
                                        Eigen::Vector2d(m.x_m(), m.y_m())};
   } else {
-    result.why = "schema '" + schema_name + "' on " + topic + " is not a sensor event";
+    result.why = "schema '" + excerpt(schema_name) + "' on " + excerpt(topic) +
+                 " is not a sensor event";
+  }
+  // A message that parses may still hold a NaN or an absurd number: that is no reading.
+  if (result.event) {
+    if (auto why = implausibleReading(*result.event)) {
+      result.event.reset();
+      result.why = *why;
+    }
   }
   return result;
 }

@@ -90,6 +90,38 @@ void ChunkCompressor::compress(const std::uint8_t* data, std::size_t size,
   }
 }
 
+std::optional<std::string> checkDeclaredSize(McapCompression kind, const std::uint8_t* data,
+                                             std::size_t size, std::uint64_t uncompressed_size) {
+  const auto too_large = [&](const char* codec, std::uint64_t ratio) -> std::optional<std::string> {
+    const std::uint64_t most = (static_cast<std::uint64_t>(size) + 64) * ratio;
+    if (uncompressed_size <= most) return std::nullopt;
+    return std::string(codec) + " chunk of " + std::to_string(size) + " bytes declares " +
+           std::to_string(uncompressed_size) + " uncompressed, more than " + codec +
+           " can expand it to (" + std::to_string(most) + ")";
+  };
+  switch (kind) {
+    case McapCompression::kNone:
+      return std::nullopt;
+    case McapCompression::kZstd: {
+      if (auto refused = too_large("zstd", kZstdLargestRatio)) return refused;
+      const unsigned long long declared = ZSTD_getFrameContentSize(data, size);
+      if (declared == ZSTD_CONTENTSIZE_ERROR) return std::string("zstd: not a zstd frame");
+      // A chunk that is one frame stating its size must agree with it; a chunk of several
+      // frames (or none stated) is checked by the decoder against the buffer's end.
+      const bool one_frame = ZSTD_findFrameCompressedSize(data, size) == size;
+      if (declared != ZSTD_CONTENTSIZE_UNKNOWN && (declared > uncompressed_size ||
+                                                   (one_frame && declared != uncompressed_size))) {
+        return "zstd frame declares " + std::to_string(declared) + " bytes, the chunk header " +
+               std::to_string(uncompressed_size);
+      }
+      return std::nullopt;
+    }
+    case McapCompression::kLz4:
+      return too_large("lz4", kLz4LargestRatio);
+  }
+  return std::nullopt;
+}
+
 bool decompressChunk(std::string_view compression, const std::uint8_t* data, std::size_t size,
                      std::uint64_t uncompressed_size, std::vector<std::uint8_t>& out,
                      std::string& why) {
@@ -106,6 +138,12 @@ bool decompressChunk(std::string_view compression, const std::uint8_t* data, std
     }
     out.assign(data, data + size);
     return true;
+  }
+  // Nothing is allocated from the declared size before the compressed bytes are seen to be
+  // able to hold it: a 30 kB chunk must not make the reader allocate a gigabyte.
+  if (auto refused = checkDeclaredSize(*kind, data, size, uncompressed_size)) {
+    why = *refused;
+    return false;
   }
   out.resize(static_cast<std::size_t>(uncompressed_size));
   if (*kind == McapCompression::kZstd) {

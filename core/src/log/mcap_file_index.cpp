@@ -4,6 +4,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+#include <set>
 
 #include "tankside/core/log/crc32.h"
 #include "tankside/core/log/mcap_compression.h"
@@ -71,8 +72,10 @@ void countMessage(McapStatistics& s, const McapMessageHeader& m) {
 }
 
 // Schema, channel and message records inside a decompressed chunk, for the scan.
-void scanChunkRecords(const std::vector<std::uint8_t>& records, std::uint64_t chunk_offset,
-                      McapFileIndex& index) {
+// Returns the channels of the chunk's messages.
+std::set<std::uint16_t> scanChunkRecords(const std::vector<std::uint8_t>& records,
+                                         std::uint64_t chunk_offset, McapFileIndex& index) {
+  std::set<std::uint16_t> channels;
   std::uint64_t pos = 0;
   while (pos < records.size()) {
     RecordFrame frame;
@@ -81,7 +84,7 @@ void scanChunkRecords(const std::vector<std::uint8_t>& records, std::uint64_t ch
       addProblem(index, chunk_offset,
                  "chunk: record at uncompressed offset " + std::to_string(pos) + ": " + why +
                      "; rest of the chunk skipped");
-      return;
+      return channels;
     }
     const ByteCursor content(records.data() + frame.content_offset, frame.content_length);
     bool ok = true;
@@ -107,6 +110,7 @@ void scanChunkRecords(const std::vector<std::uint8_t>& records, std::uint64_t ch
                   " that no channel record defines";
           } else {
             countMessage(index.statistics, message);
+            channels.insert(message.channel_id);
           }
         }
         break;
@@ -120,6 +124,7 @@ void scanChunkRecords(const std::vector<std::uint8_t>& records, std::uint64_t ch
     }
     pos = frame.end();
   }
+  return channels;
 }
 
 bool parseSummary(const std::vector<std::uint8_t>& bytes, std::uint64_t base, std::uint64_t end,
@@ -344,9 +349,9 @@ void scanIndex(const ByteSource& source, const McapLimits& limits, McapFileIndex
           chunk.compression = header.compression;
           chunk.compressed_size = header.records_size;
           chunk.uncompressed_size = header.uncompressed_size;
-          index.chunks.push_back(chunk);
           ++index.statistics.chunk_count;
-          scanChunkRecords(records, pos, index);
+          chunk.scanned_channels = scanChunkRecords(records, pos, index);
+          index.chunks.push_back(std::move(chunk));
           is_chunk_or_index = true;
         } else {
           index.problems.push_back(problem);

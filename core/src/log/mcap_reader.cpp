@@ -105,7 +105,12 @@ class Merger {
 }  // namespace
 
 McapReader McapReader::open(const std::string& path, McapReaderOptions options) {
-  return McapReader(std::make_unique<FileByteSource>(path), options);
+  auto source = std::make_unique<FileByteSource>(path);  // its errors name the path
+  try {
+    return McapReader(std::move(source), options);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
 }
 
 McapReader::McapReader(std::unique_ptr<ByteSource> source, McapReaderOptions options)
@@ -182,6 +187,12 @@ McapReadReport McapReader::readMessages(
           return chunk.message_index_offsets.count(id) > 0;
         })) {
       continue;  // the message indexes say the chunk holds none of the wanted channels
+    }
+    if (wanted_ptr != nullptr && chunk.scanned_channels &&
+        std::none_of(wanted.begin(), wanted.end(), [&](std::uint16_t id) {
+          return chunk.scanned_channels->count(id) > 0;
+        })) {
+      continue;  // the scan saw none of the wanted channels in it: no second decompression
     }
     sources.push_back({chunk.message_start_time_ns, chunk.chunk_start_offset, &chunk, nullptr});
   }

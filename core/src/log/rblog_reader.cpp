@@ -5,6 +5,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "tankside/core/model/input_file.h"
+#include "tankside/core/model/reading_check.h"
+
 namespace tankside::core {
 
 namespace {
@@ -49,8 +52,27 @@ RblogError::RblogError(std::string source, std::size_t line, const std::string& 
 RblogReader::RblogReader(std::istream& in, std::string source)
     : in_(in), source_(std::move(source)) {}
 
+bool RblogReader::readBoundedLine(std::string& raw) {
+  raw.clear();
+  std::streambuf* buffer = in_.rdbuf();
+  if (buffer == nullptr || !in_.good()) return false;
+  for (;;) {
+    const int c = buffer->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in_.setstate(std::ios::eofbit);
+      return !raw.empty();
+    }
+    if (c == '\n') return true;
+    if (raw.size() >= kMaxRblogLineBytes) {
+      fail(line_number_ + 1, "line longer than the limit of " + std::to_string(kMaxRblogLineBytes) +
+                                 " bytes");
+    }
+    raw.push_back(static_cast<char>(c));
+  }
+}
+
 void RblogReader::fail(std::size_t line, const std::string& reason) const {
-  throw RblogError(source_, line, reason);
+  throw RblogError(source_, line, excerpt(reason, 180));
 }
 
 EventHeader RblogReader::header(double t) {
@@ -63,14 +85,14 @@ EventHeader RblogReader::header(double t) {
 
 std::optional<RblogReader::Line> RblogReader::readLine() {
   std::string raw;
-  while (std::getline(in_, raw)) {
+  while (readBoundedLine(raw)) {
     ++line_number_;
     const std::string_view text = trim(raw);
     if (!saw_version_) {
       if (text.empty()) continue;
       if (text != "# rblog 1") {
         fail(line_number_, "not an rblog file: the first line must be '# rblog 1', found '" +
-                               std::string(text.substr(0, 40)) + "'");
+                               excerpt(text) + "'");
       }
       saw_version_ = true;
       continue;
@@ -78,12 +100,12 @@ std::optional<RblogReader::Line> RblogReader::readLine() {
     const std::string_view content = trim(text.substr(0, text.find('#')));
     if (content.empty()) continue;
     std::vector<std::string> fields = splitFields(content);
-    if (fields.size() < 2) fail(line_number_, "expected '<t> <record> ...', got '" + std::string(content) + "'");
+    if (fields.size() < 2) fail(line_number_, "expected '<t> <record> ...', got '" + excerpt(content) + "'");
     const auto t = parseNumber(fields[0]);
-    if (!t) fail(line_number_, "time '" + fields[0] + "' is not a number");
-    if (!std::isfinite(*t)) fail(line_number_, "time " + fields[0] + " is not finite");
+    if (!t) fail(line_number_, "time '" + excerpt(fields[0]) + "' is not a number");
+    if (!std::isfinite(*t)) fail(line_number_, "time " + excerpt(fields[0]) + " is not finite");
     // Stamps are 64-bit nanoseconds: about +-292 years.
-    if (std::abs(*t) > 9.0e9) fail(line_number_, "time " + fields[0] + " s is out of range (|t| <= 9e9 s)");
+    if (std::abs(*t) > 9.0e9) fail(line_number_, "time " + excerpt(fields[0]) + " s is out of range (|t| <= 9e9 s)");
     if (*t < last_t_) {
       std::ostringstream why;
       why.precision(17);
@@ -107,7 +129,11 @@ std::optional<SensorEvent> RblogReader::next() {
   std::optional<Line> line = pending_ ? std::move(pending_) : readLine();
   pending_.reset();
   if (!line) return std::nullopt;
-  if (line->kind != "landmark") return toEvent(*line);
+  if (line->kind != "landmark") {
+    SensorEvent event = toEvent(*line);
+    if (auto why = implausibleReading(event)) fail(line->number, *why);
+    return event;
+  }
 
   // Collect the observation set: every landmark line with this time stamp.
   LandmarkSightings set;
@@ -120,17 +146,21 @@ std::optional<SensorEvent> RblogReader::next() {
     LandmarkSighting s;
     const auto range = parseNumber(f[0]);
     const auto bearing = parseNumber(f[1]);
-    if (!range || !std::isfinite(*range)) fail(line->number, "landmark: range '" + f[0] + "' is not a finite number");
-    if (!bearing || !std::isfinite(*bearing)) fail(line->number, "landmark: bearing '" + f[1] + "' is not a finite number");
-    if (*range < 0.0) fail(line->number, "landmark: range " + f[0] + " is negative");
+    if (!range || !std::isfinite(*range)) fail(line->number, "landmark: range '" + excerpt(f[0]) + "' is not a finite number");
+    if (!bearing || !std::isfinite(*bearing)) fail(line->number, "landmark: bearing '" + excerpt(f[1]) + "' is not a finite number");
+    if (*range < 0.0) fail(line->number, "landmark: range " + excerpt(f[0]) + " is negative");
+    if (*range > kMaxReadingMagnitude || std::abs(*bearing) > kMaxReadingMagnitude) {
+      fail(line->number, "landmark: range or bearing beyond the limit of 1e6");
+    }
     s.range_m = *range;
     s.bearing_rad = *bearing;
     if (f.size() == 3) {
       int id = 0;
       const char* end = f[2].data() + f[2].size();
       const auto [ptr, ec] = std::from_chars(f[2].data(), end, id);
-      if (ec != std::errc() || ptr != end || id < 0) {
-        fail(line->number, "landmark: id '" + f[2] + "' is not an integer >= 0");
+      if (ec != std::errc() || ptr != end || id < 0 || id > kMaxLandmarkId) {
+        fail(line->number, "landmark: id '" + excerpt(f[2]) + "' is not an integer in [0, " +
+                               std::to_string(kMaxLandmarkId) + "]");
       }
       s.id = id;
     }
@@ -157,7 +187,7 @@ SensorEvent RblogReader::toEvent(const Line& line) {
   const auto number = [&](std::size_t i, const char* what) {
     const auto v = parseNumber(f[i]);
     if (!v || !std::isfinite(*v)) {
-      fail(line.number, kind + ": " + what + " '" + f[i] + "' is not a finite number");
+      fail(line.number, kind + ": " + what + " '" + excerpt(f[i]) + "' is not a finite number");
     }
     return *v;
   };
@@ -190,7 +220,7 @@ SensorEvent RblogReader::toEvent(const Line& line) {
     const char* end = f[0].data() + f[0].size();
     const auto [ptr, ec] = std::from_chars(f[0].data(), end, id);
     if (ec != std::errc() || ptr != end || id < 0) {
-      fail(line.number, "truth_landmark: id '" + f[0] + "' is not an integer >= 0");
+      fail(line.number, "truth_landmark: id '" + excerpt(f[0]) + "' is not an integer >= 0");
     }
     GroundTruthLandmark lm{header(line.t)};
     lm.id = id;
@@ -205,20 +235,25 @@ SensorEvent RblogReader::toEvent(const Line& line) {
     const double angle_min = number(0, "angle_min");
     const double increment = number(1, "angle_increment");
     const double max_range = number(2, "max_range");
-    if (max_range <= 0.0) fail(line.number, "scan: max_range " + f[2] + " must be > 0");
+    if (max_range <= 0.0) fail(line.number, "scan: max_range " + excerpt(f[2]) + " must be > 0");
     std::vector<double> ranges;
     ranges.reserve(f.size() - 3);
     for (std::size_t i = 3; i < f.size(); ++i) {
       const auto r = parseNumber(f[i]);
-      if (!r) fail(line.number, "scan: range " + std::to_string(i - 2) + " '" + f[i] + "' is not a number");
+      if (!r) fail(line.number, "scan: range " + std::to_string(i - 2) + " '" + excerpt(f[i]) + "' is not a number");
       ranges.push_back(*r);  // nan, inf, <= 0 and >= max_range: no return
     }
     return RangeScanEvent{header(line.t), RangeScan::fromEvenBeams(angle_min, increment, max_range, ranges)};
   }
-  fail(line.number, "unknown record type '" + kind + "'");
+  fail(line.number, "unknown record type '" + excerpt(kind) + "'");
 }
 
 std::vector<SensorEvent> readRblogFile(const std::string& path) {
+  try {
+    checkInputFile(path, "rblog log", kMaxRblogFileBytes);
+  } catch (const InputFileError& e) {
+    throw RblogError(path, 0, std::string(e.what()).substr(path.size() + 2));
+  }
   std::ifstream in(path);
   if (!in) throw RblogError(path, 0, "cannot open the file");
   RblogReader reader(in, path);

@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "tankside/core/model/reading_check.h"
+
 namespace tankside::core {
 
 std::string formatRblogNumber(double value) {
@@ -29,6 +31,11 @@ void RblogWriter::comment(const std::string& text) {
 }
 
 bool RblogWriter::write(const SensorEvent& event, std::string* why) {
+  // A line the reader would refuse is never written: the reading is skipped instead.
+  if (auto implausible = implausibleReading(event)) {
+    if (why) *why = *implausible;
+    return false;
+  }
   const std::string t = formatRblogNumber(headerOf(event).capture.seconds());
   const auto n = formatRblogNumber;
   if (const auto* e = std::get_if<VelocityOdometry>(&event)) {

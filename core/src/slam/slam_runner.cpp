@@ -5,6 +5,7 @@
 
 #include <Eigen/LU>
 
+#include "tankside/core/model/reading_check.h"
 #include "tankside/core/slam/dead_reckoning.h"
 #include "tankside/core/slam/ekf_slam.h"
 #include "tankside/core/slam/fast_slam.h"
@@ -119,7 +120,28 @@ Observation SlamRunner::toObservation(const LandmarkSighting& sighting) const {
   return o;
 }
 
-void SlamRunner::correct(const std::vector<Observation>& observations, Stamp stamp) {
+void SlamRunner::correct(const std::vector<Observation>& given, Stamp stamp) {
+  std::vector<Observation> observations;
+  if (known_ids_) {
+    // A sighting of a new id would add a landmark: only while the map has room.
+    observations.reserve(given.size());
+    for (const Observation& o : given) {
+      if (!o.known_id || known_ids_seen_.count(*o.known_id) > 0 ||
+          static_cast<int>(known_ids_seen_.size()) < kMaxMapLandmarks) {
+        if (o.known_id) known_ids_seen_.insert(*o.known_id);
+        observations.push_back(o);
+      } else {
+        ++counts_.sightings_beyond_landmark_limit;
+      }
+    }
+  } else if (filter_->landmarkCount() >= kMaxMapLandmarks) {
+    // Any unmatched sighting would add one more: the set waits out.
+    ++counts_.sightings_beyond_landmark_limit;
+    return;
+  } else {
+    observations = given;
+  }
+  if (observations.empty()) return;
   CorrectionReport report;
   {
     const Stopwatch watch(filter_seconds_);
@@ -132,6 +154,13 @@ void SlamRunner::correct(const std::vector<Observation>& observations, Stamp sta
 }
 
 void SlamRunner::process(const SensorEvent& event) {
+  if (auto why = implausibleReading(event)) {
+    ++counts_.readings_skipped;
+    if (skip_reasons_.size() < kKeptSkipReasons) {
+      skip_reasons_.push_back("t=" + std::to_string(headerOf(event).capture.seconds()) + " s " + *why);
+    }
+    return;
+  }
   if (isTruth(event)) {
     if (const auto* truth = std::get_if<GroundTruthPose>(&event)) {
       truth_.push_back({truth->header.capture.seconds(), truth->world_from_body});

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "mcap_test_support.h"
+#include "tankside/core/log/mcap_compression.h"
 #include "tankside/core/log/mcap_record_encoder.h"
 #include "tankside/core/log/mcap_reader.h"
 
@@ -158,6 +159,108 @@ TEST(McapHostileInput, MessageOnAnUndefinedChannelIsSkipped) {
   const McapProblem* p = find(o.problems, "channel 9");
   ASSERT_NE(p, nullptr);
   EXPECT_EQ(p->offset, at);
+}
+
+}  // namespace
+}  // namespace tankside::core::log
+
+namespace tankside::core::log {
+namespace {
+
+// Counts the bytes read through it, to see which chunks a read touches.
+class CountingSource : public ByteSource {
+ public:
+  CountingSource(const Bytes& bytes, std::uint64_t& counter) : inner_(bytes.data(), bytes.size()), counter_(counter) {}
+  std::uint64_t size() const override { return inner_.size(); }
+  void read(std::uint64_t offset, std::uint64_t size, std::vector<std::uint8_t>& out) const override {
+    inner_.read(offset, size, out);
+    counter_ += out.size();
+  }
+
+ private:
+  MemoryByteSource inner_;
+  std::uint64_t& counter_;
+};
+
+Bytes zstdChunkOfZeros(std::size_t zeros, std::uint64_t declared) {
+  std::vector<std::uint8_t> compressed;
+  ChunkCompressor compressor(McapCompression::kZstd);
+  const std::vector<std::uint8_t> plain(zeros, 0);
+  compressor.compress(plain.data(), plain.size(), compressed);
+  Bytes b = startFile();
+  McapChunkHeader header;
+  header.uncompressed_size = declared;
+  header.compression = "zstd";
+  appendChunk(b, header, compressed.data(), compressed.size());
+  return b;
+}
+
+TEST(McapHostileInput, ChunkOfZerosBeyondTheStatedLimitIsRefusedWithTheLimit) {
+  // 100 MiB of zeros compress to a few kilobytes; the default limit is 64 MiB.
+  const std::uint64_t zeros = 100ull << 20;
+  Bytes b = zstdChunkOfZeros(zeros, zeros);
+  appendDataEnd(b, 0);
+  EXPECT_LT(b.size(), 20000u);
+  const McapReader reader(std::make_unique<MemoryByteSource>(b.data(), b.size()));
+  const McapProblem* p = find(reader.problems(), "more than the limit of 67108864");
+  ASSERT_NE(p, nullptr) << (reader.problems().empty() ? "" : reader.problems().front().toString());
+  EXPECT_GT(p->offset, 8u);  // the chunk's, after the magic and the header
+}
+
+TEST(McapHostileInput, DeclaredSizeIsCheckedAgainstTheCompressedBytesBeforeAllocating) {
+  // An lz4 chunk cannot expand 100 bytes to 60 MB, a one-frame zstd chunk must agree with its
+  // frame's own size: both are refused before a byte is allocated from the header.
+  Bytes b = startFile();
+  McapChunkHeader lz4;
+  lz4.uncompressed_size = 60ull << 20;
+  lz4.compression = "lz4";
+  const std::string hundred(100, 'x');
+  appendChunk(b, lz4, hundred.data(), hundred.size());
+  appendDataEnd(b, 0);
+  McapReader reader(std::make_unique<MemoryByteSource>(b.data(), b.size()));
+  EXPECT_NE(find(reader.problems(), "more than lz4 can expand it to"), nullptr)
+      << (reader.problems().empty() ? "" : reader.problems().front().toString());
+
+  Bytes z = zstdChunkOfZeros(1000, 50ull << 20);
+  appendDataEnd(z, 0);
+  McapReader liar(std::make_unique<MemoryByteSource>(z.data(), z.size()));
+  EXPECT_NE(find(liar.problems(), "more than zstd can expand it to"), nullptr)
+      << (liar.problems().back().toString());
+  // Within what zstd could expand, but not what its frame says it holds.
+  Bytes frame = zstdChunkOfZeros(1000, 200'000);
+  appendDataEnd(frame, 0);
+  McapReader mismatch(std::make_unique<MemoryByteSource>(frame.data(), frame.size()));
+  EXPECT_NE(find(mismatch.problems(), "zstd frame declares 1000 bytes, the chunk header 200000"), nullptr)
+      << (mismatch.problems().back().toString());
+}
+
+TEST(McapHostileInput, AScannedChunkIsNotDecompressedAgainForATopicItDoesNotHold) {
+  testing::TempDir dir;
+  McapWriterOptions options;
+  options.write_summary = false;  // the reader scans
+  options.chunk_size_bytes = 1 << 20;
+  {
+    McapWriter writer(dir.file("t.mcap"), options);
+    const std::uint16_t big = writer.addChannel("/big", "raw", 0);
+    const std::uint16_t small = writer.addChannel("/small", "raw", 0);
+    const std::string payload(200'000, 'p');
+    for (int i = 0; i < 20; ++i) writer.writeMessage(big, 0, 1000 + i, 1000 + i, payload.data(), payload.size());
+    writer.flushChunk();
+    writer.writeMessage(small, 0, 5000, 5000, "s", 1);
+    writer.close();
+  }
+  const Bytes bytes = testing::readAll(dir.file("t.mcap"));
+  std::uint64_t read_bytes = 0;
+  const McapReader reader(std::make_unique<CountingSource>(bytes, read_bytes));
+  ASSERT_TRUE(reader.index().scanned);
+  const std::uint64_t after_scan = read_bytes;
+  std::uint64_t messages = 0;
+  McapReadOptions only_small;
+  only_small.topics = {"/small"};
+  reader.readMessages(only_small, [&](const McapMessageView&) { return ++messages > 0; });
+  EXPECT_EQ(messages, 1u);
+  // Only the small chunk is read again: well under one of the 1 MiB chunks of /big.
+  EXPECT_LT(read_bytes - after_scan, 10'000u);
 }
 
 }  // namespace

@@ -91,9 +91,9 @@ TEST(RblogReader, ErrorsNameFileLineAndReason) {
   EXPECT_EQ(errorOf("# rblog 1\n2 heading 0\n1 heading 0\n"),
             "mission.rblog:3: time goes backwards (1 after 2)");
   EXPECT_EQ(errorOf("# rblog 1\n1 landmark 2 0.1 -3\n"),
-            "mission.rblog:2: landmark: id '-3' is not an integer >= 0");
+            "mission.rblog:2: landmark: id '-3' is not an integer in [0, 1000000]");
   EXPECT_EQ(errorOf("# rblog 1\n1 landmark 2 0.1 3.5\n"),
-            "mission.rblog:2: landmark: id '3.5' is not an integer >= 0");
+            "mission.rblog:2: landmark: id '3.5' is not an integer in [0, 1000000]");
   EXPECT_NE(errorOf("# rblog 1\n1 scan 0 0.1 10\n").find("mission.rblog:2: scan:"), std::string::npos);
   EXPECT_NE(errorOf("# rblog 1\n1 scan 0 0.1 -5 1\n").find("max_range"), std::string::npos);
   EXPECT_NE(errorOf("# rblog 1\n1 scan 0 0.1 5 1 x\n").find("range 2 'x'"), std::string::npos);
@@ -127,6 +127,40 @@ TEST(RblogReader, MissingFileIsLineZero) {
   } catch (const RblogError& e) {
     EXPECT_EQ(e.line(), 0u);
     EXPECT_NE(std::string(e.what()).find("/nonexistent/x.rblog:0: cannot open"), std::string::npos);
+  }
+}
+
+// Hostile text logs: each refused with its line, the field and the limit, in a short reason.
+TEST(RblogReader, AbsurdMagnitudesAreRefusedWithTheirLineAndField) {
+  const std::string odometry = errorOf("# rblog 1\n0 heading 0.5\n1 odom_vw 1e300 0\n");
+  EXPECT_EQ(odometry, "mission.rblog:3: odom_vw: forward_mps 1e+300 is beyond the limit of 1e6");
+  const std::string range = errorOf("# rblog 1\n2 landmark 1e308 0.1 4\n");
+  EXPECT_NE(range.find("mission.rblog:2: landmark: range or bearing beyond the limit"), std::string::npos)
+      << range;
+  EXPECT_NE(errorOf("# rblog 1\n2 landmark 1 0.1 99999999\n").find("not an integer in [0, 1000000]"),
+            std::string::npos);
+}
+
+TEST(RblogReader, AHugeTokenIsCutInTheReason) {
+  const std::string m = errorOf("# rblog 1\n1 heading " + std::string(500'000, '9') + "z\n");
+  EXPECT_LT(m.size(), 200u) << m.substr(0, 300);
+  EXPECT_EQ(m.rfind("mission.rblog:2: heading: theta '999", 0), 0u) << m.substr(0, 300);
+}
+
+TEST(RblogReader, ALineBeyondTheLimitIsRefusedWithoutReadingItWhole) {
+  const std::string m = errorOf("# rblog 1\n0 heading 0\n" + std::string(kMaxRblogLineBytes + 10, ' ') + "\n");
+  EXPECT_EQ(m, "mission.rblog:3: line longer than the limit of 1048576 bytes");
+}
+
+TEST(RblogReader, AFifoADeviceOrADirectoryIsRefusedAtLineZero) {
+  for (const std::string path : {"/dev/zero", "/tmp"}) {
+    try {
+      readRblogFile(path);
+      ADD_FAILURE() << path << " was read as a log";
+    } catch (const RblogError& e) {
+      EXPECT_EQ(e.line(), 0u);
+      EXPECT_NE(std::string(e.what()).find("must be a regular file"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -94,6 +94,17 @@ TEST(RblogWriter, RefusesWhatRblogCannotHold) {
   EXPECT_EQ(out.str(), before);
 }
 
+TEST(RblogWriter, NeverWritesALineTheReaderWouldRefuse) {
+  std::ostringstream out;
+  RblogWriter writer(out);
+  std::string why;
+  EXPECT_FALSE(writer.write(HeadingMeasurement{{}, std::nan(""), 0.0}, &why));
+  EXPECT_EQ(why, "heading: heading_rad nan is not finite");
+  EXPECT_FALSE(writer.write(VelocityOdometry{{}, 1e300, 0.0}, &why));
+  EXPECT_EQ(out.str().find("heading nan"), std::string::npos) << out.str();
+  EXPECT_EQ(out.str(), "# rblog 1\n");
+}
+
 TEST(RblogWriter, NumbersReadBackExactly) {
   for (const double v : {0.1, 1.0 / 3.0, -2.5e-12, 123456789.125, 0.0}) {
     EXPECT_EQ(std::stod(formatRblogNumber(v)), v);

@@ -38,7 +38,18 @@ class ChunkCompressor {
   std::unique_ptr<Codec> codec_;
 };
 
-// Decompresses a chunk's records into exactly `uncompressed_size` bytes. False with `why`
+// The most a codec can expand its input (per byte, with a small allowance for headers): a
+// zstd RLE block holds 128 KiB in 4 bytes, an lz4 sequence at most 255 bytes per byte.
+inline constexpr std::uint64_t kZstdLargestRatio = 32768;
+inline constexpr std::uint64_t kLz4LargestRatio = 256;
+
+// Nullopt when `size` compressed bytes can hold `uncompressed_size`, else why not. Called
+// before anything is allocated from a declared size.
+std::optional<std::string> checkDeclaredSize(McapCompression kind, const std::uint8_t* data,
+                                             std::size_t size, std::uint64_t uncompressed_size);
+
+// Decompresses a chunk's records into exactly `uncompressed_size` bytes (checked first with
+// checkDeclaredSize()). False with `why`
 // for an unknown compression name, corrupt input or a size that does not match.
 bool decompressChunk(std::string_view compression, const std::uint8_t* data, std::size_t size,
                      std::uint64_t uncompressed_size, std::vector<std::uint8_t>& out,

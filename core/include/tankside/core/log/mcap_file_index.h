@@ -27,8 +27,9 @@ struct McapProblem {
 
 struct McapLimits {
   // A chunk claiming more uncompressed bytes than this is refused (and skipped) rather than
-  // allocated: hostile files must not exhaust memory.
-  std::uint64_t max_chunk_bytes = 1ull << 30;
+  // allocated: hostile files must not exhaust memory. 64 MiB is 16 times the writer's
+  // default chunk and holds any single camera frame.
+  std::uint64_t max_chunk_bytes = 64ull << 20;
   bool verify_crcs = true;
 };
 
@@ -65,7 +66,10 @@ bool loadIndexFromSummary(const ByteSource& source, const McapLimits& limits, Mc
 void scanIndex(const ByteSource& source, const McapLimits& limits, McapFileIndex& index);
 
 // Reads the chunk record at `offset` (whole record `length` bytes), decompresses its records
-// and checks their CRC. False with a problem naming the chunk's offset otherwise.
+// and checks their CRC. False with a problem naming the chunk's offset otherwise. The
+// declared uncompressed size is checked against the limit and against what the compressed
+// bytes in the file can hold (the codec's largest ratio, the frame's own content size)
+// before anything is allocated from it.
 bool readChunkRecords(const ByteSource& source, std::uint64_t offset, std::uint64_t length,
                       const McapLimits& limits, std::vector<std::uint8_t>& records,
                       McapChunkHeader& header, McapProblem& problem);

@@ -8,6 +8,8 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -111,6 +113,10 @@ struct McapChunkIndex {
   std::string compression;
   std::uint64_t compressed_size = 0;
   std::uint64_t uncompressed_size = 0;
+  // Channels whose messages the chunk holds, when a scan decompressed it (a summary's chunk
+  // index does not say; its message index offsets do). Lets a read of some topics pass over
+  // a chunk without decompressing it again.
+  std::optional<std::set<std::uint16_t>> scanned_channels;
 };
 
 struct McapStatistics {

@@ -3,8 +3,11 @@
 // from other vehicles and public datasets. The format is a contract (see README, "Text logs").
 //
 // The reader never guesses: a line that does not parse, an unknown record, a wrong field
-// count, a non-finite number where one is required or time going backwards stops it with
-// RblogError, whose message is "FILE:LINE: reason". Everything read before stays valid.
+// count, a non-finite number where one is required, a reading that implausibleReading()
+// refuses (a magnitude beyond 1e6, an id beyond kMaxLandmarkId), a line longer than
+// kMaxRblogLineBytes or time going backwards stops it with RblogError, whose message is
+// "FILE:LINE: reason" (tokens quoted from the line cut to 40 characters). Everything read
+// before stays valid. readRblogFile() reads only a regular file of at most kMaxRblogFileBytes.
 //
 // Landmark lines with the same time stamp are one observation set: they come out as one
 // LandmarkSightings event. Every event's capture and receive stamps are the line's time.
@@ -19,6 +22,10 @@
 #include "tankside/core/model/sensor_event.h"
 
 namespace tankside::core {
+
+// Limits of what is read: a longer line, a larger file, is refused with its line (file: 0).
+inline constexpr std::size_t kMaxRblogLineBytes = 1u << 20;
+inline constexpr std::uint64_t kMaxRblogFileBytes = 512ull << 20;
 
 class RblogError : public std::runtime_error {
  public:
@@ -51,6 +58,7 @@ class RblogReader {
     std::vector<std::string> fields;
   };
   std::optional<Line> readLine();
+  bool readBoundedLine(std::string& raw);  // false at the end; throws past kMaxRblogLineBytes
   SensorEvent toEvent(const Line& line);
   [[noreturn]] void fail(std::size_t line, const std::string& reason) const;
   EventHeader header(double t);

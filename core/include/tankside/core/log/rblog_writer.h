@@ -16,8 +16,9 @@ class RblogWriter {
   explicit RblogWriter(std::ostream& out, const std::vector<std::string>& comments = {});
 
   // Writes the event's records. Returns false, writing nothing, for an event kind that rblog
-  // cannot hold, or for a scan whose bearings are not evenly spaced (rblog scans are
-  // angle_min + i * increment); `why` then says which.
+  // cannot hold, for a reading that implausibleReading() refuses (a NaN heading: the reader
+  // would refuse the line), or for a scan whose bearings are not evenly spaced (rblog scans
+  // are angle_min + i * increment); `why` then says which.
   bool write(const SensorEvent& event, std::string* why = nullptr);
 
   void comment(const std::string& text);

@@ -7,6 +7,8 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "tankside/core/eval/trajectory_metrics.h"
@@ -32,7 +34,17 @@ struct SlamRunCounts {
   std::size_t scans_matched = 0;  // dense scans whose match to the previous one was the motion
   std::size_t scan_matches_refused = 0;  // ... and those whose match was refused (odometry used)
   std::size_t truth_samples = 0;
+  // Events refused by implausibleReading() (a NaN heading, a range of 1e308): skipped, the
+  // first reasons kept in SlamRunner::skipReasons().
+  std::size_t readings_skipped = 0;
+  // Observation sets (or sightings of new known ids) left out because the map had reached
+  // kMaxMapLandmarks.
+  std::size_t sightings_beyond_landmark_limit = 0;
 };
+
+// The map never grows past this many landmarks (an EKF's covariance is quadratic in it):
+// a log with tens of thousands of distinct ids is cut off here, counted, not run out of memory.
+inline constexpr int kMaxMapLandmarks = 1000;
 
 class SlamRunner {
  public:
@@ -45,6 +57,10 @@ class SlamRunner {
   const std::vector<TrajectoryRow>& trajectory() const { return trajectory_; }
   const std::vector<TruthSample>& truth() const { return truth_; }
   const SlamRunCounts& counts() const { return counts_; }
+  // Why the first skipped readings were skipped ("t=12.5 s heading: heading_rad nan is not
+  // finite"), at most kKeptSkipReasons of them.
+  static constexpr std::size_t kKeptSkipReasons = 10;
+  const std::vector<std::string>& skipReasons() const { return skip_reasons_; }
   // The last dense scan's match (nullopt before the second dense scan).
   const std::optional<ScanMatch>& lastScanMatch() const { return last_scan_match_; }
   // Wall time spent inside the filter's predict and correct calls.
@@ -83,6 +99,8 @@ class SlamRunner {
   std::vector<TrajectoryRow> trajectory_;
   std::vector<TruthSample> truth_;
   SlamRunCounts counts_;
+  std::vector<std::string> skip_reasons_;
+  std::set<int> known_ids_seen_;  // with known ids: the ids the map holds
   double filter_seconds_ = 0.0;
   double scan_matching_seconds_ = 0.0;
 
