@@ -130,6 +130,8 @@ add_library(tankside_cli_app STATIC
   cli/scenario_directories.cpp
   cli/eval_command.cpp
   cli/trajectory_output.cpp
+  cli/log_problems.cpp
+  cli/input_files.cpp
   cli/frame_pair.cpp
   cli/vo_command.cpp
   cli/vo_scale_command.cpp

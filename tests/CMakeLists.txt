@@ -121,6 +121,11 @@ tankside_add_test(cli_test
   SOURCES cli/cli_test.cpp
   LIBS tankside_cli_app LABELS cli)
 
+tankside_add_test(cli_hostile_input_test
+  SOURCES cli/hostile_input_test.cpp
+  LIBS tankside_cli_app tankside::core nlohmann_json::nlohmann_json LABELS cli)
+target_include_directories(cli_hostile_input_test PRIVATE support)
+
 tankside_add_test(net_test
   SOURCES net/endpoint_test.cpp
   LIBS tankside::net LABELS net)

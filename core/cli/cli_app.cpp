@@ -6,6 +6,7 @@
 
 #include "command_line.h"
 #include "subcommands.h"
+#include "tankside/core/model/input_file.h"
 #include "tankside/core/version.h"
 
 namespace tankside::cli {
@@ -28,6 +29,9 @@ void printHelp(std::ostream& out) {
 }
 
 }  // namespace
+
+// A path and a reason of under 200 characters.
+constexpr std::size_t kLongestReason = 400;
 
 const std::vector<Subcommand>& subcommands() {
   static const std::vector<Subcommand> kCommands = {
@@ -68,10 +72,11 @@ int runCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
     try {
       return c.run(rest, out, err);
     } catch (const UsageError& e) {
-      err << "tankside-cli " << e.what() << "\n";
+      err << "tankside-cli " << core::excerpt(e.what(), kLongestReason) << "\n";
       return kExitUsage;
     } catch (const std::exception& e) {
-      err << "tankside-cli " << c.name << ": " << e.what() << "\n";
+      // Whatever built the message, the reason stays one readable line.
+      err << "tankside-cli " << c.name << ": " << core::excerpt(e.what(), kLongestReason) << "\n";
       return kExitBadInput;
     }
   }

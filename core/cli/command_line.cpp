@@ -1,5 +1,7 @@
 #include "command_line.h"
 
+#include "tankside/core/model/input_file.h"
+
 #include <algorithm>
 
 namespace tankside::cli {
@@ -26,7 +28,7 @@ void CommandLine::parse(const std::vector<std::string>& args) {
     }
     if (arg.size() < 2 || arg.rfind("--", 0) != 0) {
       if (arg.size() > 1 && arg[0] == '-' && !(arg[1] >= '0' && arg[1] <= '9')) {
-        throw UsageError(command_ + ": unknown option '" + arg + "'");
+        throw UsageError(command_ + ": unknown option '" + core::excerpt(arg) + "'");
       }
       positionals_.push_back(arg);
       continue;
@@ -37,7 +39,7 @@ void CommandLine::parse(const std::vector<std::string>& args) {
       arg = arg.substr(0, eq);
     }
     const OptionSpec* spec = find(arg);
-    if (spec == nullptr) throw UsageError(command_ + ": unknown option '" + arg + "'");
+    if (spec == nullptr) throw UsageError(command_ + ": unknown option '" + core::excerpt(arg) + "'");
     std::string value;
     if (spec->takes_value) {
       if (inline_value) {

@@ -1,4 +1,5 @@
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -7,6 +8,9 @@
 #include <ostream>
 
 #include "command_line.h"
+#include "input_files.h"
+#include "log_problems.h"
+#include "tankside/core/model/output_file.h"
 #include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/eval/trajectory_metrics.h"
@@ -75,11 +79,15 @@ int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out
   const core::SlamRunOptions run_options = core::slamRunOptionsFrom(registry);
   const core::VoOptions vo_options = core::voOptionsFrom(registry);
 
+  const std::vector<std::filesystem::path> inputs = inputFiles(command_line);
+  if (const auto csv = command_line.value("--trajectory")) {
+    core::refuseOverwritingInputs(*csv, inputs, "trajectory");
+  }
   std::unique_ptr<core::log::McapReader> reader;
   try {
-    reader = std::make_unique<core::log::McapReader>(core::log::McapReader::open(path));
+    reader = openMissionLog(path);
   } catch (const std::exception& e) {
-    err << "tankside-cli deadreckon: " << path << ": " << e.what() << "\n";
+    err << "tankside-cli deadreckon: " << e.what() << "\n";
     return kExitBadInput;
   }
   if (reader->channelByTopic(core::log::kDownwardImageTopic) == nullptr) {
@@ -143,7 +151,11 @@ int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  for (const auto& p : report.problems) notes.push_back(p.toString());
+  const std::vector<core::log::McapProblem> problems = allProblems(*reader, report.problems);
+  if (!problems.empty()) {
+    notes.push_back(std::to_string(problems.size()) +
+                    " problems in the log, listed in \"problems\"; what they touched was skipped");
+  }
 
   const core::VoCounts& counts = stage.counts();
   if (counts.frames == 0) notes.push_back("the log has no downward frames: the pose never moved");
@@ -156,7 +168,7 @@ int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out
   const core::TrajectoryMetrics metrics =
       core::evaluateTrajectory(runner->trajectory(), runner->truth());
   if (const auto csv = command_line.value("--trajectory"))
-    writeTrajectory(*csv, runner->trajectory());
+    writeTrajectory(*csv, runner->trajectory(), inputs);
 
   nlohmann::json result;
   result["filter"] = run_options.filter;
@@ -179,9 +191,17 @@ int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out
       {"references_dropped", counts.references_dropped},
       {"reasons", reasons},
       {"mean_ms", counts.frames > 0 ? vo_ms / static_cast<double>(counts.frames) : 0.0}};
+  result["problems"] = problemList(problems);
+  result["skipped"] = {{"readings", runner->counts().readings_skipped},
+                       {"reasons", runner->skipReasons()}};
   result["notes"] = notes;
   out << result.dump() << "\n";
   for (const auto& n : notes) err << "tankside-cli deadreckon: " << n.get<std::string>() << "\n";
+  printProblems("deadreckon", path, problems, err);
+  if (report.events == 0 && !problems.empty()) {
+    err << "tankside-cli deadreckon: " << path << ": no event of the log could be read\n";
+    return kExitBadInput;
+  }
   return kExitOk;
 }
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command_line.h"
+#include "log_problems.h"
 #include "subcommands.h"
 #include "tankside/core/log/mcap_reader.h"
 
@@ -21,7 +22,7 @@ constexpr const char* kUsage =
     " \"metadata\":[names],\"problems\":[\"offset N: ...\"]}\n"
     "With a summary only the summary is read (instant at any size); without one, or with\n"
     "--scan, the whole file is scanned and checked. Problems do not change the exit status;\n"
-    "a file that is not MCAP at all exits 1.\n";
+    "a file that is not MCAP at all exits 1. Problems are also listed on stderr.\n";
 
 }  // namespace
 
@@ -39,9 +40,9 @@ int runInfoCommand(const std::vector<std::string>& args, std::ostream& out, std:
   options.force_scan = command_line.has("--scan");
   std::unique_ptr<core::log::McapReader> reader;
   try {
-    reader = std::make_unique<core::log::McapReader>(core::log::McapReader::open(path, options));
+    reader = openMissionLog(path, options);
   } catch (const std::exception& e) {
-    err << "tankside-cli info: " << path << ": " << e.what() << "\n";
+    err << "tankside-cli info: " << e.what() << "\n";
     return kExitBadInput;
   }
   const core::log::McapFileIndex& index = reader->index();
@@ -89,6 +90,7 @@ int runInfoCommand(const std::vector<std::string>& args, std::ostream& out, std:
                            {"problems", problems}};
   if (index.data_crc_ok) result["data_crc_ok"] = *index.data_crc_ok;
   out << result.dump() << "\n";
+  printProblems("info", path, reader->problems(), err);
   return kExitOk;
 }
 

@@ -5,6 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "command_line.h"
+#include "log_problems.h"
+#include "tankside/core/model/input_file.h"
+#include "tankside/core/model/output_file.h"
 #include "subcommands.h"
 #include "tankside/core/log/mcap_reader.h"
 #include "tankside/core/log/mcap_writer.h"
@@ -32,8 +35,9 @@ int runRecoverCommand(const std::vector<std::string>& args, std::ostream& out, s
   command_line.requirePositionals(2, 2, "an input and an output log");
   const std::string& in_path = command_line.positionals()[0];
   const std::string& out_path = command_line.positionals()[1];
-  std::error_code ec;
-  if (std::filesystem::equivalent(in_path, out_path, ec)) {
+  // Device and inode: the output is refused when it is the input through any link.
+  if (core::fileIdentity(in_path) != core::FileIdentity{} &&
+      core::fileIdentity(in_path) == core::fileIdentity(out_path)) {
     throw UsageError("recover: the output must not be the input");
   }
 
@@ -41,9 +45,9 @@ int runRecoverCommand(const std::vector<std::string>& args, std::ostream& out, s
   read_options.force_scan = true;  // a killed recorder's summary, if any, cannot be trusted
   std::unique_ptr<core::log::McapReader> reader;
   try {
-    reader = std::make_unique<core::log::McapReader>(core::log::McapReader::open(in_path, read_options));
+    reader = openMissionLog(in_path, read_options);
   } catch (const std::exception& e) {
-    err << "tankside-cli recover: " << in_path << ": " << e.what() << "\n";
+    err << "tankside-cli recover: " << e.what() << "\n";
     return kExitBadInput;
   }
   const core::log::McapFileIndex& index = reader->index();
@@ -57,7 +61,9 @@ int runRecoverCommand(const std::vector<std::string>& args, std::ostream& out, s
   write_options.compression = *kind;
 
   std::vector<core::log::McapProblem> problems = reader->problems();
-  core::log::McapWriter writer(out_path, write_options);
+  // Written beside OUT and renamed into place when whole: a failure leaves OUT as it was.
+  core::OutputFile output(out_path, {in_path}, "recovered log");
+  core::log::McapWriter writer(output.temporaryPath().string(), write_options);
   for (const core::log::McapMetadata& m : reader->readMetadata(&problems)) writer.writeMetadata(m);
   std::map<std::uint16_t, std::uint16_t> schema_ids;
   for (const auto& [id, schema] : index.schemas) {
@@ -77,6 +83,7 @@ int runRecoverCommand(const std::vector<std::string>& args, std::ostream& out, s
         return true;
       });
   writer.close();
+  output.commit();
   problems.insert(problems.end(), report.problems.begin(), report.problems.end());
 
   nlohmann::json problem_list = nlohmann::json::array();
@@ -90,6 +97,7 @@ int runRecoverCommand(const std::vector<std::string>& args, std::ostream& out, s
                         {"problems", problem_list}}
              .dump()
       << "\n";
+  printProblems("recover", in_path, problems, err);
   return kExitOk;
 }
 

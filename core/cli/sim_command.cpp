@@ -11,6 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "command_line.h"
+#include "tankside/core/model/output_file.h"
+#include "input_files.h"
 #include "parameter_arguments.h"
 #include "scenario_directories.h"
 #include "subcommands.h"
@@ -55,14 +57,16 @@ std::string frameName(const char* kind, std::uint64_t sequence) {
   return name;
 }
 
+// Each frame file goes through a temporary renamed into place: never half a file.
 void writeJson(const fs::path& path, const nlohmann::json& json) {
-  std::ofstream out(path);
-  out << json.dump(1) << "\n";
-  if (!out) throw std::runtime_error("cannot write " + path.string());
+  core::writeOutputFile(path, json.dump(1) + "\n", {}, "frame truth");
 }
 
 void writePng(const fs::path& path, const cv::Mat& image) {
-  if (!cv::imwrite(path.string(), image)) throw std::runtime_error("cannot write " + path.string());
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", image, png)) throw std::runtime_error("cannot encode " + path.string());
+  core::writeOutputFile(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()),
+                        {}, "frame");
 }
 
 void dumpForward(const fs::path& dir, const core::ForwardFrame& frame,
@@ -195,6 +199,7 @@ int runSimCommand(const std::vector<std::string>& args, std::ostream& out, std::
   std::unique_ptr<core::log::MissionRecorder> recorder;
   if (const auto path = command_line.value("--out")) {
     try {
+      core::refuseOverwritingInputs(*path, inputFiles(command_line), "mission log");
       recorder = std::make_unique<core::log::MissionRecorder>(*path, missionMetadata(scenario, sim_options, registry));
     } catch (const std::exception& e) {
       err << "tankside-cli sim: " << e.what() << "\n";

@@ -1,14 +1,19 @@
 #include <chrono>
-#include <fstream>
+#include <filesystem>
+#include <sstream>
 #include <ostream>
 
 #include <nlohmann/json.hpp>
 
 #include "command_line.h"
+#include "input_files.h"
+#include "log_problems.h"
 #include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/eval/trajectory_metrics.h"
 #include "slam_input.h"
+#include "tankside/core/model/input_file.h"
+#include "tankside/core/model/output_file.h"
 #include "tankside/core/params/core_parameters.h"
 #include "tankside/core/pipeline/sensor_pipeline.h"
 #include "tankside/core/slam/fast_slam.h"
@@ -34,16 +39,16 @@ constexpr const char* kUsage =
     "frames through the visual odometry (vo.*) to translations, with the compass. For a\n"
     "mission log \"pipeline\" reports the frames used and refused.\n";
 
-void writeMap(const std::string& path, const core::Snapshot& snapshot) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
+void writeMap(const std::string& path, const core::Snapshot& snapshot,
+              const std::vector<std::filesystem::path>& inputs) {
+  std::ostringstream out;
   out.precision(10);
   out << "id,x,y,sxx,sxy,syy\n";
   for (const auto& l : snapshot.landmarks) {
     out << l.id << "," << l.position_m.x() << "," << l.position_m.y() << "," << l.covariance_m2(0, 0)
         << "," << l.covariance_m2(0, 1) << "," << l.covariance_m2(1, 1) << "\n";
   }
-  if (!out) throw std::runtime_error("error writing " + path);
+  core::writeOutputFile(path, out.str(), inputs, "map");
 }
 
 }  // namespace
@@ -80,6 +85,11 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   if (const auto seed = command_line.value("--seed")) registry.setFromText("fastslam.seed", *seed);
   const core::SlamRunOptions run_options = core::slamRunOptionsFrom(registry);
 
+  // Outputs are checked before the run: a clash with an input must not cost the whole run.
+  const std::vector<std::filesystem::path> inputs = inputFiles(command_line);
+  for (const char* option : {"--trajectory", "--map"}) {
+    if (const auto path = command_line.value(option)) core::refuseOverwritingInputs(*path, inputs, option + 2);
+  }
   SlamInput source = SlamInput::open(input);
   nlohmann::json notes = nlohmann::json::array();
   core::Pose2 start;
@@ -101,13 +111,18 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
 
   core::SensorPipeline pipeline(pipeline_options, start);
   const auto wall_start = std::chrono::steady_clock::now();
+  std::uint64_t events = 0;
   source.forEach([&](core::SensorEvent&& e) {
+    ++events;
     pipeline.process(e);
     return true;
   });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const core::SlamRunner& runner = pipeline.runner();
-  for (const auto& p : source.problems()) notes.push_back(p);
+  if (!source.problems().empty()) {
+    notes.push_back(std::to_string(source.problems().size()) +
+                    " problems in the log, listed in \"problems\"; what they touched was skipped");
+  }
   for (const auto& n : pipeline.perception().notes()) notes.push_back(n);
 
   const auto& counts = runner.counts();
@@ -120,8 +135,8 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   core::Snapshot snapshot;
   runner.filter().fillSnapshot(snapshot);
 
-  if (const auto path = command_line.value("--trajectory")) writeTrajectory(*path, runner.trajectory());
-  if (const auto path = command_line.value("--map")) writeMap(*path, snapshot);
+  if (const auto path = command_line.value("--trajectory")) writeTrajectory(*path, runner.trajectory(), inputs);
+  if (const auto path = command_line.value("--map")) writeMap(*path, snapshot, inputs);
 
   nlohmann::json result;
   result["filter"] = run_options.filter;
@@ -156,9 +171,27 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
                           {"vo_increments", vo.increments},
                           {"vo_rejected", vo.rejected}};
   }
+  result["problems"] = source.problems();
+  result["skipped"] = {{"readings", counts.readings_skipped},
+                       {"reasons", runner.skipReasons()},
+                       {"sightings_beyond_landmark_limit", counts.sightings_beyond_landmark_limit}};
+  if (counts.readings_skipped > 0) {
+    notes.push_back(std::to_string(counts.readings_skipped) +
+                    " readings skipped as unusable, the first: " + runner.skipReasons().front());
+  }
+  if (counts.sightings_beyond_landmark_limit > 0) {
+    notes.push_back(std::to_string(counts.sightings_beyond_landmark_limit) +
+                    " sightings left out: the map reached its limit of " +
+                    std::to_string(core::kMaxMapLandmarks) + " landmarks");
+  }
   result["notes"] = notes;
   out << result.dump() << "\n";
-  for (const auto& n : notes) err << "tankside-cli slam: " << n.get<std::string>() << "\n";
+  for (const auto& n : notes) err << "tankside-cli slam: " << core::excerpt(n.get<std::string>(), 300) << "\n";
+  printProblems("slam", input, source.problems(), err);
+  if (events == 0 && !source.problems().empty()) {
+    err << "tankside-cli slam: " << input << ": no event of the log could be read\n";
+    return kExitBadInput;
+  }
   return kExitOk;
 }
 

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "log_problems.h"
 #include "tankside/core/log/logged_calibration.h"
 #include "tankside/core/log/mcap_reader.h"
 #include "tankside/core/log/mission_reader.h"
@@ -40,12 +41,9 @@ SlamInput SlamInput::open(const std::string& path) {
     throw std::runtime_error(path + ": expected a .rblog text log or a .mcap mission log");
   }
   input.mission_ = true;
-  try {
-    input.source_->mission = std::make_unique<core::log::McapReader>(core::log::McapReader::open(path));
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  input.source_->mission = openMissionLog(path);  // its errors name the path once
   const core::log::McapReader& reader = *input.source_->mission;
+  for (const auto& p : reader.problems()) input.problems_.push_back(p.toString());
   input.forward_camera_ =
       core::log::readLoggedCalibration(reader, core::log::kForwardCalibrationTopic, &input.problems_);
   core::log::McapReadOptions truth_only;

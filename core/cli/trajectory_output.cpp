@@ -1,7 +1,9 @@
 #include "trajectory_output.h"
 
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
+
+#include "tankside/core/model/output_file.h"
 
 namespace tankside::cli {
 
@@ -9,16 +11,16 @@ nlohmann::json optionalJson(const std::optional<double>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
-void writeTrajectory(const std::string& path, const std::vector<core::TrajectoryRow>& rows) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
+void writeTrajectory(const std::string& path, const std::vector<core::TrajectoryRow>& rows,
+                     const std::vector<std::filesystem::path>& inputs) {
+  std::ostringstream out;
   out.precision(10);
   out << "t,x,y,theta\n";
   for (const auto& r : rows) {
     out << r.t_s << "," << r.world_from_body.x() << "," << r.world_from_body.y() << ","
         << r.world_from_body.theta() << "\n";
   }
-  if (!out) throw std::runtime_error("error writing " + path);
+  core::writeOutputFile(path, out.str(), inputs, "trajectory");
 }
 
 void addTrajectoryMetrics(const core::TrajectoryMetrics& metrics, nlohmann::json& result) {

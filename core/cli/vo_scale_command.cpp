@@ -2,6 +2,7 @@
 #include <ostream>
 
 #include "command_line.h"
+#include "input_files.h"
 #include "frame_pair.h"
 #include "parameter_arguments.h"
 #include "subcommands.h"
@@ -67,7 +68,7 @@ int runVoScaleCommand(const std::vector<std::string>& args, std::ostream& out, s
   const double scale = core::scaleFromShift(m.shift.du_px, m.shift.dv_px, distance_m);
   registry.set("vo.scale_m_per_px", scale);
   const auto preset = command_line.value("--out");
-  if (preset) core::savePresetFile(registry, *preset, true);
+  if (preset) core::savePresetFile(registry, *preset, true, inputFiles(command_line));
   out << nlohmann::json{{"scale_m_per_px", scale},
                         {"shift_px", std::hypot(m.shift.du_px, m.shift.dv_px)},
                         {"du_px", m.shift.du_px},
