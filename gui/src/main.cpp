@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "map_view.h"
 #include "station_parameters.h"
 #include "tankside/core/logging/log_parameters.h"
+#include "tankside/core/model/input_file.h"
 #include "tankside/core/params/core_parameters.h"
 #include "tankside/core/params/preset_file.h"
 #include "tankside/core/sim/scenario_loader.h"
@@ -126,15 +128,48 @@ int main(int argc, char** argv) {
   }
   logger.setMinimumLevel(tankside::core::logLevelFrom(registry));
 
-  tankside::gui::MainWindow window(registry, logger, parser.value("settings"));
-  window.show();
-
+  // The command line is checked whole before any window opens: a bad value is a message and
+  // exit status 2, never a station that starts and quietly ignores it.
+  int delay_ms = 0;
+  {
+    bool number = false;
+    const QString text = parser.value("screenshot-delay");
+    delay_ms = text.toInt(&number);
+    constexpr int kLongestDelayMs = 600000;
+    if (!number || delay_ms < 0 || delay_ms > kLongestDelayMs) {
+      std::cerr << "tankside: --screenshot-delay '" << tankside::core::excerpt(text.toStdString())
+                << "' is not a whole number of milliseconds in [0, " << kLongestDelayMs
+                << "] (see tankside --help)\n";
+      return 2;
+    }
+    if (parser.isSet("screenshot-delay") && !parser.isSet("screenshot")) {
+      std::cerr << "tankside: --screenshot-delay goes with --screenshot (see tankside --help)\n";
+      return 2;
+    }
+  }
+  std::optional<tankside::core::Scenario> scenario;
   if (!parser.isSet("no-demo")) {
     const QString name = parser.isSet("scenario") ? parser.value("scenario") : QStringLiteral("paper-room");
     try {
-      const auto path = tankside::core::resolveScenario(name.toStdString(), scenarioDirectories());
+      scenario = tankside::core::loadScenarioFile(
+          tankside::core::resolveScenario(name.toStdString(), scenarioDirectories()));
+    } catch (const std::exception& e) {
+      std::cerr << "tankside: --scenario: " << tankside::core::excerpt(e.what(), 300)
+                << " (see tankside --help)\n";
+      return 2;
+    }
+  } else if (parser.isSet("scenario")) {
+    std::cerr << "tankside: --scenario and --no-demo exclude each other (see tankside --help)\n";
+    return 2;
+  }
+
+  tankside::gui::MainWindow window(registry, logger, parser.value("settings"));
+  window.show();
+
+  if (scenario) {
+    try {
       window.startDemo(std::make_unique<tankside::core::TrialPlayer>(
-          tankside::core::loadScenarioFile(path), tankside::core::simOptionsFrom(registry)));
+          std::move(*scenario), tankside::core::simOptionsFrom(registry)));
     } catch (const std::exception& e) {
       logger.error("sim", std::string("no simulated trial: ") + e.what());
     }
@@ -143,7 +178,6 @@ int main(int argc, char** argv) {
   const QString screenshot = parser.value("screenshot");
   if (!screenshot.isEmpty()) {
     // Give the window time to lay out and the map one real render before grabbing it.
-    const int delay_ms = std::max(0, parser.value("screenshot-delay").toInt());
     QTimer::singleShot(delay_ms, &window, [&window, &screenshot] {
       window.mapView()->grabRendered();
       const bool saved = window.grab().save(screenshot);

@@ -21,3 +21,18 @@ set_tests_properties(station_no_display_message PROPERTIES
   PASS_REGULAR_EXPRESSION "no display: DISPLAY is not set.*xvfb-run" LABELS gui TIMEOUT 20)
 add_test(NAME station_version COMMAND tankside --version)
 set_tests_properties(station_version PROPERTIES PASS_REGULAR_EXPRESSION "^tankside [0-9]+\\.[0-9]+" LABELS gui)
+
+# A bad command line is refused before any window opens: a reason and exit status 2.
+function(tankside_station_refuses name regex)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:tankside>;${ARGN}" -DEXIT_CODE=2
+                   "-DSTDERR_REGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS gui TIMEOUT 60)
+endfunction()
+tankside_station_refuses(station_refuses_unknown_scenario "--scenario: .*nosuch" --scenario nosuch)
+tankside_station_refuses(station_refuses_scenario_directory "--scenario: .*directory"
+                         --scenario ${PROJECT_SOURCE_DIR}/resources)
+tankside_station_refuses(station_refuses_bad_screenshot_delay "--screenshot-delay 'abc' is not a whole number"
+                         --screenshot /tmp/tankside_never_written.png --screenshot-delay abc)
+tankside_station_refuses(station_refuses_negative_screenshot_delay "--screenshot-delay '-5'"
+                         --screenshot /tmp/tankside_never_written.png --screenshot-delay=-5)
