@@ -10,6 +10,9 @@ add_library(tankside_core
   src/model/range_scan.cpp
   src/model/sensor_event.cpp
   src/model/stamp.cpp
+  src/model/input_file.cpp
+  src/model/output_file.cpp
+  src/model/reading_check.cpp
   src/params/parameter_registry.cpp
   src/params/parameter_spec.cpp
   src/params/preset_file.cpp
@@ -63,6 +66,7 @@ add_library(tankside_core
   src/camera/camera_model.cpp
   src/camera/normalised_coordinate_map.cpp
   src/camera/camera_calibration_file.cpp
+  src/camera/image_file.cpp
   src/laser/laser_options.cpp
   src/laser/laser_parameters.cpp
   src/laser/laser_rangefinder.cpp
@@ -129,6 +133,8 @@ add_library(tankside_cli_app STATIC
   cli/sim_command.cpp
   cli/eval_command.cpp
   cli/trajectory_output.cpp
+  cli/log_problems.cpp
+  cli/input_files.cpp
   cli/frame_pair.cpp
   cli/vo_command.cpp
   cli/vo_scale_command.cpp

@@ -18,6 +18,7 @@ endfunction()
 tankside_add_test(core_model_test
   SOURCES core/model/pose2_test.cpp core/model/stamp_test.cpp core/model/angle_test.cpp
           core/model/sensor_event_test.cpp core/model/range_scan_test.cpp
+          core/model/input_file_test.cpp core/model/reading_check_test.cpp
   LIBS tankside::core LABELS core)
 
 tankside_add_test(core_params_test
@@ -79,7 +80,8 @@ target_include_directories(core_pipeline_cli_test PRIVATE support)
 
 tankside_add_test(core_camera_test
   SOURCES core/camera/camera_model_test.cpp core/camera/camera_calibration_file_test.cpp
-  LIBS tankside::core opencv_calib3d LABELS core)
+          core/camera/image_file_test.cpp
+  LIBS tankside::core opencv_calib3d opencv_imgcodecs LABELS core)
 
 tankside_add_test(core_sim_test
   SOURCES core/sim/scenario_loader_test.cpp core/sim/tank_geometry_test.cpp
@@ -122,6 +124,11 @@ tankside_add_test(vo_cli_test
 tankside_add_test(cli_test
   SOURCES cli/cli_test.cpp
   LIBS tankside_cli_app LABELS cli)
+
+tankside_add_test(cli_hostile_input_test
+  SOURCES cli/hostile_input_test.cpp
+  LIBS tankside_cli_app tankside::core nlohmann_json::nlohmann_json LABELS cli)
+target_include_directories(cli_hostile_input_test PRIVATE support)
 
 tankside_add_test(net_test
   SOURCES net/endpoint_test.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "station_parameters.h"
 #include "tankside/core/logging/log_parameters.h"
 #include "tankside/core/pipeline/core_parameters.h"
+#include "tankside/core/model/input_file.h"
 #include "tankside/core/params/preset_file.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
@@ -60,12 +62,8 @@ bool answeredWithoutDisplay(int argc, char** argv, int& exit_code) {
     }
     if (a == "--version" || a == "-v") {
       std::cout << "tankside " << tankside::core::kVersion << "\n";
-      exit_code = 0;
-      return true;
-    }
   }
   return false;
-}
 
 }  // namespace
 
@@ -77,7 +75,6 @@ int main(int argc, char** argv) {
   if (!display.available) {
     std::cerr << "tankside: " << display.reason << ".\n" << tankside::gui::noDisplayAdvice() << "\n";
     return 2;
-  }
 
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
@@ -89,13 +86,9 @@ int main(int argc, char** argv) {
   describeOptions(parser);
   if (!parser.parse(QCoreApplication::arguments())) {
     std::cerr << "tankside: " << parser.errorText().toStdString() << " (see tankside --help)\n";
-    return 2;
-  }
   if (!parser.positionalArguments().isEmpty()) {
     std::cerr << "tankside: unexpected argument '"
               << parser.positionalArguments().front().toStdString() << "' (see tankside --help)\n";
-    return 2;
-  }
 
   auto& logger = tankside::core::processLogger();
   logger.addSink(std::make_shared<tankside::core::StreamLogSink>(std::cerr));
@@ -106,25 +99,46 @@ int main(int argc, char** argv) {
   try {
     for (const QString& path : parser.values("params")) {
       tankside::core::loadPresetFile(registry, path.toStdString());
-    }
     for (const QString& assignment : parser.values("set")) {
       registry.applyAssignment(assignment.toStdString());
-    }
   } catch (const std::exception& e) {
     std::cerr << "tankside: " << e.what() << "\n";
     return 1;
-  }
   logger.setMinimumLevel(tankside::core::logLevelFrom(registry));
+
+  // The command line is checked whole before any window opens: a bad value is a message and
+  // exit status 2, never a station that starts and quietly ignores it.
+  int delay_ms = 0;
+  {
+    bool number = false;
+    const QString text = parser.value("screenshot-delay");
+    delay_ms = text.toInt(&number);
+    constexpr int kLongestDelayMs = 600000;
+    if (!number || delay_ms < 0 || delay_ms > kLongestDelayMs) {
+      std::cerr << "tankside: --screenshot-delay '" << tankside::core::excerpt(text.toStdString())
+                << "' is not a whole number of milliseconds in [0, " << kLongestDelayMs
+                << "] (see tankside --help)\n";
+      return 2;
+    if (parser.isSet("screenshot-delay") && !parser.isSet("screenshot")) {
+      std::cerr << "tankside: --screenshot-delay goes with --screenshot (see tankside --help)\n";
+  std::optional<tankside::core::Scenario> scenario;
+  if (!parser.isSet("no-demo")) {
+    const QString name = parser.isSet("scenario") ? parser.value("scenario") : QStringLiteral("paper-room");
+    try {
+      scenario = tankside::core::loadScenarioFile(
+          tankside::core::resolveScenario(name.toStdString(), tankside::core::bundledScenarioDirectories()));
+    } catch (const std::exception& e) {
+      std::cerr << "tankside: --scenario: " << tankside::core::excerpt(e.what(), 300)
+                << " (see tankside --help)\n";
+  } else if (parser.isSet("scenario")) {
+    std::cerr << "tankside: --scenario and --no-demo exclude each other (see tankside --help)\n";
 
   tankside::gui::MainWindow window(registry, logger, parser.value("settings"));
   window.show();
 
-  if (!parser.isSet("no-demo")) {
-    const QString name = parser.isSet("scenario") ? parser.value("scenario") : QStringLiteral("paper-room");
-    try {
-      const auto path = tankside::core::resolveScenario(name.toStdString(), tankside::core::bundledScenarioDirectories());
+  if (scenario) {
       window.startDemo(std::make_unique<tankside::core::TrialPlayer>(
-          tankside::core::loadScenarioFile(path), tankside::core::simOptionsFrom(registry)));
+          std::move(*scenario), tankside::core::simOptionsFrom(registry)));
     } catch (const std::exception& e) {
       logger.error("sim", std::string("no simulated trial: ") + e.what());
     }
@@ -133,7 +147,6 @@ int main(int argc, char** argv) {
   const QString screenshot = parser.value("screenshot");
   if (!screenshot.isEmpty()) {
     // Give the window time to lay out and the map one real render before grabbing it.
-    const int delay_ms = std::max(0, parser.value("screenshot-delay").toInt());
     QTimer::singleShot(delay_ms, &window, [&window, &screenshot] {
       window.mapView()->grabRendered();
       const bool saved = window.grab().save(screenshot);
