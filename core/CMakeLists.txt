@@ -130,11 +130,21 @@ add_library(tankside_cli_app STATIC
   cli/vo_command.cpp
   cli/vo_scale_command.cpp
   cli/deadreckon_command.cpp
+  cli/sim_metadata.cpp
+  cli/stop_signal.cpp
+  cli/link_arguments.cpp
+  cli/vehicle_command.cpp
+  cli/vehicle_bridge.cpp
+  cli/record_command.cpp
+  cli/pilot_command.cpp
+  cli/keygen_command.cpp
 )
 target_include_directories(tankside_cli_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+# The link commands (vehicle, record, pilot, keygen) speak through tankside_net, which keeps
+# ZeroMQ out of its headers, so core/ still includes no ZeroMQ.
 target_link_libraries(tankside_cli_app
-  PUBLIC tankside::core
-  PRIVATE tankside_warnings nlohmann_json::nlohmann_json)
+  PUBLIC tankside::core tankside::net
+  PRIVATE tankside_warnings nlohmann_json::nlohmann_json opencv_videoio)
 
 # The sim command dumps frames as PNG and finds the bundled scenarios in the source tree
 # when it is run from a build directory.

@@ -120,8 +120,20 @@ tankside_add_test(cli_test
   LIBS tankside_cli_app LABELS cli)
 
 tankside_add_test(net_test
-  SOURCES net/endpoint_test.cpp
+  SOURCES net/endpoint_test.cpp net/wire_message_test.cpp net/link_state_test.cpp net/nmea_heading_test.cpp
+          net/curve_keys_test.cpp net/line_reader_test.cpp
   LIBS tankside::net LABELS net)
+target_include_directories(net_test PRIVATE support)
+
+# The link between real processes: tankside-cli vehicle/pilot/record and a peer that sends
+# garbage (link_test_peer), each test a few seconds.
+add_executable(link_test_peer net/link_test_peer.cpp)
+target_link_libraries(link_test_peer PRIVATE tankside::net cppzmq nlohmann_json::nlohmann_json tankside_warnings)
+tankside_add_test(net_process_test
+  SOURCES net/link_process_test.cpp net/bridge_process_test.cpp
+  LIBS tankside::net nlohmann_json::nlohmann_json opencv_videoio opencv_imgproc LABELS net)
+target_include_directories(net_process_test PRIVATE support)
+add_dependencies(net_process_test tankside-cli link_test_peer)
 
 tankside_add_test(layering_test
   SOURCES layering_test.cpp

@@ -44,6 +44,10 @@ const std::vector<Subcommand>& subcommands() {
       {"vo", "visual odometry between two downward frames", &runVoCommand},
       {"vo-scale", "calibrate the visual odometry's metres per pixel from two frames", &runVoScaleCommand},
       {"deadreckon", "visual odometry + compass over a mission log, with accuracy metrics", &runDeadreckonCommand},
+      {"vehicle", "a vehicle on the link: the simulator in real time, or the cameras and compass", &runVehicleCommand},
+      {"record", "record a live vehicle link as a mission log", &runRecordCommand},
+      {"pilot", "take the pilot role of a vehicle and hold a set-point", &runPilotCommand},
+      {"keygen", "write a CURVE key pair for the link (ZeroMQ certificates)", &runKeygenCommand},
   };
   return kCommands;
 }

@@ -7,6 +7,7 @@
 #include "subcommands.h"
 #include "tankside/core/params/core_parameters.h"
 #include "tankside/core/params/preset_file.h"
+#include "tankside/net/link_parameters.h"
 
 namespace tankside::cli {
 
@@ -41,6 +42,7 @@ int runParamsCommand(const std::vector<std::string>& args, std::ostream& out, st
 
   core::ParameterRegistry registry;
   core::defineCoreParameters(registry);
+  net::defineLinkParameters(registry);
   try {
     applyParameterArguments(command_line, registry);
   } catch (const std::exception& e) {

@@ -30,6 +30,10 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
 int runVoCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runVoScaleCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runVehicleCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runRecordCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runPilotCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runKeygenCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 // Every subcommand, in the order `tankside-cli --help` lists them.
 const std::vector<Subcommand>& subcommands();

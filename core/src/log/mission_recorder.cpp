@@ -271,6 +271,13 @@ RecordResult MissionRecorder::recordMessage(const std::string& topic,
                sequence);
 }
 
+RecordResult MissionRecorder::recordSerialized(const std::string& topic,
+                                               const google::protobuf::Descriptor& descriptor,
+                                               const std::string& data, Stamp capture, Stamp receive,
+                                               std::uint64_t sequence) {
+  return write(topic, descriptor, data, capture, receive, sequence);
+}
+
 void MissionRecorder::close() {
   if (writer_ && writer_->isOpen()) writer_->close();
 }

@@ -75,6 +75,11 @@ class MissionRecorder {
   // Any other message (laser result, VO result, link statistics) on `topic`.
   RecordResult recordMessage(const std::string& topic, const google::protobuf::Message& message,
                              Stamp capture, Stamp receive, std::uint64_t sequence);
+  // A message already serialized as `descriptor` says (a frame of the vehicle link): stored
+  // byte for byte, without decoding or re-encoding.
+  RecordResult recordSerialized(const std::string& topic, const google::protobuf::Descriptor& descriptor,
+                                const std::string& data, Stamp capture, Stamp receive,
+                                std::uint64_t sequence);
 
   // Writes the summary of the current file. Further records are refused.
   void close();

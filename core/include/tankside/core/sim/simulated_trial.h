@@ -47,6 +47,10 @@ class SimulatedTrial {
   // The pilot takes over (control becomes kPilot): the command's thrust applies from the
   // current simulation time until the next command, or until pilot_timeout_s passes.
   void setPilotCommand(const PilotCommand& command);
+  // The pilot lets go: the vehicle drives the route again from where it is.
+  void followRoute() { options_.control = SimControl::kRoute; }
+  // The thrust the vehicle is under (route follower or pilot), held over the current 1 ms step.
+  const ThrustCommand& thrust() const { return command_; }
 
   bool finished() const;
   Stamp end() const { return end_; }
