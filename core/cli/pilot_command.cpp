@@ -73,6 +73,7 @@ int runPilotCommand(const std::vector<std::string>& args, std::ostream& out, std
   link_options.decode_frames = false;
   link_options.deliver_events = false;
   StopSignalGuard stop_guard;
+  LogToStream log_to_err(err);
   net::VehicleLink link(link_options);
   link.start();
 

@@ -71,6 +71,7 @@ int runRecordCommand(const std::vector<std::string>& args, std::ostream& out, st
   if (link_options.station_name.empty()) link_options.station_name = "recorder-" + std::to_string(::getpid());
 
   StopSignalGuard stop_guard;
+  LogToStream log_to_err(err);
   net::WakeSignal arrived;
   net::BoundedQueue<Arrival> queue(50000, &arrived);
   net::VehicleLink link(link_options);

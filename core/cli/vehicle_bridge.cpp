@@ -240,6 +240,7 @@ int runHardwareVehicle(const CommandLine& command_line, std::ostream& out, std::
   net::VehicleServerOptions server_options = vehicleServerOptionsFrom(command_line);
   server_options.command_timeout_s = link_parameters.command_timeout_s;
   StopSignalGuard stop_guard;
+  LogToStream log_to_err(err);
   net::VehicleServer server(server_options);
   err << "tankside-cli vehicle: hardware bridge on " << server_options.bind.toZmqAddress()
       << (server_options.curve ? ", CURVE" : "") << "\n";

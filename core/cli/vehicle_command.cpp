@@ -13,6 +13,7 @@
 #include "stop_signal.h"
 #include "subcommands.h"
 #include "tankside/core/log/mission_topics.h"
+#include "tankside/core/logging/logger.h"
 #include "tankside/core/params/core_parameters.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
@@ -63,7 +64,6 @@ link::VehicleDescription simDescription(const core::Scenario& scenario, const co
   d.mutable_start()->set_x_m(scenario.start.x());
   d.mutable_start()->set_y_m(scenario.start.y());
   d.mutable_start()->set_theta_rad(scenario.start.theta());
-  d.set_has_start(true);
   auto add = [&](const core::Polygon2& polygon) {
     link::Polygon* p = d.add_outline();
     for (const Eigen::Vector2d& v : polygon) {
@@ -98,6 +98,7 @@ int runSimVehicle(const CommandLine& command_line, std::ostream& out, std::ostre
   if (server_options.vehicle_name == "vehicle") server_options.vehicle_name = "simulated " + scenario.name;
   server_options.command_timeout_s = link_parameters.command_timeout_s;
   StopSignalGuard stop_guard;
+  LogToStream log_to_err(err);
   net::VehicleServer server(server_options);
   err << "tankside-cli vehicle: simulated '" << scenario.name << "' on " << server_options.bind.toZmqAddress()
       << " (requests on port " << server_options.bind.port + net::kRequestPortOffset << ")"
@@ -155,6 +156,12 @@ int runSimVehicle(const CommandLine& command_line, std::ostream& out, std::ostre
         }
       }
       const std::int64_t now = nowNs();
+      // A simulator slower than real time stamps its events late: say so, never hide it.
+      const double lag_s = std::chrono::duration<double>(Clock::now() - lap_start).count() - trial.now().seconds();
+      if (lag_s > 0.25 && !trial.finished()) {
+        core::processLogger().logEvery("vehicle.lag", std::chrono::seconds(5), core::LogLevel::kWarning, "vehicle",
+                                       "the simulator runs " + std::to_string(lag_s) + " s behind real time");
+      }
       if (first || now >= next_telemetry_ns || control.mode != last_mode) {
         link::Telemetry t;
         t.set_timestamp_ns(now);
@@ -166,6 +173,7 @@ int runSimVehicle(const CommandLine& command_line, std::ostream& out, std::ostre
         t.set_yaw_rate(autonomous ? trial.thrust().yaw_rate : control.thrust.yaw_rate);
         t.set_command_age_s(control.command_age_s);
         t.set_lap(lap);
+        (*t.mutable_counters())["sim_lag_ms"] = static_cast<std::uint64_t>(std::max(0.0, lag_s) * 1e3);
         for (const auto& [name, count] : server.counters()) (*t.mutable_counters())[name] = count;
         server.publish(net::kTelemetryTopic, t, now);
         ++published["telemetry"];

@@ -60,7 +60,7 @@ struct VehicleLink::Impl {
   std::mutex out_mutex;
   std::deque<Outgoing> outgoing;    // guarded by out_mutex
   std::uint64_t next_request_id = 1;  // guarded by out_mutex
-  std::optional<SetPoint> set_point;  // guarded by out_mutex
+  std::optional<SetPoint> current_set_point;  // guarded by out_mutex
   std::int64_t set_point_ns = 0;      // guarded by out_mutex
 
   mutable std::mutex state_mutex;  // everything below
@@ -387,7 +387,7 @@ struct VehicleLink::Impl {
         {
           std::lock_guard lock(out_mutex);
           to_send.swap(outgoing);
-          current = set_point;
+          current = current_set_point;
           current_ns = set_point_ns;
         }
         for (Outgoing& o : to_send) sendRequest(dealer, o.request, o.set_point);
@@ -589,7 +589,7 @@ std::uint64_t VehicleLink::requestDescription() {
 void VehicleLink::setPilotSetPoint(const SetPoint& set_point) {
   {
     std::lock_guard lock(impl_->out_mutex);
-    impl_->set_point = set_point;
+    impl_->current_set_point = set_point;
     impl_->set_point_ns = nowNs();
   }
   impl_->wake();
@@ -597,7 +597,7 @@ void VehicleLink::setPilotSetPoint(const SetPoint& set_point) {
 
 void VehicleLink::clearPilotSetPoint() {
   std::lock_guard lock(impl_->out_mutex);
-  impl_->set_point.reset();
+  impl_->current_set_point.reset();
 }
 
 const std::string& VehicleLink::stationName() const { return impl_->station; }

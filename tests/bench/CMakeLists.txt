@@ -29,3 +29,14 @@ target_link_libraries(scan_match_accuracy PRIVATE tankside::core tankside_warnin
 add_executable(vo_rotation_accuracy vo_rotation_accuracy.cpp)
 target_link_libraries(vo_rotation_accuracy PRIVATE tankside::core tankside_warnings)
 target_compile_definitions(vo_rotation_accuracy PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The vehicle link: publish-to-mailbox latency of two camera streams and headings on loopback
+# (Google Benchmark, against in-process JPEG decoding), and the soak with a real vehicle
+# process (a measurement program; its short run is the ctest link_soak_short).
+tankside_add_benchmark(bench_link SOURCES link_bench.cpp LIBS tankside::net opencv_imgcodecs opencv_imgproc)
+add_executable(link_soak link_soak.cpp)
+target_include_directories(link_soak PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(link_soak PRIVATE TANKSIDE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_link_libraries(link_soak PRIVATE tankside::net nlohmann_json::nlohmann_json tankside_warnings)
+add_test(NAME link_soak_short COMMAND link_soak $<TARGET_FILE:tankside-cli> --seconds 6 --stall-at 2 --stall-for 2 --port 5684)
+set_tests_properties(link_soak_short PROPERTIES LABELS net TIMEOUT 120 RUN_SERIAL TRUE)

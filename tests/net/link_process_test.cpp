@@ -41,9 +41,24 @@ VehicleLinkOptions stationAt(int port, const std::string& name) {
   return o;
 }
 
+// A lighter simulator than the default (320x240 cameras, a coarser floor) at the full rates,
+// so that several processes keep real time on a loaded two-core machine.
+std::vector<std::string> lightSim() {
+  std::vector<std::string> args;
+  for (const char* s : {"sim.floor.texel_m=0.004", "sim.forward.width_px=320", "sim.forward.height_px=240",
+                        "sim.forward.cx_px=160", "sim.forward.cy_px=120", "sim.forward.fx_px=281",
+                        "sim.forward.fy_px=280", "sim.downward.width_px=320", "sim.downward.height_px=240",
+                        "sim.downward.focal_px=200"}) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  return args;
+}
+
 std::unique_ptr<ChildProcess> simVehicle(int port, const fs::path& dir, const std::string& tag,
                                          std::vector<std::string> extra = {}) {
   std::vector<std::string> args = {"vehicle", "--sim", "--bind", endpoint(port), "--exit-after", "60"};
+  for (const std::string& a : lightSim()) args.push_back(a);
   args.insert(args.end(), extra.begin(), extra.end());
   return std::make_unique<ChildProcess>(tankside::testing::tanksideCliPath(), args, dir / tag);
 }
@@ -74,7 +89,7 @@ TEST(LinkProcesses, SimulatedVehicleStreamsEveryKindToTheStation) {
                link.calibration(true) && link.calibration(false) && link.telemetry();
       },
       20s));
-  EXPECT_EQ(size, cv::Size(640, 480));
+  EXPECT_EQ(size, cv::Size(320, 240));
   EXPECT_EQ(link.description()->kind(), "simulation");
   EXPECT_TRUE(link.description()->has_start());
   EXPECT_EQ(link.telemetry()->control(), "route");

@@ -37,7 +37,7 @@ TEST(NmeaHeading, RefusesBadChecksumsAndGarbage) {
   const NmeaParse bad = parseNmeaHeading(line);
   EXPECT_EQ(bad.kind, NmeaParse::Kind::kBadChecksum);
   EXPECT_NE(bad.why.find("computed"), std::string::npos);
-  for (const std::string garbage :
+  for (const std::string& garbage :
        {std::string(""), std::string("hello"), std::string("$HEHDT,90.0,T"), std::string("$HEHDT,90.0,T*ZZ"),
         withChecksum("HEHDT,abc,T"), withChecksum("HEHDT,400,T"), withChecksum("HEHDT,90.0,M"),
         withChecksum("HCHDG,98.3,1.5,X,12.6,W"), withChecksum("XX,1"), std::string(200, '$')}) {
