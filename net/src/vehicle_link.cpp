@@ -36,6 +36,7 @@ struct RawFrame {
 struct Outgoing {
   link::Request request;
   bool set_point = false;
+  bool internal = false;  // the link's own request: its reply is not handed out
 };
 
 }  // namespace
@@ -77,6 +78,7 @@ struct VehicleLink::Impl {
   struct Pending {
     std::int64_t t1;
     bool set_point;
+    bool internal;
   };
   std::map<std::uint64_t, Pending> pending;
 
@@ -122,19 +124,19 @@ struct VehicleLink::Impl {
     return it->second;
   }
 
-  std::uint64_t enqueue(link::Request request, bool set_point = false) {
+  std::uint64_t enqueue(link::Request request, bool internal = false) {
     std::uint64_t id = 0;
     {
       std::lock_guard lock(out_mutex);
       id = next_request_id++;
       request.set_request_id(id);
-      outgoing.push_back({std::move(request), set_point});
+      outgoing.push_back({std::move(request), false, internal});
     }
     wake();
     return id;
   }
 
-  void sendRequest(zmq::socket_t& dealer, link::Request& request, bool set_point) {
+  void sendRequest(zmq::socket_t& dealer, link::Request& request, bool set_point, bool internal) {
     request.set_protocol(kProtocolVersion);
     request.set_station(station);
     request.set_send_ns(nowNs());
@@ -149,7 +151,7 @@ struct VehicleLink::Impl {
     if (sent) {
       ++health.requests_sent;
       if (set_point) ++health.set_points_sent;
-      pending[request.request_id()] = {request.send_ns(), set_point};
+      pending[request.request_id()] = {request.send_ns(), set_point, internal};
       while (pending.size() > 1000) pending.erase(pending.begin());
     } else {
       ++health.requests_unsent;
@@ -178,6 +180,7 @@ struct VehicleLink::Impl {
     ack.applied_ns = reply.applied_ns();
     ack.pilot_station = reply.pilot_station();
     bool set_point = false;
+    bool internal = false;
     {
       std::lock_guard lock(state_mutex);
       const auto it = pending.find(reply.request_id());
@@ -186,12 +189,13 @@ struct VehicleLink::Impl {
         clock.addSample(it->second.t1, reply.receive_ns(), reply.send_ns(), arrival_ns);
         health.clock = clock.estimate();
         set_point = it->second.set_point;
+        internal = it->second.internal;
         pending.erase(it);
       }
       health.pilot_station = reply.pilot_station();
       health.pilot_role_held = reply.pilot_station() == station;
     }
-    if (ack.kind == "ping" || (set_point && ack.accepted)) return;
+    if (internal || ack.kind == "ping" || (set_point && ack.accepted)) return;
     if (!acks.push(std::move(ack))) {
       std::lock_guard lock(state_mutex);
       health.ack_queue_overflows = acks.overflows();
@@ -220,7 +224,7 @@ struct VehicleLink::Impl {
       core::processLogger().info("link", health.endpoint + ": connected to '" + hb.vehicle_name() + "'");
       link::Request r;
       r.mutable_describe();
-      enqueue(std::move(r));
+      enqueue(std::move(r), true);
     }
   }
 
@@ -390,7 +394,7 @@ struct VehicleLink::Impl {
           current = current_set_point;
           current_ns = set_point_ns;
         }
-        for (Outgoing& o : to_send) sendRequest(dealer, o.request, o.set_point);
+        for (Outgoing& o : to_send) sendRequest(dealer, o.request, o.set_point, o.internal);
         const std::int64_t now = nowNs();
         if (now >= next_ping) {
           link::Request ping;
@@ -399,7 +403,7 @@ struct VehicleLink::Impl {
             std::lock_guard lock(out_mutex);
             ping.set_request_id(next_request_id++);
           }
-          sendRequest(dealer, ping, false);
+          sendRequest(dealer, ping, false, true);
           next_ping = now + static_cast<std::int64_t>(kPingPeriodS * 1e9);
         }
         bool held = false;
@@ -419,7 +423,7 @@ struct VehicleLink::Impl {
             std::lock_guard lock(out_mutex);
             r.set_request_id(next_request_id++);
           }
-          sendRequest(dealer, r, true);
+          sendRequest(dealer, r, true, false);
           next_set_point = now + set_point_period;
         }
         checkLiveness(now);

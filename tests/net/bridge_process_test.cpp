@@ -59,6 +59,7 @@ TEST(BridgeProcess, CamerasFromFilesAndACompassOnAPseudoTerminal) {
   ASSERT_GE(master, 0);
   ASSERT_EQ(::grantpt(master), 0);
   ASSERT_EQ(::unlockpt(master), 0);
+  ASSERT_EQ(::fcntl(master, F_SETFD, FD_CLOEXEC), 0);  // the bridge must not hold the master
   const std::string slave = ::ptsname(master);
   const int port = tankside::testing::freePortPair();
   tankside::testing::ChildProcess bridge(

@@ -63,6 +63,20 @@ std::unique_ptr<ChildProcess> simVehicle(int port, const fs::path& dir, const st
   return std::make_unique<ChildProcess>(tankside::testing::tanksideCliPath(), args, dir / tag);
 }
 
+// The acknowledgement of request `id` (others are skipped).
+std::optional<Ack> ackOf(VehicleLink& link, std::uint64_t id) {
+  std::optional<Ack> found;
+  eventually(
+      [&] {
+        while (auto a = link.popAck()) {
+          if (a->request_id == id) found = a;
+        }
+        return found.has_value();
+      },
+      10s);
+  return found;
+}
+
 std::string peerPath() { return std::string(TANKSIDE_BINARY_DIR) + "/tests/link_test_peer"; }
 
 TEST(LinkProcesses, SimulatedVehicleStreamsEveryKindToTheStation) {
@@ -205,9 +219,8 @@ TEST(LinkProcesses, OneStationPilotsAndTheOthersAreRefusedWithTheReason) {
                      dir / "pilot");
   ASSERT_TRUE(eventually([&] { return second.health().pilot_station == "first"; }, 20s)) << pilot.err();
   const std::uint64_t id = second.takePilotRole();
-  std::optional<Ack> ack;
-  ASSERT_TRUE(eventually([&] { return (ack = second.popAck()).has_value(); }, 10s));
-  EXPECT_EQ(ack->request_id, id);
+  const std::optional<Ack> ack = ackOf(second, id);
+  ASSERT_TRUE(ack);
   EXPECT_FALSE(ack->accepted);
   EXPECT_NE(ack->reason.find("held by 'first'"), std::string::npos) << ack->reason;
   // A station that does not hold the role, sending set-points anyway, is refused too.
@@ -267,9 +280,10 @@ TEST(LinkProcesses, GarbageFromASecondProcessIsCountedAndDroppedAndNothingElseIs
                                                                   : 0),
             bad_total)
       << peer.out();
-  EXPECT_EQ(h.malformed_by_kind.at("version"), static_cast<std::uint64_t>(sent["version"].get<int>()));
-  EXPECT_EQ(h.malformed_by_kind.at("schema"), static_cast<std::uint64_t>(sent["schema"].get<int>()));
-  EXPECT_EQ(h.malformed_by_kind.at("oversized"), 1u);
+  for (const auto& [kind, n] : sent.items()) {
+    ASSERT_TRUE(h.malformed_by_kind.count(kind)) << kind;
+    EXPECT_EQ(h.malformed_by_kind.at(kind), n.get<std::uint64_t>()) << kind;
+  }
   for (const auto& s : h.streams) {
     if (s.topic == core::log::kHeadingTopic) {
       EXPECT_EQ(s.gaps, 0u);
@@ -292,9 +306,8 @@ TEST(LinkProcesses, GarbageRequestsLeaveTheVehicleServing) {
   EXPECT_GE(replies.size(), 4u) << peer.out();
   for (const auto& r : replies) EXPECT_FALSE(r["accepted"].get<bool>()) << r.dump();
   const std::uint64_t id = link.takePilotRole();
-  std::optional<Ack> ack;
-  ASSERT_TRUE(eventually([&] { return (ack = link.popAck()).has_value(); }, 10s));
-  EXPECT_EQ(ack->request_id, id);
+  const std::optional<Ack> ack = ackOf(link, id);
+  ASSERT_TRUE(ack);
   EXPECT_TRUE(ack->accepted) << ack->reason;
   EXPECT_TRUE(eventually(
       [&] {
@@ -389,9 +402,8 @@ TEST(LinkProcesses, CurveVehicleRefusesStationsWithoutAnAllowedKey) {
       10s));
   // The allowed station can pilot.
   const std::uint64_t take = allowed.takePilotRole();
-  std::optional<Ack> ack;
-  ASSERT_TRUE(eventually([&] { return (ack = allowed.popAck()).has_value(); }, 10s));
-  EXPECT_EQ(ack->request_id, take);
+  const std::optional<Ack> ack = ackOf(allowed, take);
+  ASSERT_TRUE(ack);
   EXPECT_TRUE(ack->accepted);
 }
 

@@ -114,11 +114,11 @@ int garbageVehicle(int port, int headings) {
         sent["out_of_order"]++;
         break;
       }
-      case 6: {
-        std::string noise(64 + random() % 512, '\0');
+      case 6: {  // noise where the envelope belongs, longer than an envelope may be
+        std::string noise(600, '\0');
         for (char& c : noise) c = static_cast<char>(random());
         bad = {"/compass/heading", noise, noise};
-        sent["envelope_noise"]++;
+        sent["oversized"]++;
         break;
       }
       case 7:
@@ -130,7 +130,7 @@ int garbageVehicle(int port, int headings) {
           sent["frames"]++;
         }
         break;
-      default: bad[0] = "not a topic"; sent["topic"]++; break;
+      default: bad[0] = "not a topic"; sent["frames"]++; break;
     }
     sendFrames(pub, bad);
     if (std::chrono::steady_clock::now() - last_heartbeat > std::chrono::milliseconds(100)) {
@@ -171,8 +171,6 @@ int garbageRequests(int port) {
   set_point.set_request_id(99);
   set_point.mutable_pilot()->set_surge(1.0);
   requests.push_back({set_point.SerializeAsString()});
-  // Last, since ZeroMQ drops the connection of a peer that sends more than the size limit.
-  requests.push_back({std::string(100000, 'z')});
   nlohmann::json replies = nlohmann::json::array();
   for (const auto& r : requests) sendFrames(dealer, r);
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
@@ -187,6 +185,10 @@ int garbageRequests(int port) {
     replies.push_back({{"id", reply.request_id()}, {"accepted", reply.accepted()}, {"reason", reply.reason()},
                        {"kind", reply.kind()}});
   }
+  // Last, once the replies are in, since ZeroMQ drops the connection of a peer that sends
+  // more than the vehicle's size limit.
+  sendFrames(dealer, {std::string(100000, 'z')});
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::cout << nlohmann::json{{"replies", replies}}.dump() << std::endl;
   return 0;
 }

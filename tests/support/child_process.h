@@ -2,6 +2,7 @@
 // A real second process for the link tests: tankside-cli (or a test peer) started with
 // posix_spawn, its stdout and stderr in files, stopped by a signal and waited for.
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
