@@ -236,13 +236,80 @@ async function writeLog(path, chunked, schemaSource) {
   console.log(`${path}: written by @mcap/core (${chunked ? "chunked" : "unchunked"})`);
 }
 
+// A log Tankside recorded from a live link, read whole: every message through both readers
+// and decoded by its embedded schema; per topic the count and the rate over capture stamps.
+// With --min-rate TOPIC=HZ (repeatable), a topic below that rate fails the check.
+async function summary(path, minimumRates, minimumSpan) {
+  const bytes = new Uint8Array(await readFile(path));
+  const reader = await McapIndexedReader.Initialize({ readable: readableOf(bytes), decompressHandlers });
+  const topics = {};
+  let count = 0;
+  for await (const message of reader.readMessages()) {
+    count++;
+    const channel = reader.channelsById.get(message.channelId);
+    const schema = reader.schemasById.get(channel.schemaId);
+    const decoded = typeFor(schema).decode(message.data);
+    const t = (topics[channel.topic] ??= { messages: 0, first_ns: null, last_ns: null, first_log: null, last_log: null });
+    t.messages++;
+    if (t.first_log === null || message.logTime < t.first_log) t.first_log = message.logTime;
+    if (t.last_log === null || message.logTime > t.last_log) t.last_log = message.logTime;
+    const stamp = decoded.timestamp ? stampNs(decoded.timestamp) : message.publishTime;
+    if (t.first_ns === null || stamp < t.first_ns) t.first_ns = stamp;
+    if (t.last_ns === null || stamp > t.last_ns) t.last_ns = stamp;
+  }
+  expect(BigInt(count) === reader.statistics.messageCount,
+         `${path}: read ${count} messages, the summary says ${reader.statistics.messageCount}`);
+  const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true });
+  stream.append(bytes);
+  let streamed = 0;
+  for (let record; (record = stream.nextRecord()); ) if (record.type === "Message") streamed++;
+  expect(stream.done(), `${path}: stream reader did not reach the end`);
+  expect(streamed === count, `${path}: stream reader read ${streamed} messages, indexed ${count}`);
+  const result = { file: path, messages: count, topics: {} };
+  for (const [topic, t] of Object.entries(topics)) {
+    const span_s = Number(t.last_ns - t.first_ns) * 1e-9;
+    const received_s = Number(t.last_log - t.first_log) * 1e-9;
+    result.topics[topic] = {
+      messages: t.messages,
+      span_s,
+      rate_hz: span_s > 0 ? (t.messages - 1) / span_s : 0,
+      received_rate_hz: received_s > 0 ? (t.messages - 1) / received_s : 0,
+    };
+  }
+  // Both clocks: the capture stamps (the camera's rate) and the station's receive times.
+  for (const [topic, hz] of minimumRates) {
+    const rate = result.topics[topic]?.rate_hz ?? 0;
+    const received = result.topics[topic]?.received_rate_hz ?? 0;
+    expect(rate >= hz, `${path}: ${topic} captured at ${rate.toFixed(2)} Hz, expected at least ${hz}`);
+    expect(received >= hz, `${path}: ${topic} received at ${received.toFixed(2)} Hz, expected at least ${hz}`);
+    const span = result.topics[topic]?.span_s ?? 0;
+    expect(span >= minimumSpan, `${path}: ${topic} spans ${span.toFixed(2)} s, expected at least ${minimumSpan}`);
+  }
+  console.log(JSON.stringify(result));
+}
+
 const [mode, target, extra, schemaSource] = process.argv.slice(2);
 if (mode === "check") {
   await check(target);
+} else if (mode === "summary") {
+  const rates = [];
+  let span = 0;
+  const args = process.argv.slice(4);
+  for (let i = 0; i + 1 < args.length; i += 2) {
+    if (args[i] === "--min-span") {
+      span = Number(args[i + 1]);
+      continue;
+    }
+    if (args[i] !== "--min-rate") throw new Error(`unknown option ${args[i]}`);
+    const [topic, hz] = args[i + 1].split("=");
+    rates.push([topic, Number(hz)]);
+  }
+  await summary(target, rates, span);
 } else if (mode === "write") {
   await writeLog(target, extra !== "--unchunked", schemaSource);
 } else {
-  console.error("usage: node conformance.mjs check DIR | write FILE --chunked|--unchunked SCHEMA_SOURCE.mcap");
+  console.error("usage: node conformance.mjs check DIR | write FILE --chunked|--unchunked SCHEMA_SOURCE.mcap |\n" +
+                "       summary FILE [--min-rate TOPIC=HZ]... [--min-span S]");
   process.exit(2);
 }
 if (failures > 0) {
