@@ -5,6 +5,8 @@
 // same run: decoding one such JPEG in-process, which the link must do as well.
 //
 //   build/release/tests/bench/bench_link --benchmark_counters_tabular=true
+// The latency runs from just before the message is built and published (its timestamp) to
+// the consumer holding the decoded frame.
 // Counters: latency_median_ms, latency_p99_ms, latency_max_ms over all frames of both
 // streams; frames, frames_dropped, headings_sent, headings_received (must be equal).
 #include <benchmark/benchmark.h>
@@ -18,6 +20,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "foxglove/CompressedImage.pb.h"
 #include "tankside/core/log/event_codec.h"
 #include "tankside/net/vehicle_link.h"
 #include "tankside/net/vehicle_server.h"
@@ -36,12 +39,23 @@ cv::Mat testImage(int seed) {
   return image;
 }
 
-std::string jpegPayload(const cv::Mat& image, bool forward) {
+// The frame as the vehicle sends it, stamped now: JPEG-encoded once, the message built anew
+// for each publication (the data is copied, as a vehicle does per frame).
+foxglove::CompressedImage jpegMessage(const cv::Mat& image, bool forward) {
   tankside::core::EventHeader header;
-  tankside::core::log::EncodedEvent e =
+  const tankside::core::log::EncodedEvent e =
       forward ? tankside::core::log::encodeEvent(tankside::core::ForwardFrame{header, image})
               : tankside::core::log::encodeEvent(tankside::core::DownwardFrame{header, image});
-  return e.data;
+  foxglove::CompressedImage m;
+  m.ParseFromString(e.data);
+  return m;
+}
+
+std::string stampedNow(foxglove::CompressedImage& m) {
+  const std::int64_t now = tankside::net::VehicleServer::nowNs();
+  m.mutable_timestamp()->set_seconds(now / 1'000'000'000);
+  m.mutable_timestamp()->set_nanos(static_cast<std::int32_t>(now % 1'000'000'000));
+  return m.SerializeAsString();
 }
 
 void BM_JpegDecodeBaseline(benchmark::State& state) {
@@ -64,8 +78,8 @@ double percentile(std::vector<double> v, double p) {
 
 void BM_LinkTwoCamerasAndHeadings(benchmark::State& state) {
   const double seconds = static_cast<double>(state.range(0));
-  const std::string forward_payload = jpegPayload(testImage(1), true);
-  const std::string down_payload = jpegPayload(testImage(2), false);
+  foxglove::CompressedImage forward_message = jpegMessage(testImage(1), true);
+  foxglove::CompressedImage down_message = jpegMessage(testImage(2), false);
   for (auto _ : state) {
     tankside::net::VehicleServerOptions server_options;
     server_options.bind = {"127.0.0.1", 5690};
@@ -114,13 +128,15 @@ void BM_LinkTwoCamerasAndHeadings(benchmark::State& state) {
     while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
       const double t = std::chrono::duration<double>(Clock::now() - start).count();
       if (t >= static_cast<double>(k_forward) / 30.0) {
-        server.publishSerialized("/forward_camera/image", "foxglove.CompressedImage", forward_payload,
+        std::string payload = stampedNow(forward_message);
+        server.publishSerialized("/forward_camera/image", "foxglove.CompressedImage", std::move(payload),
                                  tankside::net::VehicleServer::nowNs());
         ++k_forward;
         ++frames;
       }
       if (t >= (static_cast<double>(k_down) + 0.5) / 30.0) {
-        server.publishSerialized("/downward_camera/image", "foxglove.CompressedImage", down_payload,
+        std::string payload = stampedNow(down_message);
+        server.publishSerialized("/downward_camera/image", "foxglove.CompressedImage", std::move(payload),
                                  tankside::net::VehicleServer::nowNs());
         ++k_down;
         ++frames;

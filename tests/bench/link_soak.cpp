@@ -3,7 +3,7 @@
 // optional stall of the consumer. Exits 1 when a heading was lost (a sequence gap, seen by
 // the consumer or by the link) or the event queue overflowed.
 //
-//   link_soak CLI [--seconds 600] [--stall-at S --stall-for 2] [--port 5680]
+//   link_soak CLI [--seconds 600] [--stall-at S --stall-for 2] [--port 5680] [--light]
 // The full soak: build/release/tests/bench/link_soak build/release/core/tankside-cli --seconds 600 --stall-at 30
 // Prints one JSON object: headings (received, gaps), frames per camera (taken, dropped, rate),
 // frame age at take (capture to consumer, clock offset removed: median, p99), after the
@@ -34,14 +34,32 @@ int main(int argc, char** argv) {
   using namespace std::chrono_literals;
   using Clock = std::chrono::steady_clock;
   if (argc < 2) {
-    std::cerr << "usage: link_soak CLI [--seconds S] [--stall-at S --stall-for S] [--port P]\n";
+    std::cerr << "usage: link_soak CLI [--seconds S] [--stall-at S --stall-for S] [--port P] [--light]\n";
     return 2;
   }
   const std::string cli = argv[1];
   double seconds = 600.0, stall_at = -1.0, stall_for = 2.0;
   int port = 5680;
-  for (int i = 2; i + 1 < argc; i += 2) {
+  std::vector<std::string> sim_settings;
+  for (int i = 2; i < argc; i += 2) {
     const std::string key = argv[i];
+    if (key == "--light") {
+      // 320x240 cameras and a coarser floor, at the full rates: keeps real time when the
+      // machine is shared.
+      for (const char* setting : {"sim.floor.texel_m=0.004", "sim.forward.width_px=320", "sim.forward.height_px=240",
+                                  "sim.forward.cx_px=160", "sim.forward.cy_px=120", "sim.forward.fx_px=281",
+                                  "sim.forward.fy_px=280", "sim.downward.width_px=320",
+                                  "sim.downward.height_px=240", "sim.downward.focal_px=200"}) {
+        sim_settings.push_back("--set");
+        sim_settings.push_back(setting);
+      }
+      --i;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::cerr << "link_soak: " << key << " needs a value\n";
+      return 2;
+    }
     const double value = std::atof(argv[i + 1]);
     if (key == "--seconds") seconds = value;
     else if (key == "--stall-at") stall_at = value;
@@ -53,15 +71,17 @@ int main(int argc, char** argv) {
     }
   }
   const auto log_base = std::filesystem::temp_directory_path() / ("link_soak_" + std::to_string(::getpid()));
-  tankside::testing::ChildProcess vehicle(
-      cli, {"vehicle", "--sim", "--bind", "127.0.0.1:" + std::to_string(port), "--exit-after",
-            std::to_string(seconds + 30.0)},
-      log_base);
+  std::vector<std::string> vehicle_args = {"vehicle", "--sim", "--bind", "127.0.0.1:" + std::to_string(port),
+                                           "--exit-after", std::to_string(seconds + 60.0)};
+  vehicle_args.insert(vehicle_args.end(), sim_settings.begin(), sim_settings.end());
+  tankside::testing::ChildProcess vehicle(cli, vehicle_args, log_base);
   tankside::net::VehicleLinkOptions options;
   options.vehicle = {"127.0.0.1", static_cast<std::uint16_t>(port)};
   options.station_name = "soak";
   tankside::net::VehicleLinkSource source(options);
-  if (!tankside::testing::eventually([&] { return source.link().health().connected; }, 30s)) {
+  // Connected, and the simulator producing (building the floor takes a while).
+  if (!tankside::testing::eventually(
+          [&] { return source.link().health().connected && source.link().peekEventCapture().has_value(); }, 60s)) {
     std::cerr << "link_soak: the vehicle never answered: " << vehicle.err() << "\n";
     return 1;
   }
