@@ -85,7 +85,12 @@ int runPilotCommand(const std::vector<std::string>& args, std::ostream& out, std
   nlohmann::json result;
   result["station"] = link.stationName();
   if (!link.health().connected) {
-    err << "tankside-cli pilot: " << link.health().endpoint << ": no vehicle answered within " << wait_s << " s\n";
+    const net::LinkHealth h = link.health();
+    err << "tankside-cli pilot: " << h.endpoint << ": no vehicle answered within " << wait_s << " s"
+        << (link_options.curve ? " (with CURVE a wrong --vehicle-key, or a station key the vehicle does not allow, "
+                                 "looks the same)"
+                               : "")
+        << (h.last_problem.empty() ? "" : " (" + h.last_problem + ")") << "\n";
     return kExitBadInput;
   }
   const auto take = waitAck(link, link.takePilotRole(), 5.0, nullptr);

@@ -90,6 +90,9 @@ int runRecordCommand(const std::vector<std::string>& args, std::ostream& out, st
   if (!link.description()) {
     const net::LinkHealth h = link.health();
     err << "tankside-cli record: " << h.endpoint << ": no vehicle answered within " << wait_s << " s"
+        << (link_options.curve ? " (with CURVE a wrong --vehicle-key, or a station key the vehicle does not allow, "
+                                 "looks the same)"
+                               : "")
         << (h.last_problem.empty() ? "" : " (" + h.last_problem + ")") << "\n";
     return kExitBadInput;
   }

@@ -407,6 +407,31 @@ TEST(LinkProcesses, CurveVehicleRefusesStationsWithoutAnAllowedKey) {
   EXPECT_TRUE(ack->accepted);
 }
 
+TEST(LinkProcesses, BadEndpointsAndAbsentVehiclesAreNamedWithTheReason) {
+  const fs::path dir = dirFor("endpoints");
+  const int port = tankside::testing::freePortPair();
+  auto vehicle = simVehicle(port, dir, "vehicle");
+  VehicleLink link(stationAt(port, "probe"));
+  link.start();
+  ASSERT_TRUE(eventually([&] { return link.health().connected; }, 20s)) << vehicle->err();
+  const std::string cli = tankside::testing::tanksideCliPath();
+  ChildProcess second(cli, {"vehicle", "--sim", "--bind", endpoint(port)}, dir / "second");
+  ASSERT_EQ(second.wait(30s).value_or(-1), 1);
+  EXPECT_NE(second.err().find("tcp://127.0.0.1:" + std::to_string(port) + ": cannot bind"), std::string::npos)
+      << second.err();
+  const int empty = tankside::testing::freePortPair();
+  ChildProcess nobody(cli, {"record", "--connect", endpoint(empty), "--out", (dir / "x.mcap").string(), "--wait", "1"},
+                      dir / "nobody");
+  ASSERT_EQ(nobody.wait(30s).value_or(-1), 1);
+  EXPECT_NE(nobody.err().find("tcp://127.0.0.1:" + std::to_string(empty) + ": no vehicle answered within 1 s"),
+            std::string::npos)
+      << nobody.err();
+  ChildProcess typo(cli, {"pilot", "--connect", "127.0.0.1:99999"}, dir / "typo");
+  ASSERT_EQ(typo.wait(30s).value_or(-1), 1);
+  EXPECT_NE(typo.err().find("port '99999'"), std::string::npos) << typo.err();
+  EXPECT_TRUE(link.health().connected);  // the first vehicle serves on
+}
+
 TEST(LinkProcesses, RecordWritesALogThatReadsWholeWithBothCameras) {
   const fs::path dir = dirFor("record");
   const int port = tankside::testing::freePortPair();
