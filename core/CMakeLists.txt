@@ -53,9 +53,12 @@ add_library(tankside_core
   src/log/mcap_record_encoder.cpp
   src/log/mcap_writer.cpp
   src/log/logged_calibration.cpp
+  src/pipeline/mission_log_source.cpp
   src/pipeline/perception_stage.cpp
   src/pipeline/pipeline_worker.cpp
   src/pipeline/sensor_pipeline.cpp
+  src/pipeline/simulated_trial_source.cpp
+  src/pipeline/state_history.cpp
   src/log/mission_reader.cpp
   src/log/mission_recorder.cpp
   src/log/proto_schema.cpp
@@ -118,7 +121,6 @@ add_library(tankside_cli_app STATIC
   cli/export_command.cpp
   cli/recover_command.cpp
   cli/slam_command.cpp
-  cli/slam_input.cpp
   cli/laser_command.cpp
   cli/calibrate_command.cpp
   cli/laser_study_command.cpp

@@ -10,13 +10,11 @@
 #include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/eval/trajectory_metrics.h"
-#include "tankside/core/log/mcap_reader.h"
-#include "tankside/core/log/mission_reader.h"
 #include "tankside/core/log/mission_topics.h"
 #include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/mission_log_source.h"
+#include "tankside/core/pipeline/pipeline_worker.h"
 #include "tankside/core/slam/slam_parameters.h"
-#include "tankside/core/slam/slam_runner.h"
-#include "tankside/core/vo/visual_odometry_stage.h"
 #include "tankside/core/vo/vo_parameters.h"
 #include "trajectory_output.h"
 
@@ -51,6 +49,30 @@ double pathLength(const std::vector<core::TruthSample>& truth) {
 // The reason's kind: the text before its first ':' ("weak match", "ambiguous match", ...).
 std::string reasonKind(const std::string& reason) { return reason.substr(0, reason.find(':')); }
 
+// With --init-from-truth the dead reckoning starts at the first truth pose: downward frames
+// before it cannot be integrated and are passed over; every other event goes through.
+class FromFirstTruth : public core::EventSource {
+ public:
+  explicit FromFirstTruth(core::EventSource& source) : source_(source) {}
+  core::SourceDescription describe() const override { return source_.describe(); }
+  core::SourceStatus status() const override { return source_.status(); }
+  void interrupt() override { source_.interrupt(); }
+  core::SourceItem next(std::chrono::milliseconds timeout) override {
+    while (true) {
+      core::SourceItem item = source_.next(timeout);
+      if (item.kind != core::SourceItem::Kind::kEvent) return item;
+      if (std::holds_alternative<core::GroundTruthPose>(*item.event)) truth_seen_ = true;
+      if (truth_seen_ || !std::holds_alternative<core::DownwardFrame>(*item.event)) return item;
+    }
+  }
+
+ private:
+  core::EventSource& source_;
+  bool truth_seen_ = false;
+};
+
+constexpr const char* kRefusedPrefix = "downward frames refused by the visual odometry: ";
+
 }  // namespace
 
 int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out,
@@ -75,77 +97,67 @@ int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out
   const core::SlamRunOptions run_options = core::slamRunOptionsFrom(registry);
   const core::VoOptions vo_options = core::voOptionsFrom(registry);
 
-  std::unique_ptr<core::log::McapReader> reader;
+  core::MissionLogSourceOptions read_options;
+  read_options.paced = false;
+  read_options.topics = {core::log::kDownwardImageTopic, core::log::kHeadingTopic, core::log::kTruthPoseTopic};
+  std::unique_ptr<core::MissionLogSource> source;
   try {
-    reader = std::make_unique<core::log::McapReader>(core::log::McapReader::open(path));
+    source = core::MissionLogSource::open(path, read_options);
   } catch (const std::exception& e) {
-    err << "tankside-cli deadreckon: " << path << ": " << e.what() << "\n";
+    err << "tankside-cli deadreckon: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (reader->channelByTopic(core::log::kDownwardImageTopic) == nullptr) {
+  if (!source->isMissionLog()) {
+    err << "tankside-cli deadreckon: " << path << ": not a mission log (.mcap)\n";
+    return kExitBadInput;
+  }
+  if (source->reader()->channelByTopic(core::log::kDownwardImageTopic) == nullptr) {
     err << "tankside-cli deadreckon: " << path << ": the log has no "
         << core::log::kDownwardImageTopic << " channel\n";
     return kExitBadInput;
   }
-  core::log::McapReadOptions read_options;
-  read_options.topics = {core::log::kDownwardImageTopic, core::log::kHeadingTopic,
-                         core::log::kTruthPoseTopic};
 
   nlohmann::json notes = nlohmann::json::array();
-  std::optional<core::SlamRunner> runner;
-  if (!command_line.has("--init-from-truth")) runner.emplace(run_options, core::Pose2(), false);
-  core::VisualOdometryStage stage(vo_options);
+  const bool from_truth = command_line.has("--init-from-truth");
+  const std::optional<core::Pose2> first_truth = source->describe().initial_pose;
+  core::SensorPipelineOptions pipeline_options = core::sensorPipelineOptionsFrom(registry);
+  pipeline_options.slam = run_options;
+  pipeline_options.perception.vo = vo_options;
+  FromFirstTruth after_truth(*source);
+  core::EventSource& events = from_truth ? static_cast<core::EventSource&>(after_truth) : *source;
+  core::PipelineWorkerOptions headless;
+  headless.publish = false;
+  core::PipelineWorker worker(events, pipeline_options, from_truth && first_truth ? *first_truth : core::Pose2(),
+                              headless);
   std::map<std::string, std::uint64_t> reasons;
-  std::uint64_t bad_frames = 0;
   double vo_ms = 0.0;
-  std::vector<core::SensorEvent> waiting;  // before the first truth pose, with --init-from-truth
+  std::uint64_t refused_seen = 0;
   const auto wall_start = std::chrono::steady_clock::now();
-
-  const auto feed = [&](const core::SensorEvent& event) {
-    const auto* frame = std::get_if<core::DownwardFrame>(&event);
-    if (frame == nullptr) {
-      runner->process(event);
+  worker.runToEnd([&](const core::SensorEvent& event, const core::SensorPipeline& pipeline) {
+    if (!std::holds_alternative<core::DownwardFrame>(event)) return;
+    const std::uint64_t refused = pipeline.perception().counts().downward_frames_refused;
+    if (refused != refused_seen) {  // the frame was refused: no result of its own
+      refused_seen = refused;
       return;
     }
-    std::optional<core::TranslationOdometry> odometry;
-    try {
-      odometry = stage.process(*frame);
-    } catch (const std::invalid_argument& e) {
-      if (bad_frames++ == 0) notes.push_back(std::string("downward frame skipped: ") + e.what());
-      return;
-    }
-    vo_ms += stage.lastResult().elapsed_ms;
-    if (odometry) runner->process(core::SensorEvent(*odometry));
-    const core::VoFrameResult& result = stage.lastResult();
+    const core::VoFrameResult& result = pipeline.perception().visualOdometry().lastResult();
+    vo_ms += result.elapsed_ms;
     if (result.has_reference && !result.shift.valid) ++reasons[reasonKind(result.shift.reason)];
-  };
-  const core::log::MissionReadReport report =
-      core::log::readSensorEvents(*reader, read_options, [&](core::SensorEvent&& event) {
-        if (!runner) {
-          if (const auto* truth = std::get_if<core::GroundTruthPose>(&event)) {
-            runner.emplace(run_options, truth->world_from_body, false);
-            for (const auto& e : waiting) feed(e);
-            waiting.clear();
-          } else if (!std::holds_alternative<core::DownwardFrame>(event)) {
-            waiting.push_back(std::move(event));
-            return true;
-          } else {
-            return true;  // frames before the start pose is known cannot be integrated
-          }
-        }
-        feed(event);
-        return true;
-      });
-  if (!runner) {
-    notes.push_back("--init-from-truth: the log has no truth; started at the origin");
-    runner.emplace(run_options, core::Pose2(), false);
-    for (const auto& e : waiting) feed(e);
+  });
+  if (from_truth && !first_truth) notes.push_back("--init-from-truth: the log has no truth; started at the origin");
+  const core::SensorPipeline& pipeline = worker.pipeline();
+  const core::SlamRunner* runner = &pipeline.runner();
+  const std::uint64_t bad_frames = pipeline.perception().counts().downward_frames_refused;
+  for (const std::string& n : pipeline.perception().notes()) {
+    if (n.rfind(kRefusedPrefix, 0) == 0) {
+      notes.insert(notes.begin(), std::string("downward frame skipped: ") + n.substr(std::string(kRefusedPrefix).size()));
+    }
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  for (const auto& p : report.problems) notes.push_back(p.toString());
+  for (const auto& p : source->status().problems) notes.push_back(p);
 
-  const core::VoCounts& counts = stage.counts();
+  const core::VoCounts& counts = pipeline.perception().visualOdometry().counts();
   if (counts.frames == 0) notes.push_back("the log has no downward frames: the pose never moved");
   if (runner->counts().headings == 0)
     notes.push_back("the log has no compass headings: the heading stayed at the start");

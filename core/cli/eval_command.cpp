@@ -16,7 +16,8 @@
 #include "subcommands.h"
 #include "tankside/core/eval/trajectory_metrics.h"
 #include "tankside/core/params/core_parameters.h"
-#include "tankside/core/pipeline/sensor_pipeline.h"
+#include "tankside/core/pipeline/pipeline_worker.h"
+#include "tankside/core/pipeline/simulated_trial_source.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
 #include "tankside/core/sim/simulated_trial.h"
@@ -59,34 +60,35 @@ std::optional<double> metricOf(const core::TrajectoryMetrics& m, const std::stri
   return m.nees_mean;
 }
 
-// One seed: one simulated trial, one perception stage, one runner per filter.
+// One seed: one simulated trial through the pipeline, one perception stage feeding one
+// runner per filter.
 std::vector<Run> runSeed(const core::Scenario& scenario, core::SimOptions sim_options,
-                         const core::SensorPipelineOptions& pipeline_options,
+                         core::SensorPipelineOptions pipeline_options,
                          const std::vector<core::SlamRunOptions>& filters, std::uint64_t seed) {
   sim_options.seed = seed;
-  core::SimulatedTrial trial(scenario, sim_options);
-  core::PerceptionOptions perception_options = pipeline_options.perception;
-  perception_options.forward_camera = sim_options.forward.camera();
-  core::PerceptionStage perception(perception_options);
-  std::vector<core::SlamRunner> runners;
-  runners.reserve(filters.size());
-  for (const auto& f : filters) runners.emplace_back(f, scenario.start, false);
-  while (auto event = trial.next()) {
-    if (auto derived = perception.process(event->event)) {
-      for (auto& r : runners) r.process(*derived);
-    }
-  }
+  core::SimulatedTrialSourceOptions pulled;
+  pulled.real_time = false;
+  core::SimulatedTrialSource source(scenario, sim_options, pulled);
+  pipeline_options.perception.forward_camera = sim_options.forward.camera();
+  pipeline_options.slam = filters.front();
+  pipeline_options.more_filters.assign(filters.begin() + 1, filters.end());
+  core::PipelineWorkerOptions headless;
+  headless.publish = false;
+  core::PipelineWorker worker(source, pipeline_options, scenario.start, headless);
+  worker.runToEnd();
+  const core::SensorPipeline& pipeline = worker.pipeline();
   std::vector<Run> runs;
-  for (std::size_t i = 0; i < runners.size(); ++i) {
+  for (std::size_t i = 0; i < pipeline.filterCount(); ++i) {
+    const core::SlamRunner& runner = pipeline.runner(i);
     Run run;
     run.seed = seed;
     run.filter = filters[i].filter;
-    run.metrics = core::evaluateTrajectory(runners[i].trajectory(), runners[i].truth());
+    run.metrics = core::evaluateTrajectory(runner.trajectory(), runner.truth());
     core::Snapshot snapshot;
-    runners[i].filter().fillSnapshot(snapshot);
+    runner.filter().fillSnapshot(snapshot);
     run.landmarks = snapshot.landmarks.size();
-    run.distance_m = trial.distanceTravelledM();
-    run.runtime_s = runners[i].filterSeconds();
+    run.distance_m = source.trial()->distanceTravelledM();
+    run.runtime_s = runner.filterSeconds();
     runs.push_back(run);
   }
   return runs;

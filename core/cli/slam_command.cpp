@@ -8,9 +8,9 @@
 #include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/eval/trajectory_metrics.h"
-#include "slam_input.h"
 #include "tankside/core/params/core_parameters.h"
-#include "tankside/core/pipeline/sensor_pipeline.h"
+#include "tankside/core/pipeline/mission_log_source.h"
+#include "tankside/core/pipeline/pipeline_worker.h"
 #include "tankside/core/slam/fast_slam.h"
 #include "trajectory_output.h"
 
@@ -80,12 +80,15 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   if (const auto seed = command_line.value("--seed")) registry.setFromText("fastslam.seed", *seed);
   const core::SlamRunOptions run_options = core::slamRunOptionsFrom(registry);
 
-  SlamInput source = SlamInput::open(input);
+  core::MissionLogSourceOptions unpaced;
+  unpaced.paced = false;
+  const std::unique_ptr<core::MissionLogSource> source = core::MissionLogSource::open(input, unpaced);
+  const core::SourceDescription description = source->describe();
   nlohmann::json notes = nlohmann::json::array();
   core::Pose2 start;
   if (command_line.has("--init-from-truth")) {
-    if (source.firstTruth()) {
-      start = *source.firstTruth();
+    if (description.initial_pose) {
+      start = *description.initial_pose;
     } else {
       notes.push_back("--init-from-truth: the log has no truth; started at the origin");
     }
@@ -93,21 +96,21 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   core::SensorPipelineOptions pipeline_options = core::sensorPipelineOptionsFrom(registry);
   pipeline_options.slam = run_options;
   pipeline_options.known_ids = command_line.has("--known-ids");
-  if (source.forwardCamera()) {
-    pipeline_options.perception.forward_camera = *source.forwardCamera();
-  } else if (source.isMissionLog()) {
+  if (description.forward_camera) {
+    pipeline_options.perception.forward_camera = *description.forward_camera;
+  } else if (source->isMissionLog()) {
     notes.push_back("the log has no forward camera calibration: the simulated vehicle's camera is assumed");
   }
 
-  core::SensorPipeline pipeline(pipeline_options, start);
+  core::PipelineWorkerOptions headless;
+  headless.publish = false;
+  core::PipelineWorker worker(*source, pipeline_options, start, headless);
   const auto wall_start = std::chrono::steady_clock::now();
-  source.forEach([&](core::SensorEvent&& e) {
-    pipeline.process(e);
-    return true;
-  });
+  worker.runToEnd();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const core::SensorPipeline& pipeline = worker.pipeline();
   const core::SlamRunner& runner = pipeline.runner();
-  for (const auto& p : source.problems()) notes.push_back(p);
+  for (const auto& p : source->status().problems) notes.push_back(p);
   for (const auto& n : pipeline.perception().notes()) notes.push_back(n);
 
   const auto& counts = runner.counts();
@@ -142,7 +145,7 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
       fast_slam != nullptr && run_options.fastslam.velocity_lag_sigma_s > 0.0) {
     result["velocity_lag_s"] = fast_slam->meanVelocityLag();
   }
-  if (source.isMissionLog()) {
+  if (source->isMissionLog()) {
     const core::PerceptionCounts& p = pipeline.perception().counts();
     const core::VoCounts& vo = pipeline.perception().visualOdometry().counts();
     result["pipeline"] = {{"forward_frames", p.forward_frames},

@@ -189,6 +189,14 @@ std::uint64_t ParameterRegistry::revision() const {
   return revision_;
 }
 
+std::unique_ptr<ParameterRegistry> ParameterRegistry::snapshot() const {
+  auto copy = std::make_unique<ParameterRegistry>();
+  std::lock_guard lock(mutex_);
+  copy->entries_ = entries_;
+  copy->revision_ = revision_;
+  return copy;
+}
+
 int ParameterRegistry::addListener(Listener listener) {
   std::lock_guard lock(listeners_mutex_);
   const int handle = next_listener_++;

@@ -1,26 +1,36 @@
 #include "tankside/core/pipeline/pipeline_worker.h"
 
-#include <chrono>
-#include <optional>
+#include <stdexcept>
 
 #include "tankside/core/laser/laser_parameters.h"
+#include "tankside/core/pipeline/state_history.h"
+#include "tankside/core/slam/slam_parameters.h"
 #include "tankside/core/vo/vo_parameters.h"
 
 namespace tankside::core {
 
-PipelineWorker::PipelineWorker(const ParameterRegistry& registry, const CameraModel& forward_camera,
-                               const Pose2& start)
-    : registry_(registry), forward_camera_(forward_camera), start_(start) {
-  optionsNow();  // refuses bad values now rather than on the thread
+PipelineWorker::PipelineWorker(EventSource& source, const SensorPipelineOptions& options, const Pose2& start,
+                               PipelineWorkerOptions worker, const ParameterRegistry* registry,
+                               StateHistory* history)
+    : source_(source),
+      description_(source.describe()),
+      options_(options),
+      start_(start),
+      worker_(worker),
+      registry_(registry),
+      history_(history) {
+  if (registry_ != nullptr) revision_ = registry_->revision();
+  pipeline_.emplace(options_, start_);
 }
 
 PipelineWorker::~PipelineWorker() { stop(); }
 
-SensorPipelineOptions PipelineWorker::optionsNow() const {
-  SensorPipelineOptions options = sensorPipelineOptionsFrom(registry_);
-  options.perception.forward_camera = forward_camera_;
-  return options;
+bool PipelineWorker::stopping() const {
+  const std::lock_guard lock(mutex_);
+  return stop_;
 }
+
+void PipelineWorker::runToEnd(const EventObserver& on_event) { loop(true, on_event); }
 
 void PipelineWorker::start() {
   if (thread_.joinable()) return;
@@ -28,7 +38,14 @@ void PipelineWorker::start() {
     const std::lock_guard lock(mutex_);
     stop_ = false;
   }
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    try {
+      loop(false, {});
+    } catch (const std::exception& e) {
+      const std::lock_guard lock(mutex_);
+      error_ = std::string("the pipeline stopped: ") + e.what();
+    }
+  });
 }
 
 void PipelineWorker::stop() {
@@ -36,123 +53,299 @@ void PipelineWorker::stop() {
     const std::lock_guard lock(mutex_);
     stop_ = true;
   }
-  wake_.notify_all();
+  source_.interrupt();
   if (thread_.joinable()) thread_.join();
 }
 
-void PipelineWorker::submit(const SensorEvent& event) {
-  {
-    const std::lock_guard lock(mutex_);
-    const bool forward = std::holds_alternative<ForwardFrame>(event);
-    const bool downward = std::holds_alternative<DownwardFrame>(event);
-    if (forward || downward) {
-      for (auto it = queue_.begin(); it != queue_.end(); ++it) {
-        if (it->restart) continue;
-        if ((forward && std::holds_alternative<ForwardFrame>(it->event)) ||
-            (downward && std::holds_alternative<DownwardFrame>(it->event))) {
-          queue_.erase(it);
-          ++dropped_frames_;
-          break;
-        }
-      }
-    }
-    queue_.push_back({false, Pose2(), event});
-  }
-  wake_.notify_one();
-}
-
-void PipelineWorker::restart(const Pose2& start) {
-  {
-    const std::lock_guard lock(mutex_);
-    queue_.push_back({true, start, SensorEvent(PilotCommand{})});
-  }
-  wake_.notify_one();
-}
-
-PipelineOutput PipelineWorker::latest() const {
+StationStatePtr PipelineWorker::latest() const {
   const std::lock_guard lock(mutex_);
-  PipelineOutput out = output_;
-  out.dropped_frames = dropped_frames_;
+  return latest_;
+}
+
+std::vector<StationStatePtr> PipelineWorker::takePublished() {
+  const std::lock_guard lock(mutex_);
+  std::vector<StationStatePtr> out(queue_.begin(), queue_.end());
+  queue_.clear();
   return out;
 }
 
-void PipelineWorker::waitUntilIdle() {
-  std::unique_lock lock(mutex_);
-  idle_.wait(lock, [this] { return (queue_.empty() && !busy_) || stop_ || !output_.error.empty(); });
-}
-
-void PipelineWorker::publish(const SensorPipeline& pipeline) {
-  SnapshotPtr snapshot = pipeline.snapshot();
-  std::shared_ptr<const LaserScan> laser;
-  if (pipeline.perception().lastLaserScan()) {
-    laser = std::make_shared<const LaserScan>(*pipeline.perception().lastLaserScan());
-  }
+PipelineCounters PipelineWorker::counters() const {
   const std::lock_guard lock(mutex_);
-  output_.snapshot = std::move(snapshot);
-  output_.laser = std::move(laser);
+  return counters_;
 }
 
-void PipelineWorker::run() {
-  using Clock = std::chrono::steady_clock;
-  std::optional<SensorPipeline> pipeline;
-  std::uint64_t revision = 0;
-  auto last_publish = Clock::now();
-  // The registry accepts each value alone; a set that does not fit together (min_depth_m
-  // above max_depth_m) is refused here, published, and the last good set stays in force.
-  SensorPipelineOptions current;
-  auto refresh = [&]() {
-    revision = registry_.revision();
-    try {
-      current = optionsNow();
-      return true;
-    } catch (const std::invalid_argument& e) {
-      const std::lock_guard lock(mutex_);
-      output_.refused_settings = std::string(e.what()) + "; the previous settings stay in force";
-      return false;
-    }
-  };
-  try {
-    current = optionsNow();
-    revision = registry_.revision();
-    pipeline.emplace(current, start_);
-    while (true) {
-      Item item;
-      {
-        std::unique_lock lock(mutex_);
-        busy_ = false;
-        idle_.notify_all();
-        wake_.wait(lock, [this] { return stop_ || !queue_.empty(); });
-        if (stop_) return;
-        item = std::move(queue_.front());
-        queue_.pop_front();
-        busy_ = true;
-      }
-      if (item.restart) {
-        refresh();
-        pipeline.emplace(current, item.start);
+std::string PipelineWorker::error() const {
+  const std::lock_guard lock(mutex_);
+  return error_;
+}
+
+bool PipelineWorker::catchingUp() const {
+  const std::lock_guard lock(mutex_);
+  return catching_up_ || seek_request_.has_value();
+}
+
+void PipelineWorker::seek(Stamp to) {
+  {
+    const std::lock_guard lock(mutex_);
+    seek_request_ = to;
+  }
+  source_.interrupt();
+}
+
+void PipelineWorker::stepFrame() {
+  {
+    const std::lock_guard lock(mutex_);
+    ++step_requests_;
+  }
+  source_.interrupt();
+}
+
+void PipelineWorker::setLoop(std::optional<std::pair<Stamp, Stamp>> range) {
+  if (range && range->second < range->first) std::swap(range->first, range->second);
+  const std::lock_guard lock(mutex_);
+  loop_ = range;
+}
+
+void PipelineWorker::loop(bool until_end, const EventObserver& on_event) {
+  while (!stopping()) {
+    handleRequests();
+    SourceItem item = source_.next(worker_.poll);
+    switch (item.kind) {
+      case SourceItem::Kind::kNone:
+        if (catching_up_local_) {  // the source paces again: the re-run reached its target
+          catching_up_local_ = false;
+          {
+            const std::lock_guard lock(mutex_);
+            catching_up_ = false;
+          }
+          publish();
+        }
+        break;
+      case SourceItem::Kind::kEnd:
+        if (until_end) return;
+        if (catching_up_local_ || !end_published_) {
+          catching_up_local_ = false;
+          {
+            const std::lock_guard lock(mutex_);
+            catching_up_ = false;
+          }
+          end_published_ = true;
+          publish();
+        }
+        break;
+      case SourceItem::Kind::kRestart:
+        if (awaiting_restarts_ > 0) {
+          --awaiting_restarts_;  // our own seek, already set up
+          break;
+        }
+        restartPipeline(item.restart_pose);
+        if (history_ != nullptr) history_->clear();
         {
           const std::lock_guard lock(mutex_);
-          ++output_.restarts;
+          ++counters_.restarts;
         }
-        publish(*pipeline);
-        continue;
-      }
-      const bool frame = std::holds_alternative<ForwardFrame>(item.event) ||
-                         std::holds_alternative<DownwardFrame>(item.event);
-      if (frame && registry_.revision() != revision && refresh()) pipeline->setPerceptionOptions(current.perception);
-      pipeline->process(item.event);
-      const auto now = Clock::now();
-      if (std::holds_alternative<ForwardFrame>(item.event) || now - last_publish > std::chrono::milliseconds(50)) {
-        publish(*pipeline);
-        last_publish = now;
+        publish();
+        break;
+      case SourceItem::Kind::kEvent:
+        end_published_ = false;
+        processEvent(std::move(*item.event), on_event);
+        break;
+    }
+  }
+}
+
+void PipelineWorker::handleRequests() {
+  std::optional<Stamp> seek_to;
+  int steps = 0;
+  {
+    const std::lock_guard lock(mutex_);
+    seek_to = seek_request_;
+    seek_request_.reset();
+    steps = step_requests_;
+    step_requests_ = 0;
+    if (seek_to) catching_up_ = description_.seekable;
+  }
+  if (seek_to && description_.seekable) doSeek(*seek_to);
+  if (steps > 0 && !step_pending_) {
+    step_pending_ = true;
+    source_.stepOnce();
+  }
+}
+
+void PipelineWorker::restartPipeline(const Pose2& start) {
+  if (next_slam_) options_.slam = *next_slam_;
+  pipeline_.emplace(options_, start);
+  forward_.reset();
+  laser_.reset();
+  downward_.reset();
+  vo_.reset();
+  last_stamp_.reset();
+  last_checkpoint_.reset();
+  last_publish_.reset();
+}
+
+void PipelineWorker::doSeek(Stamp to) {
+  std::optional<StateHistory::Checkpoint> checkpoint;
+  if (history_ != nullptr) checkpoint = history_->checkpointAtOrBefore(to);
+  if (checkpoint) {
+    pipeline_.emplace(*checkpoint->pipeline);
+    forward_ = checkpoint->forward;
+    laser_ = checkpoint->laser;
+    laser_stamp_ = checkpoint->laser_stamp;
+    downward_ = checkpoint->downward;
+    vo_ = checkpoint->vo;
+    last_stamp_.reset();
+    last_checkpoint_ = checkpoint->stamp;
+    last_publish_.reset();
+    history_->truncateFrom(checkpoint->stamp);
+    source_.seek(checkpoint->stamp);
+  } else {
+    restartPipeline(start_);
+    if (history_ != nullptr) history_->clear();
+    source_.seek(description_.first_stamp.value_or(Stamp()));
+  }
+  ++awaiting_restarts_;
+  source_.fastForwardTo(to);
+  catching_up_local_ = true;
+  target_ = to;
+  const std::lock_guard lock(mutex_);
+  ++counters_.seeks;
+  catching_up_ = true;
+}
+
+void PipelineWorker::refreshLiveOptions() {
+  revision_ = registry_->revision();
+  const std::unique_ptr<ParameterRegistry> values = registry_->snapshot();
+  std::map<std::string, std::string> refused;
+  PerceptionOptions perception = options_.perception;
+  try {
+    PerceptionOptions candidate = perception;
+    candidate.laser = laserOptionsFrom(*values);
+    pipeline_->setPerceptionOptions(candidate);
+    perception = candidate;
+  } catch (const std::exception& e) {
+    refused["laser"] = std::string(e.what()) + "; the previous laser.* values stay in force";
+  }
+  try {
+    PerceptionOptions candidate = perception;
+    candidate.vo = voOptionsFrom(*values);
+    pipeline_->setPerceptionOptions(candidate);
+    perception = candidate;
+  } catch (const std::exception& e) {
+    refused["vo"] = std::string(e.what()) + "; the previous vo.* values stay in force";
+  }
+  options_.perception = perception;
+  try {
+    next_slam_ = slamRunOptionsFrom(*values);
+  } catch (const std::exception& e) {
+    refused["slam"] = std::string(e.what()) + "; the filter keeps its previous settings at the next restart";
+  }
+  const std::lock_guard lock(mutex_);
+  refusals_ = std::move(refused);
+}
+
+void PipelineWorker::processEvent(SensorEvent event, const EventObserver& on_event) {
+  const Stamp t = headerOf(event).capture;
+  // A checkpoint is the pipeline before the first event of a new capture time, so that a
+  // seek to that time re-delivers exactly the events after it.
+  if (history_ != nullptr && worker_.checkpoint_interval_s > 0.0 && (!last_stamp_ || t > *last_stamp_) &&
+      (!last_checkpoint_ || nanosecondsToSeconds(t - *last_checkpoint_) >= worker_.checkpoint_interval_s)) {
+    StateHistory::Checkpoint checkpoint;
+    checkpoint.stamp = t;
+    checkpoint.pipeline = std::make_shared<const SensorPipeline>(*pipeline_);
+    checkpoint.forward = forward_;
+    checkpoint.laser = laser_;
+    checkpoint.laser_stamp = laser_stamp_;
+    checkpoint.downward = downward_;
+    checkpoint.vo = vo_;
+    history_->addCheckpoint(std::move(checkpoint));
+    last_checkpoint_ = t;
+  }
+  const bool forward = std::holds_alternative<ForwardFrame>(event);
+  const bool downward = std::holds_alternative<DownwardFrame>(event);
+  if ((forward || downward) && registry_ != nullptr && registry_->revision() != revision_) refreshLiveOptions();
+  const std::uint64_t refused_before = pipeline_->perception().counts().forward_frames_refused;
+  pipeline_->process(event);
+  last_stamp_ = t;
+  if (on_event) on_event(event, *pipeline_);
+  if (forward) {
+    saw_forward_ = true;
+    const bool refused = pipeline_->perception().counts().forward_frames_refused != refused_before;
+    forward_ = std::make_shared<const ForwardFrame>(std::move(std::get<ForwardFrame>(event)));
+    laser_ = refused || !pipeline_->perception().lastLaserScan()
+                 ? nullptr
+                 : std::make_shared<const LaserScan>(*pipeline_->perception().lastLaserScan());
+    laser_stamp_ = forward_->header.capture;
+  } else if (downward) {
+    downward_ = std::make_shared<const DownwardFrame>(std::move(std::get<DownwardFrame>(event)));
+    vo_ = pipeline_->perception().visualOdometry().lastResult();
+  }
+  std::optional<std::pair<Stamp, Stamp>> loop;
+  {
+    const std::lock_guard lock(mutex_);
+    ++counters_.events;
+    counters_.forward_frames += forward ? 1 : 0;
+    counters_.downward_frames += downward ? 1 : 0;
+    loop = loop_;
+  }
+  bool reached = false;
+  if (catching_up_local_ && t >= target_) {
+    catching_up_local_ = false;
+    reached = true;
+    const std::lock_guard lock(mutex_);
+    catching_up_ = false;
+  }
+  if (worker_.publish &&
+      (forward || reached || !last_publish_ || nanosecondsToSeconds(t - *last_publish_) >= worker_.publish_interval_s)) {
+    publish();
+  }
+  if (step_pending_) {
+    if (forward || !saw_forward_) {
+      step_pending_ = false;
+    } else {
+      source_.stepOnce();
+    }
+  }
+  if (loop && t > loop->second && description_.seekable) {
+    const std::lock_guard lock(mutex_);
+    if (!seek_request_) seek_request_ = loop->first;
+  }
+}
+
+void PipelineWorker::publish() {
+  if (!worker_.publish) return;
+  const SourceStatus source = source_.status();
+  pipeline_->setDroppedFrames(source.dropped_frames);
+  auto state = std::make_shared<StationState>();
+  state->stamp = pipeline_->lastStamp();
+  state->step = pipeline_->steps();
+  state->forward = forward_;
+  state->laser = laser_;
+  state->laser_stamp = laser_stamp_;
+  state->downward = downward_;
+  state->vo = vo_;
+  state->snapshot = pipeline_->snapshot();
+  state->published = std::chrono::steady_clock::now();
+  last_publish_ = state->stamp;
+  {
+    const std::lock_guard lock(mutex_);
+    counters_.dropped_frames = source.dropped_frames;
+    counters_.queue_overflows = source.queue_overflows;
+    state->catching_up = catching_up_;
+    state->refusals = refusals_;
+    if (worker_.queue_capacity > 0) {
+      if (queue_.size() >= worker_.queue_capacity) {
+        queue_.pop_front();
+        ++counters_.states_overflowed;
       }
     }
-  } catch (const std::exception& e) {
-    const std::lock_guard lock(mutex_);
-    output_.error = e.what();
-    busy_ = false;
-    idle_.notify_all();
+    state->counters = counters_;
   }
+  StationStatePtr published = std::move(state);
+  if (history_ != nullptr) history_->add(published);
+  const std::lock_guard lock(mutex_);
+  latest_ = published;
+  if (worker_.queue_capacity > 0) queue_.push_back(published);
 }
 
 }  // namespace tankside::core

@@ -1,5 +1,7 @@
 #include "tankside/core/pipeline/sensor_pipeline.h"
 
+#include <chrono>
+
 #include "tankside/core/laser/laser_parameters.h"
 #include "tankside/core/sim/forward_camera_renderer.h"
 #include "tankside/core/vo/vo_parameters.h"
@@ -16,24 +18,38 @@ SensorPipelineOptions sensorPipelineOptionsFrom(const ParameterRegistry& registr
 }
 
 SensorPipeline::SensorPipeline(const SensorPipelineOptions& options, const Pose2& initial_pose)
-    : perception_(options.perception), runner_(options.slam, initial_pose, options.known_ids) {}
+    : perception_(options.perception) {
+  runners_.reserve(1 + options.more_filters.size());
+  runners_.emplace_back(options.slam, initial_pose, options.known_ids);
+  for (const SlamRunOptions& more : options.more_filters) runners_.emplace_back(more, initial_pose, options.known_ids);
+}
 
 void SensorPipeline::process(const SensorEvent& event) {
   last_stamp_ = headerOf(event).capture;
   ++steps_;
-  if (auto derived = perception_.process(event)) runner_.process(*derived);
+  if (auto derived = perception_.process(event)) {
+    const auto start = std::chrono::steady_clock::now();
+    for (SlamRunner& runner : runners_) runner.process(*derived);
+    last_slam_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
 }
 
 SnapshotPtr SensorPipeline::snapshot() const {
   auto snapshot = std::make_shared<Snapshot>();
   snapshot->stamp = last_stamp_;
   snapshot->step = steps_;
-  runner_.filter().fillSnapshot(*snapshot);
-  snapshot->filter = runner_.filter().name();
+  const SlamRunner& runner = runners_.front();
+  runner.filter().fillSnapshot(*snapshot);
+  snapshot->filter = runner.filter().name();
   snapshot->scan = perception_.lastScan();
-  if (!runner_.truth().empty()) snapshot->truth = runner_.truth().back().world_from_body;
+  snapshot->lines = runner.lastLines();
+  snapshot->corners = runner.lastCorners();
+  snapshot->links = runner.lastLinks();
+  if (!runner.truth().empty()) snapshot->truth = runner.truth().back().world_from_body;
   PipelineDiagnostics& d = snapshot->diagnostics;
   d.laser_ms = perception_.lastLaserMs();
+  d.slam_ms = last_slam_ms_;
+  d.dropped_frames = dropped_frames_;
   d.valid_segments = perception_.lastLaserScan() ? static_cast<int>(perception_.lastLaserScan()->validCount()) : 0;
   const VoFrameResult& vo = perception_.visualOdometry().lastResult();
   d.vo_ms = vo.elapsed_ms;

@@ -119,11 +119,54 @@ Observation SlamRunner::toObservation(const LandmarkSighting& sighting) const {
   return o;
 }
 
+SlamRunner::SlamRunner(const SlamRunner& other)
+    : options_(other.options_),
+      known_ids_(other.known_ids_),
+      filter_(other.filter_->clone()),
+      rangefinder_features_(other.rangefinder_features_),
+      dense_features_(other.dense_features_),
+      scan_matcher_(other.scan_matcher_),
+      compass_gate_(other.compass_gate_),
+      previous_dense_scan_(other.previous_dense_scan_),
+      held_odometry_(other.held_odometry_),
+      last_scan_match_(other.last_scan_match_),
+      trajectory_(other.trajectory_),
+      truth_(other.truth_),
+      last_lines_(other.last_lines_),
+      last_corners_(other.last_corners_),
+      last_links_(other.last_links_),
+      counts_(other.counts_),
+      filter_seconds_(other.filter_seconds_),
+      scan_matching_seconds_(other.scan_matching_seconds_),
+      last_t_s_(other.last_t_s_),
+      velocity_(other.velocity_),
+      velocity_change_covariance_(other.velocity_change_covariance_),
+      velocity_change_lag_error_(other.velocity_change_lag_error_),
+      pending_velocities_(other.pending_velocities_),
+      last_delta_t_s_(other.last_delta_t_s_),
+      last_vo_t_s_(other.last_vo_t_s_),
+      last_vo_had_rotation_(other.last_vo_had_rotation_),
+      last_scan_update_t_s_(other.last_scan_update_t_s_),
+      heading_rad_(other.heading_rad_) {}
+
+SlamRunner& SlamRunner::operator=(const SlamRunner& other) {
+  if (this != &other) *this = SlamRunner(other);
+  return *this;
+}
+
 void SlamRunner::correct(const std::vector<Observation>& observations, Stamp stamp) {
   CorrectionReport report;
   {
     const Stopwatch watch(filter_seconds_);
     report = filter_->correct(observations, stamp);
+  }
+  last_links_.clear();
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    AssociationLink link;
+    link.range_m = observations[i].range_bearing.x();
+    link.bearing_rad = observations[i].range_bearing.y();
+    if (i < report.landmark_ids.size()) link.landmark_id = report.landmark_ids[i];
+    last_links_.push_back(link);
   }
   ++counts_.observation_sets;
   counts_.observations_used += static_cast<std::size_t>(report.updated + report.added);
@@ -270,8 +313,12 @@ void SlamRunner::correctWithCorners(const RangeScanEvent& scan, double t_s, Feat
       profile == FeatureProfile::kDense ? dense_features_ : rangefinder_features_;
   const ScanFeatures features = extractor.extract(scan.scan);
   std::vector<Observation> observations;
+  std::vector<std::size_t> observed_corners;  // per observation, its corner in last_corners_
   const double sigma = options_.corner_position_sigma_m;
-  for (const CornerFeature& corner : features.cornerFeatures()) {
+  last_lines_ = features.lineFeatures();
+  last_corners_ = features.cornerFeatures();
+  for (std::size_t c = 0; c < last_corners_.size(); ++c) {
+    const CornerFeature& corner = last_corners_[c];
     Observation o;
     o.range_bearing = {corner.range_m, corner.bearing_rad};
     // Isotropic position noise seen in range and bearing: sigma along, sigma / r across.
@@ -280,11 +327,15 @@ void SlamRunner::correctWithCorners(const RangeScanEvent& scan, double t_s, Feat
     o.covariance(1, 1) += sigma * sigma / std::max(corner.range_m * corner.range_m, 1e-6);
     if (!o.covariance.allFinite() || o.covariance.determinant() <= 0.0) continue;
     observations.push_back(o);
+    observed_corners.push_back(c);
   }
   counts_.corners += observations.size();
   if (!observations.empty()) {
     correct(observations, scan.header.capture);
     last_scan_update_t_s_ = t_s;
+    for (std::size_t i = 0; i < last_links_.size(); ++i) {
+      last_corners_[observed_corners[i]].associated_landmark = last_links_[i].landmark_id;
+    }
   }
 }
 

@@ -50,4 +50,15 @@ PreparedFrame prepareFrame(const cv::Mat& image, const VoOptions& options) {
   return frame;
 }
 
+PreparedFrame clonePreparedFrame(const PreparedFrame& frame) {
+  PreparedFrame copy;
+  copy.size = frame.size;
+  copy.filtered = frame.filtered.clone();
+  copy.resampled = frame.resampled.clone();
+  copy.smoothed = frame.smoothed.clone();
+  copy.spline = frame.spline.clone();
+  copy.resample_factor = frame.resample_factor;
+  return copy;
+}
+
 }  // namespace tankside::core

@@ -26,6 +26,24 @@ void VisualOdometryStage::reset() {
   counts_ = {};
 }
 
+VisualOdometryStage::VisualOdometryStage(const VisualOdometryStage& other)
+    : options_(other.options_),
+      preparer_(other.preparer_),
+      restart_(other.restart_),
+      has_reference_(other.has_reference_),
+      reference_(clonePreparedFrame(other.reference_)),
+      current_(clonePreparedFrame(other.current_)),
+      reference_header_(other.reference_header_),
+      reference_age_(other.reference_age_),
+      per_frame_px_(other.per_frame_px_),
+      last_(other.last_),
+      counts_(other.counts_) {}
+
+VisualOdometryStage& VisualOdometryStage::operator=(const VisualOdometryStage& other) {
+  if (this != &other) *this = VisualOdometryStage(other);
+  return *this;
+}
+
 std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFrame& frame) {
   const auto started = std::chrono::steady_clock::now();
   ++counts_.frames;

@@ -1,56 +1,173 @@
 #include "tankside/core/pipeline/pipeline_worker.h"
 
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include "../sim/sim_test_scenarios.h"
+#include "pipeline_test_log.h"
 #include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/mission_log_source.h"
+#include "tankside/core/pipeline/simulated_trial_source.h"
+#include "tankside/core/pipeline/state_history.h"
 #include "tankside/core/sim/sim_parameters.h"
-#include "tankside/core/sim/simulated_trial.h"
 
 namespace tankside::core {
 namespace {
 
-TEST(PipelineWorker, ProcessesEveryEventOnItsThreadAndPublishes) {
+using namespace std::chrono_literals;
+
+// Waits (at most a minute) until the worker has published a state that satisfies `done`.
+template <typename F>
+StationStatePtr waitFor(const PipelineWorker& worker, F done) {
+  for (int i = 0; i < 6000; ++i) {
+    if (const StationStatePtr s = worker.latest(); s && done(*s)) return s;
+    EXPECT_TRUE(worker.error().empty()) << worker.error();
+    std::this_thread::sleep_for(10ms);
+  }
+  return nullptr;
+}
+
+TEST(PipelineWorker, PublishesFrameCoherentStatesFromTheSimulatedTrial) {
   ParameterRegistry registry;
   defineCoreParameters(registry);
   const Scenario scenario = test::bundledScenario("paper-room");
   SimOptions sim;
-  sim.duration_s = 4.0;
-  SimulatedTrial trial(scenario, sim);
-  PipelineWorker worker(registry, sim.forward.camera(), scenario.start);
+  sim.duration_s = 3.0;
+  SimulatedTrialSourceOptions pulled;
+  pulled.real_time = false;
+  SimulatedTrialSource source(scenario, sim, pulled);
+  SensorPipelineOptions options = sensorPipelineOptionsFrom(registry);
+  options.perception.forward_camera = sim.forward.camera();
+  StateHistory history;
+  PipelineWorkerOptions worker_options;
+  worker_options.queue_capacity = 10000;
+  PipelineWorker worker(source, options, scenario.start, worker_options, &registry, &history);
   worker.start();
-  EXPECT_FALSE(worker.latest().snapshot);
-  std::vector<SensorEvent> events;
-  while (auto e = trial.next()) events.push_back(e->event);
-  for (const auto& e : events) {
-    worker.submit(e);
-    // Frames are latest-only: submitting them faster than they are processed drops some.
-  }
-  worker.waitUntilIdle();
-  const PipelineOutput out = worker.latest();
-  ASSERT_TRUE(out.snapshot);
-  EXPECT_TRUE(out.error.empty()) << out.error;
-  ASSERT_TRUE(out.laser);
-  EXPECT_EQ(out.laser->segments.size(), 23u);
-  EXPECT_EQ(out.snapshot->filter, "ekf");
-  ASSERT_TRUE(out.snapshot->truth.has_value());
-  // Dropped frames lose visual odometry, so the estimate is only roughly where the vehicle is.
-  EXPECT_LT((out.snapshot->world_from_body.translation() - out.snapshot->truth->translation()).norm(), 0.3);
-
-  // A restart starts afresh; a refused laser setting leaves the old one and says so.
-  worker.restart(scenario.start);
-  registry.set("laser.min_depth_m", 9.0);  // above max_depth_m (8 m): refused as a pair
-  worker.submit(events.front());
-  for (const auto& e : events) {
-    if (std::holds_alternative<ForwardFrame>(e)) {
-      worker.submit(e);
-      break;
+  ASSERT_TRUE(waitFor(worker, [&](const StationState&) { return source.status().ended; }));
+  worker.stop();
+  const std::vector<StationStatePtr> states = worker.takePublished();
+  ASSERT_GT(states.size(), 80u);  // one per forward frame (30 Hz) at least
+  std::size_t with_lines = 0;
+  for (const StationStatePtr& s : states) {
+    ASSERT_TRUE(s->snapshot);
+    EXPECT_EQ(s->snapshot->stamp, s->stamp);
+    if (s->forward) {
+      ASSERT_TRUE(s->laser);
+      EXPECT_EQ(s->laser_stamp, s->forward->header.capture);
+      EXPECT_EQ(s->laser->segments.size(), 23u);
+      EXPECT_GT(s->snapshot->diagnostics.laser_ms, 0.0);
     }
+    if (s->downward) {
+      ASSERT_TRUE(s->vo.has_value());
+      EXPECT_EQ(s->vo->header.capture, s->downward->header.capture);
+    }
+    with_lines += s->snapshot->lines.empty() ? 0 : 1;
   }
-  worker.waitUntilIdle();
-  const PipelineOutput after = worker.latest();
-  EXPECT_EQ(after.restarts, 1u);
-  EXPECT_NE(after.refused_settings.find("min_depth_m"), std::string::npos) << after.refused_settings << " / " << after.error;
+  EXPECT_GT(with_lines, 10u);
+  const StationStatePtr last = states.back();
+  EXPECT_EQ(last->counters.dropped_frames, 0u);  // a pulled trial drops nothing
+  EXPECT_EQ(last->counters.states_overflowed, 0u);
+  EXPECT_EQ(history.newest(), last);
+  // Each corner that reached the filter carries its association, as the links do.
+  bool linked = false;
+  for (const StationStatePtr& s : states) linked = linked || !s->snapshot->links.empty();
+  EXPECT_TRUE(linked);
+}
+
+TEST(PipelineWorker, TheQueueOfStatesIsBoundedAndCountsWhatNoOneTook) {
+  const Scenario scenario = test::bundledScenario("paper-room");
+  SimOptions sim;
+  sim.duration_s = 1.0;
+  SimulatedTrialSourceOptions pulled;
+  pulled.real_time = false;
+  SimulatedTrialSource source(scenario, sim, pulled);
+  ParameterRegistry registry;
+  defineCoreParameters(registry);
+  PipelineWorkerOptions worker_options;
+  worker_options.queue_capacity = 5;
+  PipelineWorker worker(source, sensorPipelineOptionsFrom(registry), scenario.start, worker_options);
+  worker.start();
+  ASSERT_TRUE(waitFor(worker, [&](const StationState&) { return source.status().ended; }));
+  worker.stop();
+  const PipelineCounters counters = worker.counters();
+  const std::vector<StationStatePtr> kept = worker.takePublished();
+  EXPECT_EQ(kept.size(), 5u);
+  EXPECT_EQ(counters.states_overflowed + 5, counters.forward_frames + 1);  // one per frame, the end's
+}
+
+TEST(PipelineWorker, ARefusedFilterSettingLeavesLiveLaserEditsWorking) {
+  ParameterRegistry registry;
+  defineCoreParameters(registry);
+  const Scenario scenario = test::bundledScenario("paper-room");
+  SimOptions sim;
+  sim.duration_s = 60.0;
+  SimulatedTrialSourceOptions pulled;
+  pulled.real_time = false;
+  SimulatedTrialSource source(scenario, sim, pulled);
+  PipelineWorker worker(source, sensorPipelineOptionsFrom(registry), scenario.start, {}, &registry);
+  worker.start();
+  ASSERT_TRUE(waitFor(worker, [](const StationState& s) { return s.snapshot->diagnostics.valid_segments > 15; }));
+  registry.set("fastslam.motion_noise_dof", std::int64_t{2});  // the registry takes it, the filter does not
+  const StationStatePtr refused = waitFor(worker, [](const StationState& s) { return s.refusals.count("slam") > 0; });
+  ASSERT_TRUE(refused);
+  EXPECT_NE(refused->refusals.at("slam").find("motion_noise_dof"), std::string::npos) << refused->refusals.at("slam");
+  EXPECT_EQ(refused->refusals.count("laser"), 0u);
+  // Walls nearer than 0.3 m only: every segment of the room's walls is refused from now on.
+  registry.set("laser.max_depth_m", 0.3);
+  ASSERT_TRUE(waitFor(worker, [](const StationState& s) {
+    return s.forward && s.laser && s.laser->validCount() == 0 && s.refusals.count("slam") > 0;
+  }));
+  // A pair that does not fit together is refused for the laser alone.
+  registry.set("laser.min_depth_m", 0.5);
+  const StationStatePtr both = waitFor(worker, [](const StationState& s) { return s.refusals.count("laser") > 0; });
+  ASSERT_TRUE(both);
+  EXPECT_EQ(both->refusals.count("vo"), 0u);
+  worker.stop();
+}
+
+TEST(PipelineWorker, ASeekReRunsFromACheckpointToTheNumbersOfAnUninterruptedRun) {
+  const std::string path = test::simulatedMissionLog("seek", 8.0, 11);
+  ParameterRegistry registry;
+  defineCoreParameters(registry);
+  SensorPipelineOptions options = sensorPipelineOptionsFrom(registry);
+
+  // Headless, as tankside-cli slam runs it.
+  MissionLogSourceOptions unpaced;
+  unpaced.paced = false;
+  auto headless_source = MissionLogSource::open(path, unpaced);
+  const Pose2 start = headless_source->describe().initial_pose.value();
+  PipelineWorkerOptions headless;
+  headless.publish = false;
+  PipelineWorker cli(*headless_source, options, start, headless);
+  cli.runToEnd();
+  const Pose2 final_pose = cli.pipeline().runner().filter().pose();
+
+  // The station's way: on a thread, into a history with a checkpoint every second.
+  auto source = MissionLogSource::open(path, unpaced);
+  StateHistory history;
+  PipelineWorkerOptions station;
+  station.checkpoint_interval_s = 1.0;
+  PipelineWorker worker(*source, options, start, station, nullptr, &history);
+  worker.start();
+  ASSERT_TRUE(waitFor(worker, [&](const StationState& s) { return source->status().ended && s.stamp.seconds() > 7.9; }));
+  EXPECT_EQ(worker.latest()->snapshot->world_from_body.translation(), final_pose.translation());
+  EXPECT_EQ(worker.latest()->snapshot->world_from_body.theta(), final_pose.theta());
+  EXPECT_GE(history.checkpointCount(), 7u);
+  const StationStatePtr before = history.at(Stamp::fromSeconds(4.5));
+  ASSERT_TRUE(before);
+
+  worker.seek(Stamp::fromSeconds(4.5));
+  ASSERT_TRUE(waitFor(worker, [&](const StationState& s) {
+    return worker.counters().seeks == 1 && !worker.catchingUp() && source->status().ended && s.stamp.seconds() > 7.9;
+  }));
+  const StationStatePtr again = history.at(Stamp::fromSeconds(4.5));
+  ASSERT_TRUE(again);
+  EXPECT_NE(again, before);  // re-run, not kept
+  EXPECT_EQ(again->stamp, before->stamp);
+  EXPECT_EQ(again->snapshot->world_from_body.translation(), before->snapshot->world_from_body.translation());
+  EXPECT_EQ(again->snapshot->pose_covariance, before->snapshot->pose_covariance);
+  EXPECT_EQ(worker.latest()->snapshot->world_from_body.translation(), final_pose.translation());
   worker.stop();
 }
 

@@ -48,16 +48,26 @@ struct CornerFeature {
   int associated_landmark = -1;  // -1: not associated (new or rejected)
 };
 
+// One pairing of the step's observation set: what was seen (body frame, range and bearing)
+// and the landmark it was associated with (-1: a new landmark or rejected).
+struct AssociationLink {
+  double range_m = 0.0;
+  double bearing_rad = 0.0;
+  int landmark_id = -1;
+};
+
 struct PipelineDiagnostics {
-  double laser_ms = 0.0;
-  double vo_ms = 0.0;
-  double slam_ms = 0.0;
+  double laser_ms = 0.0;  // the rangefinder on the last forward frame
+  double vo_ms = 0.0;     // the visual odometry on the last downward frame
+  double slam_ms = 0.0;   // the filter (and scan matching) on the step's last event
   int valid_segments = 0;
   double vo_score = 0.0;
   bool vo_valid = false;
   double effective_sample_size = 0.0;  // FastSLAM only
-  std::uint64_t dropped_frames = 0;
-  std::vector<std::string> notes;  // per-step remarks ("no laser light", ...)
+  std::uint64_t dropped_frames = 0;    // camera frames the source dropped so far (live)
+  // The pipeline's remarks so far, each kind once with its first cause ("forward frames
+  // refused by the rangefinder: ..."), not only this step's.
+  std::vector<std::string> notes;
 };
 
 struct Snapshot {
@@ -69,8 +79,9 @@ struct Snapshot {
   std::vector<LandmarkEstimate> landmarks;
   std::vector<ParticleState> particles;
   RangeScan scan;
-  std::vector<LineFeature> lines;
-  std::vector<CornerFeature> corners;
+  std::vector<LineFeature> lines;      // of the last scan whose corners reached the filter
+  std::vector<CornerFeature> corners;  // ... each with its associated landmark
+  std::vector<AssociationLink> links;  // the pairings of the last observation set
   std::optional<Pose2> truth;  // for display only, when the source has it
   PipelineDiagnostics diagnostics;
 };

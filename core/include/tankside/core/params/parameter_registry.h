@@ -2,12 +2,14 @@
 // The registry of every tunable parameter, by dotted name.
 //
 // Thread-safe: the station edits it on the GUI thread while the pipeline reads it on its
-// worker thread. A change is visible to the next read; the pipeline watches revision() and
-// rebuilds its options structs at the next frame when it has moved.
+// worker thread. A change is visible to the next read; the pipeline watches revision() and,
+// when it has moved, takes a snapshot() (one consistent set, never torn by a preset loaded
+// mid-read) and rebuilds its options structs from that at the next frame.
 
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <string_view>
@@ -57,6 +59,10 @@ class ParameterRegistry {
 
   // Increases on every change that altered a value.
   std::uint64_t revision() const;
+
+  // A copy of every spec and value and the revision, taken under one lock: readers of the
+  // copy see one consistent set. The copy has no listeners.
+  std::unique_ptr<ParameterRegistry> snapshot() const;
 
   // Called after each change, on the thread that made it, outside the registry's lock.
   int addListener(Listener listener);

@@ -65,6 +65,7 @@ struct SourceStatus {
   bool lagging = false;          // the consumer is slower than the rate asked for
   std::uint64_t dropped_frames = 0;  // live: camera frames replaced before they were pulled
   std::uint64_t queue_overflows = 0; // live: non-frame events lost to a full queue (must stay 0)
+  bool ended = false;                 // a recorded source handed out its last event
   std::vector<std::string> problems;  // what was skipped while reading, and why
   std::string error;                  // why the source stopped, if it did
 };
@@ -85,12 +86,17 @@ class EventSource {
 
   // Playback controls, any thread; a source that is not seekable ignores them. A seek makes
   // the following next() return kRestart (from the pose known at that time, or the initial
-  // pose), then the events from the recorded position on.
+  // pose), then the events from the recorded position on: the first is the first event
+  // captured at or after `to`.
   virtual void setPaused(bool /*paused*/) {}
   virtual void setRate(double /*rate*/) {}
   virtual void seek(Stamp /*to*/) {}
   // While paused: release exactly the next event.
   virtual void stepOnce() {}
+  // Hand out the events captured before `until` at once, without pacing and even while
+  // paused, then pace again from there: a consumer re-running the stretch between a
+  // checkpoint and a seek's target. Called after seek().
+  virtual void fastForwardTo(Stamp /*until*/) {}
 };
 
 }  // namespace tankside::core

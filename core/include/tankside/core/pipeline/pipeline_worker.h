@@ -1,81 +1,141 @@
 #pragma once
-// The pipeline on its own worker thread, as the station runs it live (architecture.md,
-// "Threads"): events are submitted from the receiving thread, processed in order, and after
-// each forward frame (and at least every 50 ms of work) an immutable output is published
-// that the GUI picks up whenever it draws.
+// The one wiring of an event source through the pipeline (architecture.md, "The station's
+// spine"), shared by `tankside-cli slam`, `eval`, `deadreckon` and the station.
 //
-// Camera frames are latest-only: a frame still waiting when a newer one of the same camera
-// arrives is dropped and counted. Every other event is kept, in order. `laser.*` and `vo.*`
-// changes in the registry take effect at the next frame; other changes at the next restart.
+//   MissionLogSource / SimulatedTrialSource / VehicleLinkSource  (event_source.h)
+//        -> PipelineWorker: SensorPipeline (perception, SLAM), one event at a time
+//        -> StationState per step (station_state.h) -> latest(), a bounded queue, StateHistory
+//
+// Headless, runToEnd() pulls every event on the calling thread and the caller reads
+// pipeline() at the end. In the station, start() runs the same loop on the worker's thread
+// and publishes an immutable StationState after every forward frame (and, without forward
+// frames, at most every publish_interval_s of log time), after a restart and when a seek's
+// re-run is done. The bounded queue of published states counts what no one took in time.
+//
+// With a registry, the worker reads it as one consistent snapshot whenever its revision
+// moved: `laser.*` and `vo.*` take effect at the next frame, everything else at the next
+// restart, each module on its own: a refused `fastslam.*` value is reported in the state's
+// refusals and leaves live `laser.*` and `vo.*` edits working.
+//
+// A seek (seekable sources) restores the history's last checkpoint at or before the target
+// (a copy of the pipeline), seeks the source there and re-runs the stretch up to the target
+// without pacing, so the state at the target is the one an uninterrupted run gives. A loop
+// range seeks back to its start whenever the run passes its end.
 
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
-#include "tankside/core/camera/camera_model.h"
-#include "tankside/core/laser/laser_scan.h"
-#include "tankside/core/model/snapshot.h"
 #include "tankside/core/params/parameter_registry.h"
+#include "tankside/core/pipeline/event_source.h"
 #include "tankside/core/pipeline/sensor_pipeline.h"
+#include "tankside/core/pipeline/station_state.h"
 
 namespace tankside::core {
 
-struct PipelineOutput {
-  SnapshotPtr snapshot;                       // null before the first publication
-  std::shared_ptr<const LaserScan> laser;     // the last forward frame's segments
-  std::uint64_t dropped_frames = 0;           // frames replaced while waiting
-  std::uint64_t restarts = 0;
-  std::string error;                          // why the worker stopped, if it did
-  std::string refused_settings;               // the last laser/vo change that was refused
+class StateHistory;
+
+struct PipelineWorkerOptions {
+  bool publish = true;                   // build StationStates (the station)
+  std::size_t queue_capacity = 256;      // published states kept for takePublished()
+  double publish_interval_s = 1.0 / 30;  // log time between states without forward frames
+  double checkpoint_interval_s = 5.0;    // log time between checkpoints (with a history)
+  std::chrono::milliseconds poll{20};    // longest wait on the source before looking at requests
 };
 
 class PipelineWorker {
  public:
-  // `registry` must outlive the worker. Throws like sensorPipelineOptionsFrom().
-  PipelineWorker(const ParameterRegistry& registry, const CameraModel& forward_camera, const Pose2& start);
+  using EventObserver = std::function<void(const SensorEvent& event, const SensorPipeline& pipeline)>;
+
+  // `source`, `registry` and `history` (both optional) must outlive the worker. Throws
+  // std::invalid_argument when the pipeline refuses `options`.
+  PipelineWorker(EventSource& source, const SensorPipelineOptions& options, const Pose2& start,
+                 PipelineWorkerOptions worker = {}, const ParameterRegistry* registry = nullptr,
+                 StateHistory* history = nullptr);
   ~PipelineWorker();  // stops and joins
   PipelineWorker(const PipelineWorker&) = delete;
   PipelineWorker& operator=(const PipelineWorker&) = delete;
 
+  // On the calling thread: every event until the source ends (or stop() from another
+  // thread), `on_event` after each one is processed. Throws what the pipeline throws.
+  void runToEnd(const EventObserver& on_event = {});
+  // The pipeline as the last event left it (after runToEnd(), or once stopped).
+  const SensorPipeline& pipeline() const { return *pipeline_; }
+
+  // The same loop on the worker's own thread.
   void start();
   void stop();
 
   // Any thread.
-  void submit(const SensorEvent& event);
-  // Starts afresh from `start` with the registry's current values, after the events already
-  // submitted (a new trial, a new log).
-  void restart(const Pose2& start);
-
-  PipelineOutput latest() const;
-  // Blocks until every event submitted so far has been processed (tests, replay).
-  void waitUntilIdle();
+  StationStatePtr latest() const;
+  std::vector<StationStatePtr> takePublished();
+  PipelineCounters counters() const;
+  std::string error() const;  // why the worker stopped, if it did
+  // Seekable sources only: re-run to `to` from the nearest checkpoint (see above).
+  void seek(Stamp to);
+  // While the source is paused: process events up to and including the next forward frame
+  // (the next event when the source has shown no forward frame).
+  void stepFrame();
+  void setLoop(std::optional<std::pair<Stamp, Stamp>> range);
+  bool catchingUp() const;
 
  private:
-  struct Item {
-    bool restart = false;
-    Pose2 start;
-    SensorEvent event;
-  };
-  void run();
-  void publish(const SensorPipeline& pipeline);
-  SensorPipelineOptions optionsNow() const;
+  void loop(bool until_end, const EventObserver& on_event);
+  void handleRequests();
+  void doSeek(Stamp to);
+  void processEvent(SensorEvent event, const EventObserver& on_event);
+  void restartPipeline(const Pose2& start);
+  void refreshLiveOptions();
+  void publish();
+  bool stopping() const;
 
-  const ParameterRegistry& registry_;
-  CameraModel forward_camera_;
+  EventSource& source_;
+  SourceDescription description_;
+  SensorPipelineOptions options_;  // in force (laser/vo live, slam from the last restart)
+  std::optional<SlamRunOptions> next_slam_;  // accepted for the next restart
   Pose2 start_;
-  std::thread thread_;
-  bool stop_ = false;                  // guarded by mutex_
-  bool busy_ = false;                  // guarded by mutex_
+  PipelineWorkerOptions worker_;
+  const ParameterRegistry* registry_;
+  StateHistory* history_;
+  std::optional<SensorPipeline> pipeline_;
+
+  // Worker thread only.
+  std::uint64_t revision_ = 0;
+  std::shared_ptr<const ForwardFrame> forward_;
+  std::shared_ptr<const LaserScan> laser_;
+  Stamp laser_stamp_;
+  std::shared_ptr<const DownwardFrame> downward_;
+  std::optional<VoFrameResult> vo_;
+  std::optional<Stamp> last_stamp_;
+  std::optional<Stamp> last_checkpoint_;
+  std::optional<Stamp> last_publish_;
+  bool saw_forward_ = false;
+  bool step_pending_ = false;
+  bool catching_up_local_ = false;
+  Stamp target_;
+  int awaiting_restarts_ = 0;
+  bool end_published_ = false;
+
   mutable std::mutex mutex_;
-  std::condition_variable wake_;
-  std::condition_variable idle_;
-  std::deque<Item> queue_;             // guarded by mutex_
-  PipelineOutput output_;              // guarded by mutex_
-  std::uint64_t dropped_frames_ = 0;   // guarded by mutex_
+  std::thread thread_;
+  bool stop_ = false;                                   // guarded by mutex_
+  std::optional<Stamp> seek_request_;                   // guarded by mutex_
+  int step_requests_ = 0;                               // guarded by mutex_
+  std::optional<std::pair<Stamp, Stamp>> loop_;         // guarded by mutex_
+  bool catching_up_ = false;                            // guarded by mutex_
+  StationStatePtr latest_;                              // guarded by mutex_
+  std::deque<StationStatePtr> queue_;                   // guarded by mutex_
+  PipelineCounters counters_;                           // guarded by mutex_
+  std::map<std::string, std::string> refusals_;         // guarded by mutex_
+  std::string error_;                                   // guarded by mutex_
 };
 
 }  // namespace tankside::core

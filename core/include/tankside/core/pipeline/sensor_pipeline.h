@@ -2,9 +2,11 @@
 // The whole pipeline of architecture.md, one event at a time, the same for live, replay and
 // headless: the perception stage (perception_stage.h: rangefinder, visual odometry) feeding
 // the SLAM runner (compass, odometry, sightings, scan corners, EKF or FastSLAM), and a
-// Snapshot of the result on request.
+// Snapshot of the result on request. A copy is an independent checkpoint: continuing it with
+// the same events gives the same numbers, bit for bit, as continuing the original.
 
 #include <cstdint>
+#include <vector>
 
 #include "tankside/core/model/sensor_event.h"
 #include "tankside/core/model/snapshot.h"
@@ -19,6 +21,9 @@ struct SensorPipelineOptions {
   PerceptionOptions perception;
   SlamRunOptions slam;
   bool known_ids = false;  // sightings' ids are the correspondences
+  // More filters fed by the same perception (eval: EKF, FastSLAM and dead reckoning on one
+  // trial); runner(1), runner(2), ... in this order.
+  std::vector<SlamRunOptions> more_filters;
 };
 
 // Every part from the registry (`slam.*`, `laser.*`, `vo.*`, ...); the forward camera is the
@@ -34,17 +39,26 @@ class SensorPipeline {
   // See PerceptionStage::setOptions; the filter keeps its state.
   void setPerceptionOptions(const PerceptionOptions& options) { perception_.setOptions(options); }
 
-  // The current estimate with the last scan and its diagnostics.
+  // What the source dropped so far, for the snapshot's diagnostics.
+  void setDroppedFrames(std::uint64_t dropped) { dropped_frames_ = dropped; }
+
+  // The current estimate of the first filter with the last scan, its lines and corners, the
+  // step's association links and its diagnostics (timings of the last frame and event).
   SnapshotPtr snapshot() const;
 
-  const SlamRunner& runner() const { return runner_; }
+  const SlamRunner& runner(std::size_t filter = 0) const { return runners_.at(filter); }
+  std::size_t filterCount() const { return runners_.size(); }
   const PerceptionStage& perception() const { return perception_; }
+  Stamp lastStamp() const { return last_stamp_; }
+  std::uint64_t steps() const { return steps_; }
 
  private:
   PerceptionStage perception_;
-  SlamRunner runner_;
+  std::vector<SlamRunner> runners_;
   Stamp last_stamp_;
   std::uint64_t steps_ = 0;
+  double last_slam_ms_ = 0.0;
+  std::uint64_t dropped_frames_ = 0;
 };
 
 }  // namespace tankside::core

@@ -11,6 +11,7 @@ class DeadReckoning : public SlamFilter {
   DeadReckoning(const Pose2& initial_pose, const Eigen::Matrix3d& initial_covariance);
 
   const char* name() const override { return "deadreckon"; }
+  std::unique_ptr<SlamFilter> clone() const override { return std::make_unique<DeadReckoning>(*this); }
   void predict(const PoseIncrement& increment) override;
   void predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,
                                   const Eigen::Matrix2d& translation_covariance_m2,

@@ -46,6 +46,7 @@ class EkfSlam : public SlamFilter, private AssociationModel {
           const Eigen::Matrix3d& initial_covariance);
 
   const char* name() const override { return "ekf"; }
+  std::unique_ptr<SlamFilter> clone() const override { return std::make_unique<EkfSlam>(*this); }
   void predict(const PoseIncrement& increment) override;
   void predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,
                                   const Eigen::Matrix2d& translation_covariance_m2,

@@ -2,6 +2,7 @@
 // What every localisation filter offers the pipeline: EKF SLAM, FastSLAM and plain dead
 // reckoning take the same controls and observations and publish the same snapshot.
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,6 +28,9 @@ class SlamFilter {
   virtual ~SlamFilter() = default;
 
   virtual const char* name() const = 0;
+  // An independent copy with the same state: continuing either gives the same numbers as
+  // continuing the other (a checkpoint the station can re-run from after a seek).
+  virtual std::unique_ptr<SlamFilter> clone() const = 0;
   virtual void predict(const PoseIncrement& increment) = 0;
   // Seed eqs. 15-17: the compass heading as the control's rotation.
   virtual void predictWithAbsoluteHeading(const Eigen::Vector2d& translation_m,

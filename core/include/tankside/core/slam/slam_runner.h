@@ -38,6 +38,11 @@ class SlamRunner {
  public:
   // known_ids: use the sightings' ids for association (gated against outliers).
   SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose, bool known_ids);
+  // A copy has a filter of its own (SlamFilter::clone): a checkpoint to re-run from.
+  SlamRunner(const SlamRunner& other);
+  SlamRunner& operator=(const SlamRunner& other);
+  SlamRunner(SlamRunner&&) = default;
+  SlamRunner& operator=(SlamRunner&&) = default;
 
   void process(const SensorEvent& event);
 
@@ -47,6 +52,12 @@ class SlamRunner {
   const SlamRunCounts& counts() const { return counts_; }
   // The last dense scan's match (nullopt before the second dense scan).
   const std::optional<ScanMatch>& lastScanMatch() const { return last_scan_match_; }
+  // The lines and corners of the last scan whose corners were offered to the filter (body
+  // frame), each corner with the landmark it was associated with (-1: new or rejected).
+  const std::vector<LineFeature>& lastLines() const { return last_lines_; }
+  const std::vector<CornerFeature>& lastCorners() const { return last_corners_; }
+  // The pairings of the last observation set (sightings or corners).
+  const std::vector<AssociationLink>& lastLinks() const { return last_links_; }
   // Wall time spent inside the filter's predict and correct calls.
   double filterSeconds() const { return filter_seconds_; }
   // Wall time spent preparing and matching dense scans (not in filterSeconds()).
@@ -82,6 +93,9 @@ class SlamRunner {
   std::optional<ScanMatch> last_scan_match_;
   std::vector<TrajectoryRow> trajectory_;
   std::vector<TruthSample> truth_;
+  std::vector<LineFeature> last_lines_;
+  std::vector<CornerFeature> last_corners_;
+  std::vector<AssociationLink> last_links_;
   SlamRunCounts counts_;
   double filter_seconds_ = 0.0;
   double scan_matching_seconds_ = 0.0;

@@ -19,11 +19,22 @@ struct PreparedFrame {
   int resample_factor = 1;
 };
 
+// A copy that shares no pixels with `frame`.
+PreparedFrame clonePreparedFrame(const PreparedFrame& frame);
+
 // Prepares frame after frame, reusing its own and the frames' buffers, so that a stream of
 // equally sized frames allocates nothing after the first two.
 class FramePreparer {
  public:
   explicit FramePreparer(const VoOptions& options) : options_(options) {}
+  // A copy starts with scratch buffers of its own.
+  FramePreparer(const FramePreparer& other) : options_(other.options_) {}
+  FramePreparer& operator=(const FramePreparer& other) {
+    if (this != &other) *this = FramePreparer(other.options_);
+    return *this;
+  }
+  FramePreparer(FramePreparer&&) = default;
+  FramePreparer& operator=(FramePreparer&&) = default;
 
   // Fills `frame` (keeping its buffers where they fit). Throws std::invalid_argument for an
   // empty, non-8-bit or too small image.

@@ -51,6 +51,12 @@ class VisualOdometryStage {
  public:
   // Throws std::invalid_argument for options that fail check().
   explicit VisualOdometryStage(const VoOptions& options);
+  // A copy owns its own pixels (cv::Mat copies would share them): continuing the copy gives
+  // the numbers continuing the original would.
+  VisualOdometryStage(const VisualOdometryStage& other);
+  VisualOdometryStage& operator=(const VisualOdometryStage& other);
+  VisualOdometryStage(VisualOdometryStage&&) = default;
+  VisualOdometryStage& operator=(VisualOdometryStage&&) = default;
 
   // New options take effect at the next frame; a change of method or resampling restarts
   // from that frame.

@@ -1,0 +1,98 @@
+#pragma once
+// The station's memory of a run (architecture.md, "The station's spine"): the states the
+// pipeline worker published, by time, so that every view can show the state at any time of
+// the log, and checkpoints (copies of the pipeline) from which a seek re-runs quickly.
+//
+// Bounded: pictures are kept only for the newest picture_window_s of log time (older states
+// keep their overlay, estimate and counters, not the camera images); past max_bytes, every
+// other state of the older half is let go (the track stays whole); past max_checkpoints,
+// every other checkpoint. bytes() is the history's own count of what it holds.
+//
+// Thread-safe: the worker adds, the station's views read.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include "tankside/core/pipeline/sensor_pipeline.h"
+#include "tankside/core/pipeline/station_state.h"
+
+namespace tankside::core {
+
+struct StateHistoryOptions {
+  std::size_t max_bytes = std::size_t{512} << 20;
+  double picture_window_s = 10.0;
+  std::size_t max_checkpoints = 720;
+};
+
+class StateHistory {
+ public:
+  struct Checkpoint {
+    Stamp stamp;  // the pipeline before the first event captured at this time
+    std::shared_ptr<const SensorPipeline> pipeline;
+    std::shared_ptr<const ForwardFrame> forward;  // the frames and results it had last
+    std::shared_ptr<const LaserScan> laser;
+    Stamp laser_stamp;
+    std::shared_ptr<const DownwardFrame> downward;
+    std::optional<VoFrameResult> vo;
+  };
+  struct TrackPoint {
+    Stamp stamp;
+    Pose2 estimate;
+    std::optional<Pose2> truth;
+  };
+
+  explicit StateHistory(StateHistoryOptions options = {});
+
+  // In time order; a state earlier than the newest one first drops every later state.
+  void add(StationStatePtr state);
+  void addCheckpoint(Checkpoint checkpoint);
+  std::optional<Checkpoint> checkpointAtOrBefore(Stamp t) const;
+  // Drops the states and checkpoints at or after `t`.
+  void truncateFrom(Stamp t);
+  void clear();
+
+  // The last state at or before `t` (the first one when `t` is earlier); null when empty.
+  StationStatePtr at(Stamp t) const;
+  StationStatePtr newest() const;
+  std::optional<Stamp> firstStamp() const;
+  std::optional<Stamp> lastStamp() const;
+  // The estimated (and true) positions of every state up to `until`.
+  std::vector<TrackPoint> track(Stamp until) const;
+
+  std::size_t size() const;
+  std::size_t checkpointCount() const;
+  std::size_t bytes() const;
+  // Moves on every change, so a view can tell that its drawing is out of date.
+  std::uint64_t revision() const;
+
+ private:
+  struct Entry {
+    StationStatePtr state;
+    std::size_t bytes = 0;          // without the pictures
+    std::size_t picture_bytes = 0;  // the pictures this state was first to hold
+    bool light = false;             // pictures let go
+  };
+  void keepWithinBoundsLocked();
+  void recountLocked();
+
+  StateHistoryOptions options_;
+  mutable std::mutex mutex_;
+  std::vector<Entry> entries_;
+  std::vector<TrackPoint> track_;
+  std::vector<Checkpoint> checkpoints_;
+  std::vector<std::size_t> checkpoint_bytes_;
+  std::size_t light_upto_ = 0;  // entries before this index are light
+  std::size_t bytes_ = 0;
+  std::uint64_t revision_ = 0;
+};
+
+// Estimated memory held by one state (its snapshot, overlay and, when `with_pictures`, its
+// pictures) and by one checkpoint; what StateHistory::bytes() adds up.
+std::size_t stateBytes(const StationState& state, bool with_pictures);
+std::size_t checkpointBytes(const StateHistory::Checkpoint& checkpoint);
+
+}  // namespace tankside::core

@@ -1,0 +1,86 @@
+#include "tankside/core/pipeline/state_history.h"
+
+#include <gtest/gtest.h>
+
+namespace tankside::core {
+namespace {
+
+// A state at `t_s` whose estimate is at x = t_s, with a new 100 x 100 picture when `picture`.
+StationStatePtr stateAt(double t_s, bool picture, std::shared_ptr<const ForwardFrame>& last_frame) {
+  auto s = std::make_shared<StationState>();
+  s->stamp = Stamp::fromSeconds(t_s);
+  auto snapshot = std::make_shared<Snapshot>();
+  snapshot->stamp = s->stamp;
+  snapshot->world_from_body = Pose2(t_s, 0.0, 0.0);
+  s->snapshot = snapshot;
+  if (picture) {
+    auto frame = std::make_shared<ForwardFrame>();
+    frame->header.capture = s->stamp;
+    frame->image_bgr = cv::Mat(100, 100, CV_8UC3, cv::Scalar::all(1));
+    last_frame = frame;
+  }
+  s->forward = last_frame;
+  return s;
+}
+
+TEST(StateHistory, FindsTheStateAtAnyTimeAndLetsOldPicturesGo) {
+  StateHistoryOptions options;
+  options.picture_window_s = 1.0;
+  StateHistory history(options);
+  std::shared_ptr<const ForwardFrame> frame;
+  for (int i = 0; i <= 100; ++i) history.add(stateAt(i * 0.1, i % 2 == 0, frame));
+  EXPECT_EQ(history.size(), 101u);
+  EXPECT_EQ(history.at(Stamp::fromSeconds(5.04))->stamp, Stamp::fromSeconds(5.0));
+  EXPECT_EQ(history.at(Stamp::fromSeconds(-1.0))->stamp, Stamp());  // before the first: the first
+  EXPECT_EQ(history.at(Stamp::fromSeconds(99.0))->stamp, Stamp::fromSeconds(10.0));
+  EXPECT_FALSE(history.at(Stamp::fromSeconds(5.0))->forward);   // older than the window: no picture
+  EXPECT_TRUE(history.at(Stamp::fromSeconds(9.5))->forward);    // the newest second keeps them
+  EXPECT_EQ(history.at(Stamp::fromSeconds(5.0))->snapshot->world_from_body.x(), 5.0);
+  // 6 pictures of 30 000 bytes in the window (9.0, 9.2, ... 10.0), counted once each.
+  EXPECT_GT(history.bytes(), 6u * 30000u);
+  EXPECT_LT(history.bytes(), 7u * 30000u + 101u * 2000u);
+  const auto track = history.track(Stamp::fromSeconds(2.0));
+  ASSERT_EQ(track.size(), 21u);
+  EXPECT_EQ(track.back().estimate.x(), 2.0);
+
+  history.truncateFrom(Stamp::fromSeconds(3.0));
+  EXPECT_EQ(history.lastStamp(), Stamp::fromSeconds(2.9));
+  EXPECT_EQ(history.track(Stamp::fromSeconds(99.0)).size(), 30u);
+  // A state earlier than the newest drops what came after it.
+  history.add(stateAt(1.05, true, frame));
+  EXPECT_EQ(history.lastStamp(), Stamp::fromSeconds(1.05));
+  EXPECT_EQ(history.size(), 12u);
+}
+
+TEST(StateHistory, StaysWithinItsBudget) {
+  StateHistoryOptions options;
+  options.picture_window_s = 0.5;
+  options.max_bytes = 200000;
+  StateHistory history(options);
+  std::shared_ptr<const ForwardFrame> frame;
+  for (int i = 0; i < 2000; ++i) history.add(stateAt(i * 0.01, true, frame));
+  EXPECT_LE(history.bytes(), options.max_bytes);
+  EXPECT_LT(history.size(), 2000u);
+  EXPECT_EQ(history.lastStamp(), Stamp::fromSeconds(19.99));
+  EXPECT_EQ(history.track(Stamp::fromSeconds(99.0)).size(), 2000u);  // the track stays whole
+}
+
+TEST(StateHistory, KeepsCheckpointsInTimeOrder) {
+  StateHistoryOptions options;
+  options.max_checkpoints = 8;
+  StateHistory history(options);
+  for (int i = 0; i < 20; ++i) {
+    StateHistory::Checkpoint c;
+    c.stamp = Stamp::fromSeconds(i);
+    history.addCheckpoint(c);
+  }
+  EXPECT_LE(history.checkpointCount(), 8u);
+  EXPECT_FALSE(history.checkpointAtOrBefore(Stamp::fromSeconds(-0.5)));
+  EXPECT_EQ(history.checkpointAtOrBefore(Stamp::fromSeconds(0.5))->stamp, Stamp());
+  EXPECT_EQ(history.checkpointAtOrBefore(Stamp::fromSeconds(19.5))->stamp, Stamp::fromSeconds(19.0));
+  history.truncateFrom(Stamp::fromSeconds(10.0));
+  EXPECT_LT(history.checkpointAtOrBefore(Stamp::fromSeconds(19.5))->stamp, Stamp::fromSeconds(10.0));
+}
+
+}  // namespace
+}  // namespace tankside::core
