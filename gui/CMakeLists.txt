@@ -8,6 +8,8 @@ add_library(tankside_gui STATIC
   src/display_check.cpp
   src/gui_thread_relay.h
   src/image_conversion.cpp
+  src/laser_overlay.cpp
+  src/laser_overlay.h
   src/log_panel.cpp
   src/log_panel.h
   src/main_window.cpp
@@ -16,7 +18,13 @@ add_library(tankside_gui STATIC
   src/map_view.h
   src/parameter_panel.cpp
   src/parameter_panel.h
+  src/responsiveness_probe.cpp
+  src/responsiveness_probe.h
+  src/station_controller.cpp
+  src/station_controller.h
   src/station_parameters.cpp
+  src/timeline.cpp
+  src/timeline.h
 )
 add_library(tankside::gui ALIAS tankside_gui)
 target_include_directories(tankside_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -7,6 +7,19 @@ namespace tankside::gui {
 CameraView::CameraView(QString title, QWidget* parent) : QWidget(parent), title_(std::move(title)) {
   setAttribute(Qt::WA_OpaquePaintEvent);
   setMinimumSize(160, 120);
+  // Frames that stop coming must turn the picture STALE without any new frame to trigger it.
+  repaint_.setInterval(250);
+  connect(&repaint_, &QTimer::timeout, this, [this] {
+    if (!image_.isNull()) update();
+  });
+  repaint_.start();
+}
+
+void CameraView::setExpectingFrames(bool expecting) {
+  if (expecting == expecting_frames_) return;
+  expecting_frames_ = expecting;
+  if (expecting) received_.start();  // the limit counts from when frames are expected again
+  update();
 }
 
 void CameraView::setFrame(const QImage& image, core::Stamp capture) {
@@ -16,18 +29,21 @@ void CameraView::setFrame(const QImage& image, core::Stamp capture) {
   update();
 }
 
-void CameraView::clearFrame() {
+void CameraView::clearFrame(const QString& why) {
   image_ = QImage();
+  placeholder_ = why;
   update();
 }
 
-void CameraView::setOverlay(std::vector<OverlayMark> marks) {
+void CameraView::setOverlay(std::vector<OverlayMark> marks, std::optional<core::Stamp> computed_from) {
   overlay_ = std::move(marks);
+  overlay_stamp_ = computed_from;
   update();
 }
 
 bool CameraView::isStale() const {
-  return image_.isNull() || !received_.isValid() || received_.elapsed() > stale_after_ms_;
+  if (image_.isNull() || !received_.isValid()) return true;
+  return expecting_frames_ && received_.elapsed() > stale_after_ms_;
 }
 
 void CameraView::paintEvent(QPaintEvent*) {
@@ -36,7 +52,8 @@ void CameraView::paintEvent(QPaintEvent*) {
   p.setRenderHint(QPainter::SmoothPixmapTransform);
   if (image_.isNull()) {
     p.setPen(QColor(150, 155, 165));
-    p.drawText(rect(), Qt::AlignCenter, title_ + "\nno signal");
+    p.drawText(rect().adjusted(8, 8, -8, -8), Qt::AlignCenter | Qt::TextWordWrap,
+               title_ + "\n" + (placeholder_.isEmpty() ? QStringLiteral("no signal") : placeholder_));
     return;
   }
   const QSize fitted = image_.size().scaled(size(), Qt::KeepAspectRatio);
@@ -55,9 +72,11 @@ void CameraView::paintEvent(QPaintEvent*) {
     }
   }
   const bool stale = isStale();
-  const QString caption =
-      title_ + "  t=" + QString::fromStdString(capture_.toString()).left(12) +
-      (stale ? QStringLiteral("  STALE") : QString());
+  QString caption = title_ + "  t=" + QString::fromStdString(capture_.toString()).left(12);
+  if (overlay_stamp_) {
+    caption += "  overlay t=" + QString::fromStdString(overlay_stamp_->toString()).left(12);
+  }
+  if (stale) caption += QStringLiteral("  STALE");
   p.setPen(stale ? QColor(255, 120, 90) : QColor(230, 235, 240));
   p.drawText(target.adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop, caption);
   if (stale) {

@@ -1,8 +1,11 @@
 #pragma once
 // One camera's picture, scaled to fit with its aspect ratio kept, with the frame's stamp and
-// age. With no frame (or a frame older than the stale limit) it says so instead of showing a
-// frozen picture as if it were live.
+// the stamp of the overlay drawn on it (computed from that very picture). With no frame it
+// says so; while frames are expected (live, or a replay playing) a picture older than the
+// stale limit is marked STALE: a timer repaints the view, so the mark appears when frames
+// stop, not only when the next one comes.
 
+#include <optional>
 #include <vector>
 
 #include <QColor>
@@ -10,6 +13,7 @@
 #include <QImage>
 #include <QPointF>
 #include <QString>
+#include <QTimer>
 #include <QWidget>
 
 #include "tankside/core/model/stamp.h"
@@ -31,13 +35,20 @@ class CameraView : public QWidget {
   explicit CameraView(QString title, QWidget* parent = nullptr);
 
   void setFrame(const QImage& image, core::Stamp capture);
-  void clearFrame();
-  // Marks over the current picture, until replaced; an empty list removes them.
-  void setOverlay(std::vector<OverlayMark> marks);
+  // No picture; `why` replaces "no signal" when given.
+  void clearFrame(const QString& why = {});
+  // Marks over the current picture, until replaced; an empty list removes them. `computed_from`
+  // is the capture stamp of the picture they were computed from, shown beside the picture's.
+  void setOverlay(std::vector<OverlayMark> marks, std::optional<core::Stamp> computed_from = std::nullopt);
   std::size_t overlayCount() const { return overlay_.size(); }
+  const std::vector<OverlayMark>& overlay() const { return overlay_; }
+  std::optional<core::Stamp> overlayStamp() const { return overlay_stamp_; }
   bool hasFrame() const { return !image_.isNull(); }
-  // A frame is stale when none newer arrived within this many milliseconds.
+  core::Stamp frameStamp() const { return capture_; }
+  // A frame is stale when none newer arrived within this many milliseconds while frames are
+  // expected.
   void setStaleAfterMs(int ms) { stale_after_ms_ = ms; }
+  void setExpectingFrames(bool expecting);
   bool isStale() const;
 
   QSize sizeHint() const override { return {320, 240}; }
@@ -51,7 +62,11 @@ class CameraView : public QWidget {
   core::Stamp capture_;
   QElapsedTimer received_;
   int stale_after_ms_ = 1000;
+  bool expecting_frames_ = true;
+  QString placeholder_;
   std::vector<OverlayMark> overlay_;
+  std::optional<core::Stamp> overlay_stamp_;
+  QTimer repaint_;
 };
 
 }  // namespace tankside::gui

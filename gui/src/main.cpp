@@ -21,14 +21,14 @@
 #include "tankside/core/params/preset_file.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
-#include "tankside/core/sim/trial_player.h"
 #include "tankside/core/version.h"
 
 namespace {
 
 void describeOptions(QCommandLineParser& parser) {
   parser.setApplicationDescription(
-      "Tankside operator station. With no vehicle given it shows a simulated tank trial.");
+      "Tankside operator station. With a mission log (.mcap or .rblog) it replays it through the\n"
+      "whole pipeline; with nothing given it shows a simulated tank trial.");
   parser.addHelpOption();
   parser.addVersionOption();
   parser.addOption({"params", "Load a parameter preset (YAML) before starting.", "file"});
@@ -43,6 +43,7 @@ void describeOptions(QCommandLineParser& parser) {
   parser.addOption({"no-demo", "Start without the simulated trial."});
   parser.addOption({"screenshot-delay", "Wait this long before --screenshot grabs the window.",
                     "ms", "1500"});
+  parser.addPositionalArgument("log", "A mission log (.mcap) or text log (.rblog) to replay.", "[LOG]");
 }
 
 // Where bundled scenarios are found: beside an installed binary, then the source tree.
@@ -101,9 +102,9 @@ int main(int argc, char** argv) {
     std::cerr << "tankside: " << parser.errorText().toStdString() << " (see tankside --help)\n";
     return 2;
   }
-  if (!parser.positionalArguments().isEmpty()) {
+  if (parser.positionalArguments().size() > 1) {
     std::cerr << "tankside: unexpected argument '"
-              << parser.positionalArguments().front().toStdString() << "' (see tankside --help)\n";
+              << parser.positionalArguments().at(1).toStdString() << "' (see tankside --help)\n";
     return 2;
   }
 
@@ -129,14 +130,17 @@ int main(int argc, char** argv) {
   tankside::gui::MainWindow window(registry, logger, parser.value("settings"));
   window.show();
 
-  if (!parser.isSet("no-demo")) {
+  if (!parser.positionalArguments().isEmpty()) {
+    // A log that cannot be played is said so in the window, which keeps running.
+    window.openLog(parser.positionalArguments().front());
+  } else if (!parser.isSet("no-demo")) {
     const QString name = parser.isSet("scenario") ? parser.value("scenario") : QStringLiteral("paper-room");
     try {
       const auto path = tankside::core::resolveScenario(name.toStdString(), scenarioDirectories());
-      window.startDemo(std::make_unique<tankside::core::TrialPlayer>(
-          tankside::core::loadScenarioFile(path), tankside::core::simOptionsFrom(registry)));
+      window.startDemo(tankside::core::loadScenarioFile(path), tankside::core::simOptionsFrom(registry));
     } catch (const std::exception& e) {
       logger.error("sim", std::string("no simulated trial: ") + e.what());
+      window.showMessage(QString::fromStdString(std::string("no simulated trial: ") + e.what()));
     }
   }
 

@@ -4,22 +4,28 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileDialog>
+#include <QFileInfo>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QSettings>
 #include <QStatusBar>
-#include <QTimer>
+#include <QUrl>
+#include <QVBoxLayout>
 
 #include "camera_view.h"
-#include "image_conversion.h"
 #include "gui_thread_relay.h"
 #include "log_panel.h"
 #include "map_view.h"
 #include "parameter_panel.h"
+#include "responsiveness_probe.h"
+#include "station_controller.h"
 #include "station_parameters.h"
-#include "tankside/core/pipeline/pipeline_worker.h"
-#include "tankside/core/sim/trial_player.h"
+#include "timeline.h"
 #include "tankside/core/version.h"
 
 namespace tankside::gui {
@@ -28,17 +34,14 @@ namespace {
 
 constexpr const char* kGeometryKey = "main_window/geometry";
 constexpr const char* kStateKey = "main_window/state";
+constexpr const char* kRecentKey = "main_window/recent_files";
+constexpr int kMaxRecent = 8;
 // Bumped whenever the set of docks changes, so an old saved state is not applied to a new
 // layout.
-constexpr int kLayoutVersion = 1;
+constexpr int kLayoutVersion = 2;
 
-QDockWidget* makeDock(QMainWindow* window, const QString& title, const QString& object_name,
-                      QWidget* content) {
-  auto* dock = new QDockWidget(title, window);
-  dock->setObjectName(object_name);
-  dock->setWidget(content);
-  dock->setAllowedAreas(Qt::AllDockWidgetAreas);
-  return dock;
+bool isPlayableLog(const QString& path) {
+  return path.endsWith(".mcap", Qt::CaseInsensitive) || path.endsWith(".rblog", Qt::CaseInsensitive);
 }
 
 }  // namespace
@@ -55,12 +58,29 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
   setWindowTitle(QStringLiteral("Tankside %1").arg(QLatin1String(core::kVersion)));
   setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks |
                  QMainWindow::AllowTabbedDocks);
+  setAcceptDrops(true);
 
-  map_ = new MapView(this);
+  auto* centre = new QWidget(this);
+  auto* centre_layout = new QVBoxLayout(centre);
+  centre_layout->setContentsMargins(0, 0, 0, 0);
+  centre_layout->setSpacing(0);
+  message_ = new QLabel(centre);
+  message_->setObjectName("message_bar");
+  message_->setWordWrap(true);
+  message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  message_->setStyleSheet("background: #5a3a14; color: #ffe2b0; padding: 6px;");
+  message_->hide();
+  map_ = new MapView(centre);
   map_->setObjectName("map_view");
-  setCentralWidget(map_);
+  centre_layout->addWidget(message_);
+  centre_layout->addWidget(map_, 1);
+  setCentralWidget(centre);
 
   createDocks();
+  controller_ = new StationController(registry_, logger_,
+                                      StationViews{forward_camera_, downward_camera_, map_, timeline_}, this);
+  connect(controller_, &StationController::problem, this, &MainWindow::showMessage);
+  connect(controller_, &StationController::summaryChanged, this, [this](const QString& s) { source_label_->setText(s); });
   createMenus();
   createStatusBar();
   applyDisplayParameters();
@@ -83,117 +103,51 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
 }
 
 MainWindow::~MainWindow() {
-  stopDemo();
   registry_.removeListener(listener_);
   relay_->detach();
 }
 
-void MainWindow::stopDemo() {
-  // The player feeds the pipeline, so it stops first.
-  if (demo_) demo_->stop();
-  if (pipeline_) pipeline_->stop();
+QString MainWindow::messageText() const { return message_->isVisible() ? message_->text() : QString(); }
+
+void MainWindow::showMessage(const QString& text) {
+  message_->setText(text);
+  message_->setVisible(!text.isEmpty());
+  if (!text.isEmpty()) showStatusProblem(text);
 }
 
-void MainWindow::startDemo(std::unique_ptr<core::TrialPlayer> player) {
-  stopDemo();
-  demo_ = std::move(player);
-  const core::Scenario& scenario = demo_->scenario();
-  forward_camera_model_ = demo_->options().forward.camera();
-  try {
-    pipeline_ = std::make_unique<core::PipelineWorker>(registry_, forward_camera_model_, scenario.start);
-    core::PipelineWorker* worker = pipeline_.get();
-    demo_->setEventSink([worker](const core::SensorEvent& e) { worker->submit(e); });
-    demo_->setLapSink([worker](int, const core::Pose2& start) { worker->restart(start); });
-    pipeline_->start();
-  } catch (const std::exception& e) {
-    pipeline_.reset();
-    logger_.error("pipeline", std::string("the pipeline cannot run with these parameters: ") + e.what());
+bool MainWindow::startDemo(const core::Scenario& scenario, const core::SimOptions& options, double speed) {
+  const QString why = controller_->openSimulation(scenario, options, speed);
+  if (!why.isEmpty()) {
+    logger_.error("sim", why.toStdString());
+    showMessage(why);
+    return false;
   }
-  drawn_snapshot_.reset();
-  drawn_laser_.reset();
-  pipeline_restarts_seen_ = 0;
-  pipeline_error_shown_ = false;
-  map_->clearEstimate();
-  std::vector<std::vector<Eigen::Vector2d>> polygons = {scenario.walls_m};
-  polygons.insert(polygons.end(), scenario.pillars_m.begin(), scenario.pillars_m.end());
-  map_->setTank(polygons);
-  map_->clearTrack();
-  demo_lap_ = 0;
-  demo_error_shown_ = false;
-  if (demo_timer_ == nullptr) {
-    demo_timer_ = new QTimer(this);
-    demo_timer_->setInterval(33);  // about 30 Hz: the cameras' rate
-    connect(demo_timer_, &QTimer::timeout, this, &MainWindow::pollDemo);
-  }
-  demo_->start();
-  demo_timer_->start();
-  logger_.info("station", "simulated trial '" + scenario.name + "' started (no vehicle given)");
+  showMessage({});
+  return true;
 }
 
-void MainWindow::pollDemo() {
-  if (!demo_) return;
-  core::TrialView view = demo_->take();
-  if (!view.error.empty()) {
-    if (!demo_error_shown_) {
-      logger_.error("sim", "simulated trial stopped: " + view.error);
-      demo_error_shown_ = true;
-    }
-    source_label_->setText(tr("simulated trial stopped"));
-    return;
+bool MainWindow::openLog(const QString& path) {
+  showMessage({});
+  const QString why = controller_->openLog(path);
+  if (!why.isEmpty()) {
+    logger_.error("log", why.toStdString());
+    showMessage(why);
+    return false;
   }
-  if (view.lap != demo_lap_) {
-    demo_lap_ = view.lap;
-    map_->clearTrack();
-    map_->clearEstimate();
-    logger_.info("sim", "trial finished; starting lap " + std::to_string(view.lap + 1));
-  }
-  if (view.forward) forward_camera_->setFrame(toQImage(view.forward->image_bgr), view.forward->header.capture);
-  if (view.downward) downward_camera_->setFrame(toQImage(view.downward->image), view.downward->header.capture);
-  if (view.truth) map_->setVehiclePose(*view.truth);
-  map_->appendTrack(view.new_track_m);
-  drawPipeline();
-  source_label_->setText(tr("simulated trial '%1', t = %2 s, lap %3, %4 frames dropped")
-                             .arg(QString::fromStdString(demo_->scenario().name))
-                             .arg(view.sim_time_s, 0, 'f', 1)
-                             .arg(view.lap + 1)
-                             .arg(view.dropped_frames));
+  addRecentFile(QFileInfo(path).absoluteFilePath());
+  setWindowTitle(QStringLiteral("Tankside %1 - %2").arg(QLatin1String(core::kVersion), QFileInfo(path).fileName()));
+  return true;
 }
 
-void MainWindow::drawPipeline() {
-  if (!pipeline_) return;
-  const core::PipelineOutput out = pipeline_->latest();
-  if (!out.error.empty()) {
-    if (!pipeline_error_shown_) {
-      logger_.error("pipeline", "the pipeline stopped: " + out.error);
-      pipeline_error_shown_ = true;
-    }
-    return;
-  }
-  if (out.restarts != pipeline_restarts_seen_) {
-    pipeline_restarts_seen_ = out.restarts;
-    map_->clearEstimate();
-  }
-  if (out.snapshot && out.snapshot != drawn_snapshot_) {
-    drawn_snapshot_ = out.snapshot;
-    map_->setEstimate(*out.snapshot);
-  }
-  if (out.laser && out.laser != drawn_laser_) {
-    drawn_laser_ = out.laser;
-    // Each segment's two lines where the rangefinder found them (undistorted rows at the
-    // segment's centre column), moved back into the distorted picture the view shows: green
-    // for a reading, amber where the segment was refused.
-    std::vector<OverlayMark> marks;
-    for (const core::LaserSegment& s : out.laser->segments) {
-      if (s.separation_px <= 0.0) continue;
-      const QColor colour = s.valid() ? QColor(90, 255, 120) : QColor(255, 180, 60);
-      for (double row : {s.upper_row_px, s.lower_row_px}) {
-        const Eigen::Vector2d pixel = forward_camera_model_.distortPoint(
-            forward_camera_model_.idealPixelToNormalised({s.centre_column_px, row}));
-        marks.push_back({QPointF(pixel.x(), pixel.y()), 8.0, colour});
-      }
-    }
-    forward_camera_->setOverlay(std::move(marks));
-  }
+QDockWidget* MainWindow::addViewDock(const QString& title, const QString& object_name, QWidget* content,
+                                     Qt::DockWidgetArea area) {
+  auto* dock = new QDockWidget(title, this);
+  dock->setObjectName(object_name);
+  dock->setWidget(content);
+  dock->setAllowedAreas(Qt::AllDockWidgetAreas);
+  addDockWidget(area, dock);
+  if (view_menu_ != nullptr) view_menu_->insertAction(view_menu_->actions().value(0), dock->toggleViewAction());
+  return dock;
 }
 
 void MainWindow::createDocks() {
@@ -201,18 +155,16 @@ void MainWindow::createDocks() {
   downward_camera_ = new CameraView(tr("Downward camera"), this);
   parameters_ = new ParameterPanel(registry_, this);
   log_ = new LogPanel(logger_, this);
+  timeline_ = new Timeline(this);
+  timeline_->setObjectName("timeline");
 
-  auto* forward = makeDock(this, tr("Forward camera"), "dock_forward_camera", forward_camera_);
-  auto* downward = makeDock(this, tr("Downward camera"), "dock_downward_camera", downward_camera_);
-  auto* params = makeDock(this, tr("Parameters"), "dock_parameters", parameters_);
-  auto* log = makeDock(this, tr("Log"), "dock_log", log_);
-
-  addDockWidget(Qt::LeftDockWidgetArea, forward);
-  addDockWidget(Qt::LeftDockWidgetArea, downward);
-  addDockWidget(Qt::RightDockWidgetArea, params);
-  addDockWidget(Qt::BottomDockWidgetArea, log);
+  auto* forward = addViewDock(tr("Forward camera"), "dock_forward_camera", forward_camera_, Qt::LeftDockWidgetArea);
+  addViewDock(tr("Downward camera"), "dock_downward_camera", downward_camera_, Qt::LeftDockWidgetArea);
+  auto* params = addViewDock(tr("Parameters"), "dock_parameters", parameters_, Qt::RightDockWidgetArea);
+  auto* timeline = addViewDock(tr("Timeline"), "dock_timeline", timeline_, Qt::BottomDockWidgetArea);
+  auto* log = addViewDock(tr("Log"), "dock_log", log_, Qt::BottomDockWidgetArea);
   resizeDocks({forward, params}, {440, 360}, Qt::Horizontal);
-  resizeDocks({log}, {160}, Qt::Vertical);
+  resizeDocks({timeline, log}, {80, 140}, Qt::Vertical);
 
   connect(parameters_, &ParameterPanel::parameterRefused, this, [this](const QString& reason) {
     logger_.warning("params", reason.toStdString());
@@ -227,15 +179,20 @@ void MainWindow::createDocks() {
 
 void MainWindow::createMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
+  QAction* open = file->addAction(tr("&Open mission log..."), this, &MainWindow::chooseLog);
+  open->setShortcut(QKeySequence::Open);
+  recent_menu_ = file->addMenu(tr("Open &recent"));
+  rebuildRecentMenu();
+  file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
 
-  QMenu* view = menuBar()->addMenu(tr("&View"));
-  for (QDockWidget* dock : findChildren<QDockWidget*>()) view->addAction(dock->toggleViewAction());
-  view->addSeparator();
-  QAction* fit = view->addAction(tr("&Fit map"), map_, &MapView::fitView);
+  view_menu_ = menuBar()->addMenu(tr("&View"));
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) view_menu_->addAction(dock->toggleViewAction());
+  view_menu_->addSeparator();
+  QAction* fit = view_menu_->addAction(tr("&Fit map"), map_, &MapView::fitView);
   fit->setShortcut(Qt::Key_F);
-  QAction* reset = view->addAction(tr("&Reset layout"), this, &MainWindow::resetLayout);
+  QAction* reset = view_menu_->addAction(tr("&Reset layout"), this, &MainWindow::resetLayout);
   reset->setObjectName("action_reset_layout");
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
@@ -248,14 +205,69 @@ void MainWindow::createMenus() {
   });
 }
 
+void MainWindow::chooseLog() {
+  const QString path = QFileDialog::getOpenFileName(this, tr("Open mission log"), QString(),
+                                                    tr("Mission logs (*.mcap *.rblog);;All files (*)"));
+  if (!path.isEmpty()) openLog(path);
+}
+
+QStringList MainWindow::recentFiles() const { return settings_->value(kRecentKey).toStringList(); }
+
+void MainWindow::addRecentFile(const QString& path) {
+  QStringList recent = recentFiles();
+  recent.removeAll(path);
+  recent.prepend(path);
+  while (recent.size() > kMaxRecent) recent.removeLast();
+  settings_->setValue(kRecentKey, recent);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  recent_menu_->clear();
+  const QStringList recent = recentFiles();
+  for (const QString& path : recent) {
+    recent_menu_->addAction(QFileInfo(path).fileName() + "  (" + QFileInfo(path).absolutePath() + ")", this,
+                            [this, path] { openLog(path); });
+  }
+  recent_menu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  for (const QUrl& url : event->mimeData()->urls()) {
+    if (url.isLocalFile() && isPlayableLog(url.toLocalFile())) {
+      event->acceptProposedAction();
+      return;
+    }
+  }
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  for (const QUrl& url : event->mimeData()->urls()) {
+    if (url.isLocalFile()) {
+      openLog(url.toLocalFile());
+      event->acceptProposedAction();
+      return;
+    }
+  }
+}
+
 void MainWindow::createStatusBar() {
   source_label_ = new QLabel(tr("no vehicle connected"), this);
+  probe_label_ = new QLabel(this);
+  probe_label_->setObjectName("responsiveness");
   revision_label_ = new QLabel(tr("parameters rev %1").arg(registry_.revision()), this);
   problem_label_ = new QLabel(this);
   problem_label_->setStyleSheet("color: #e8b04a");
   statusBar()->addWidget(source_label_);
   statusBar()->addWidget(problem_label_, 1);
+  statusBar()->addPermanentWidget(probe_label_);
   statusBar()->addPermanentWidget(revision_label_);
+  ResponsivenessProbe* probe = controller_->probe();
+  connect(probe, &ResponsivenessProbe::updated, this, [this, probe] {
+    probe_label_->setText(tr("GUI stall %1 ms, state age %2 ms")
+                              .arg(probe->recentStallMs(), 0, 'f', 0)
+                              .arg(probe->recentDrawnAgeMs(), 0, 'f', 0));
+  });
 }
 
 void MainWindow::showStatusProblem(const QString& text) { problem_label_->setText(text); }
@@ -285,7 +297,7 @@ void MainWindow::restoreLayout() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  stopDemo();
+  controller_->closeSource();
   saveLayout();
   event->accept();
 }

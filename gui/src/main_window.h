@@ -1,28 +1,29 @@
 #pragma once
-// The station's main window: the map in the centre; camera views, parameters and the log
-// in docks that the user arranges. The arrangement and window geometry persist across runs;
-// View > Reset layout brings back the original one.
+// The station's main window: layout and menus only. The map in the centre; camera views,
+// parameters, the log and the timeline in docks that the user arranges (the arrangement and
+// window geometry persist across runs; View > Reset layout brings back the original one).
+// What is shown comes from the station controller (station_controller.h), which owns the
+// source, the pipeline and the history; a message bar above the map says what went wrong
+// with a log or a setting while the station keeps running.
+//
+// More views are added as docks: addViewDock() puts one in the View menu and the layout.
 
 #include <memory>
 
 #include <QByteArray>
 #include <QMainWindow>
 #include <QString>
+#include <QStringList>
 
-#include "tankside/core/camera/camera_model.h"
-#include "tankside/core/laser/laser_scan.h"
 #include "tankside/core/logging/logger.h"
-#include "tankside/core/model/snapshot.h"
 #include "tankside/core/params/parameter_registry.h"
+#include "tankside/core/sim/scenario.h"
+#include "tankside/core/sim/sim_options.h"
 
+class QDockWidget;
 class QLabel;
+class QMenu;
 class QSettings;
-class QTimer;
-
-namespace tankside::core {
-class PipelineWorker;
-class TrialPlayer;
-}
 
 namespace tankside::gui {
 
@@ -31,12 +32,15 @@ class GuiThreadRelay;
 class LogPanel;
 class MapView;
 class ParameterPanel;
+class StationController;
+class Timeline;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
-  // settings_path: an INI file to keep the layout in; empty for the user's default settings.
+  // settings_path: an INI file to keep the layout and recent files in; empty for the user's
+  // default settings.
   MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
              const QString& settings_path = {}, QWidget* parent = nullptr);
   ~MainWindow() override;
@@ -46,18 +50,28 @@ class MainWindow : public QMainWindow {
   LogPanel* logPanel() const { return log_; }
   CameraView* forwardCamera() const { return forward_camera_; }
   CameraView* downwardCamera() const { return downward_camera_; }
+  Timeline* timeline() const { return timeline_; }
+  StationController* controller() const { return controller_; }
+  QString messageText() const;
+  QStringList recentFiles() const;
 
   void resetLayout();
   void saveLayout();
 
-  // Shows a simulated trial as the vehicle: its cameras, the tank and the true track, and
-  // runs the pipeline on it (rangefinder, visual odometry, SLAM) on a worker thread: the
-  // laser lines found over the forward picture, the estimate, its ellipses, the landmarks
-  // and the particles on the map. The window owns the player and stops it when it closes.
-  void startDemo(std::unique_ptr<core::TrialPlayer> player);
+  // The demo: a simulated trial played as the vehicle, through the whole pipeline.
+  bool startDemo(const core::Scenario& scenario, const core::SimOptions& options, double speed = 1.0);
+  // A mission log (.mcap) or text log (.rblog); a file that cannot be played leaves what runs
+  // now running and says why in the message bar.
+  bool openLog(const QString& path);
+  void showMessage(const QString& text);
+
+  QDockWidget* addViewDock(const QString& title, const QString& object_name, QWidget* content,
+                           Qt::DockWidgetArea area);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
 
  private:
   void createDocks();
@@ -66,9 +80,9 @@ class MainWindow : public QMainWindow {
   void restoreLayout();
   void applyDisplayParameters();
   void showStatusProblem(const QString& text);
-  void pollDemo();
-  void drawPipeline();
-  void stopDemo();
+  void addRecentFile(const QString& path);
+  void rebuildRecentMenu();
+  void chooseLog();
 
   core::ParameterRegistry& registry_;
   core::Logger& logger_;
@@ -76,23 +90,19 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<GuiThreadRelay> relay_;
   int listener_ = 0;
   QByteArray default_state_;
-  std::unique_ptr<core::TrialPlayer> demo_;
-  std::unique_ptr<core::PipelineWorker> pipeline_;
-  core::SnapshotPtr drawn_snapshot_;
-  std::shared_ptr<const core::LaserScan> drawn_laser_;
-  std::uint64_t pipeline_restarts_seen_ = 0;
-  bool pipeline_error_shown_ = false;
-  core::CameraModel forward_camera_model_;
-  QTimer* demo_timer_ = nullptr;
-  int demo_lap_ = 0;
-  bool demo_error_shown_ = false;
 
   MapView* map_ = nullptr;
+  QLabel* message_ = nullptr;
   ParameterPanel* parameters_ = nullptr;
   LogPanel* log_ = nullptr;
   CameraView* forward_camera_ = nullptr;
   CameraView* downward_camera_ = nullptr;
+  Timeline* timeline_ = nullptr;
+  StationController* controller_ = nullptr;
+  QMenu* view_menu_ = nullptr;
+  QMenu* recent_menu_ = nullptr;
   QLabel* source_label_ = nullptr;
+  QLabel* probe_label_ = nullptr;
   QLabel* revision_label_ = nullptr;
   QLabel* problem_label_ = nullptr;
 };

@@ -120,6 +120,7 @@ class MapView::Internals {
   vtkSmartPointer<vtkActor> tentative = makeLineActor(kTentative, 1.0f);
   vtkSmartPointer<vtkActor> particles = makeLineActor(kParticle, 1.0f);
   std::vector<Eigen::Vector2d> estimate_points;
+  std::optional<core::Pose2> drawn_estimate;
   std::size_t landmark_count = 0;
   std::size_t particle_count = 0;
   std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> tank_bounds;  // min, max corners
@@ -302,10 +303,9 @@ void MapView::setVehiclePose(const core::Pose2& world_from_body) {
   internals_->render();
 }
 
-void MapView::appendTrack(const std::vector<Eigen::Vector2d>& points_m) {
-  if (points_m.empty()) return;
+void MapView::setTrack(const std::vector<Eigen::Vector2d>& points_m) {
   auto& track = internals_->track_points;
-  track.insert(track.end(), points_m.begin(), points_m.end());
+  track = points_m;
   vtkNew<vtkPoints> points;
   vtkNew<vtkCellArray> lines;
   for (std::size_t i = 1; i < track.size(); ++i) {
@@ -329,22 +329,13 @@ void MapView::setEstimate(const core::Snapshot& snapshot) {
     addSegment(points, lines, right.x(), right.y(), nose.x(), nose.y(), 0.06);
     Internals::setLines(in.estimate, points, lines);
     in.estimate->SetVisibility(1);
+    in.drawn_estimate = pose;
   }
   {
     vtkNew<vtkPoints> points;
     vtkNew<vtkCellArray> lines;
     addEllipse(points, lines, pose.translation(), snapshot.pose_covariance.topLeftCorner<2, 2>(), 0.06);
     Internals::setLines(in.pose_ellipse, points, lines);
-  }
-  auto& track = in.estimate_points;
-  if (track.empty() || (track.back() - pose.translation()).norm() > 0.01) track.push_back(pose.translation());
-  {
-    vtkNew<vtkPoints> points;
-    vtkNew<vtkCellArray> lines;
-    for (std::size_t i = 1; i < track.size(); ++i) {
-      addSegment(points, lines, track[i - 1].x(), track[i - 1].y(), track[i].x(), track[i].y(), 0.05);
-    }
-    Internals::setLines(in.estimate_track, points, lines);
   }
   {
     vtkNew<vtkPoints> permanent_points;
@@ -382,9 +373,25 @@ void MapView::setEstimate(const core::Snapshot& snapshot) {
   in.render();
 }
 
+void MapView::setEstimatedTrack(const std::vector<Eigen::Vector2d>& points_m) {
+  Internals& in = *internals_;
+  in.estimate_points = points_m;
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  const auto& track = in.estimate_points;
+  for (std::size_t i = 1; i < track.size(); ++i) {
+    addSegment(points, lines, track[i - 1].x(), track[i - 1].y(), track[i].x(), track[i].y(), 0.05);
+  }
+  Internals::setLines(in.estimate_track, points, lines);
+  in.render();
+}
+
+std::optional<core::Pose2> MapView::drawnEstimate() const { return internals_->drawn_estimate; }
+
 void MapView::clearEstimate() {
   Internals& in = *internals_;
   in.estimate_points.clear();
+  in.drawn_estimate.reset();
   in.landmark_count = 0;
   in.particle_count = 0;
   for (vtkActor* a : {in.estimate_track.Get(), in.pose_ellipse.Get(), in.landmarks.Get(), in.tentative.Get(),
@@ -400,14 +407,6 @@ void MapView::clearEstimate() {
 std::size_t MapView::estimateTrackLength() const { return internals_->estimate_points.size(); }
 std::size_t MapView::drawnLandmarks() const { return internals_->landmark_count; }
 std::size_t MapView::drawnParticles() const { return internals_->particle_count; }
-
-void MapView::clearTrack() {
-  internals_->track_points.clear();
-  vtkNew<vtkPoints> points;
-  vtkNew<vtkCellArray> lines;
-  Internals::setLines(internals_->track, points, lines);
-  internals_->render();
-}
 
 std::size_t MapView::trackLength() const { return internals_->track_points.size(); }
 

@@ -4,6 +4,7 @@
 // header reaches the rest of the station.
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -29,18 +30,21 @@ class MapView : public QWidget {
 
   // The tank: closed outer wall and pillar polygons, world frame, metres.
   void setTank(const std::vector<std::vector<Eigen::Vector2d>>& polygons_m);
-  // The vehicle marker (a triangle pointing along +x of the body) and its track.
+  // The true vehicle marker (a triangle pointing along +x of the body) and its track up to
+  // the time shown (the station takes it from its history: the view keeps none).
   void setVehiclePose(const core::Pose2& world_from_body);
-  void appendTrack(const std::vector<Eigen::Vector2d>& points_m);
-  void clearTrack();
+  void setTrack(const std::vector<Eigen::Vector2d>& points_m);
   std::size_t trackLength() const;
 
-  // The pipeline's estimate: the estimated vehicle and its track, the pose's 2-sigma ellipse,
-  // each landmark with its 2-sigma ellipse (permanent ones bright, tentative ones dim) and,
-  // for FastSLAM, the particle cloud.
+  // The pipeline's estimate: the estimated vehicle, the pose's 2-sigma ellipse, each landmark
+  // with its 2-sigma ellipse (permanent ones bright, tentative ones dim), for FastSLAM the
+  // particle cloud; and the estimated track up to the time shown, given apart.
   void setEstimate(const core::Snapshot& snapshot);
+  void setEstimatedTrack(const std::vector<Eigen::Vector2d>& points_m);
   void clearEstimate();
   std::size_t estimateTrackLength() const;
+  // The estimated pose drawn now, if any.
+  std::optional<core::Pose2> drawnEstimate() const;
   std::size_t drawnLandmarks() const;
   std::size_t drawnParticles() const;
 

@@ -16,7 +16,6 @@
 #include "tankside/core/params/core_parameters.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
-#include "tankside/core/sim/trial_player.h"
 
 namespace tankside::gui {
 namespace {
@@ -147,14 +146,12 @@ TEST_F(MainWindowTest, CorruptSavedLayoutFallsBackToTheDefault) {
 
 TEST_F(MainWindowTest, ShowsASimulatedTrialWhenNoVehicleIsGiven) {
   registry_.set("sim.floor.texel_m", 0.002);  // a coarser floor keeps the set-up quick
-  auto player = std::make_unique<core::TrialPlayer>(
-      core::loadScenarioFile(TANKSIDE_SOURCE_DIR "/resources/scenarios/paper-room.yaml"),
-      core::simOptionsFrom(registry_));
   MainWindow window(registry_, logger_, settingsPath());
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
   const QImage empty_map = window.mapView()->grabRendered();
-  window.startDemo(std::move(player));
+  ASSERT_TRUE(window.startDemo(core::loadScenarioFile(TANKSIDE_SOURCE_DIR "/resources/scenarios/paper-room.yaml"),
+                               core::simOptionsFrom(registry_)));
   ASSERT_TRUE(waitFor([&] {
     return window.forwardCamera()->hasFrame() && window.downwardCamera()->hasFrame() &&
            window.mapView()->trackLength() >= 3;
@@ -182,13 +179,11 @@ TEST_F(MainWindowTest, ShowsASimulatedTrialWhenNoVehicleIsGiven) {
 
 TEST_F(MainWindowTest, RunsThePipelineOnTheDemoAndDrawsItsEstimate) {
   registry_.set("sim.floor.texel_m", 0.002);
-  auto player = std::make_unique<core::TrialPlayer>(
-      core::loadScenarioFile(TANKSIDE_SOURCE_DIR "/resources/scenarios/paper-room.yaml"),
-      core::simOptionsFrom(registry_), 2.0);
   MainWindow window(registry_, logger_, settingsPath());
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  window.startDemo(std::move(player));
+  ASSERT_TRUE(window.startDemo(core::loadScenarioFile(TANKSIDE_SOURCE_DIR "/resources/scenarios/paper-room.yaml"),
+                               core::simOptionsFrom(registry_), 2.0));
   // The estimate moves along with the vehicle, the first corner becomes a landmark, and the
   // forward view marks the laser lines the rangefinder found.
   ASSERT_TRUE(waitFor([&] {

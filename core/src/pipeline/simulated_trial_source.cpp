@@ -12,11 +12,6 @@ bool isFrame(const SensorEvent& event) {
   return std::holds_alternative<ForwardFrame>(event) || std::holds_alternative<DownwardFrame>(event);
 }
 
-bool sameCamera(const SensorEvent& a, const SensorEvent& b) {
-  return (std::holds_alternative<ForwardFrame>(a) && std::holds_alternative<ForwardFrame>(b)) ||
-         (std::holds_alternative<DownwardFrame>(a) && std::holds_alternative<DownwardFrame>(b));
-}
-
 }  // namespace
 
 SimulatedTrialSource::SimulatedTrialSource(Scenario scenario, SimOptions sim, SimulatedTrialSourceOptions options)
@@ -67,26 +62,25 @@ void SimulatedTrialSource::push(Queued item) {
   {
     const std::lock_guard lock(mutex_);
     if (!item.restart && isFrame(item.event)) {
-      const auto older = std::find_if(queue_.begin(), queue_.end(), [&](const Queued& q) {
-        return !q.restart && sameCamera(q.event, item.event);
-      });
-      if (older != queue_.end()) {
-        queue_.erase(older);
-        ++status_.dropped_frames;
-      }
-    } else if (!item.restart) {
-      if (waiting_non_frames_ >= options_.queue_capacity) {
-        const auto oldest = std::find_if(queue_.begin(), queue_.end(),
-                                         [](const Queued& q) { return !q.restart && !isFrame(q.event); });
+      std::optional<SensorEvent>& mailbox =
+          std::holds_alternative<ForwardFrame>(item.event) ? forward_mailbox_ : downward_mailbox_;
+      if (mailbox) ++status_.dropped_frames;
+      mailbox = std::move(item.event);
+    } else {
+      if (item.restart) {
+        // Frames of the lap that ended are of no use to the next one.
+        status_.dropped_frames += (forward_mailbox_ ? 1 : 0) + (downward_mailbox_ ? 1 : 0);
+        forward_mailbox_.reset();
+        downward_mailbox_.reset();
+      } else if (queue_.size() >= options_.queue_capacity) {
+        const auto oldest = std::find_if(queue_.begin(), queue_.end(), [](const Queued& q) { return !q.restart; });
         if (oldest != queue_.end()) {
           queue_.erase(oldest);
-          --waiting_non_frames_;
           ++status_.queue_overflows;
         }
       }
-      ++waiting_non_frames_;
+      queue_.push_back(std::move(item));
     }
-    queue_.push_back(std::move(item));
   }
   wake_.notify_all();
 }
@@ -110,7 +104,16 @@ void SimulatedTrialSource::run() {
         }
         const double elapsed_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
         const Stamp target = Stamp::fromSeconds(std::min(elapsed_s * options_.speed, trial.end().seconds()));
-        for (TrialEvent& e : trial.runUntil(target)) push({false, std::move(e.event)});
+        // One event at a time up to the wall clock, so that a stop is heard between frames.
+        while (trial.now() < target) {
+          {
+            const std::lock_guard lock(mutex_);
+            if (stop_) return;
+          }
+          auto e = trial.next();
+          if (!e) break;
+          push({false, std::move(e->event)});
+        }
       }
       ++sim.seed;  // the next lap differs
     }
@@ -140,20 +143,41 @@ SourceItem SimulatedTrialSource::next(std::chrono::milliseconds timeout) {
     return item;
   }
   std::unique_lock lock(mutex_);
-  wake_.wait_for(lock, timeout, [this] { return !queue_.empty() || interrupted_ || stop_ || !status_.error.empty(); });
+  const auto waiting = [this] { return !queue_.empty() || forward_mailbox_ || downward_mailbox_; };
+  wake_.wait_for(lock, timeout, [&] { return waiting() || interrupted_ || stop_ || !status_.error.empty(); });
   interrupted_ = false;
-  if (queue_.empty()) return item;
-  Queued q = std::move(queue_.front());
-  queue_.pop_front();
-  if (q.restart) {
-    item.kind = SourceItem::Kind::kRestart;
-    item.restart_pose = scenario_.start;
-    return item;
+  if (!waiting()) return item;
+  // A lap's end goes out in its place; until it has, the mailboxes hold the next lap's frames.
+  const bool restart_waiting =
+      std::any_of(queue_.begin(), queue_.end(), [](const Queued& q) { return q.restart; });
+  std::optional<SensorEvent>* earliest = nullptr;
+  std::optional<Stamp> earliest_t;
+  if (!queue_.empty() && !queue_.front().restart) earliest_t = headerOf(queue_.front().event).capture;
+  if (!restart_waiting) {
+    for (std::optional<SensorEvent>* mailbox : {&forward_mailbox_, &downward_mailbox_}) {
+      if (!*mailbox) continue;
+      const Stamp t = headerOf(**mailbox).capture;
+      if (!earliest_t || t < *earliest_t) {
+        earliest_t = t;
+        earliest = mailbox;
+      }
+    }
   }
-  if (!isFrame(q.event)) --waiting_non_frames_;
-  status_.time = headerOf(q.event).capture;
+  if (earliest != nullptr) {
+    item.event = std::move(**earliest);
+    earliest->reset();
+  } else {
+    Queued q = std::move(queue_.front());
+    queue_.pop_front();
+    if (q.restart) {
+      item.kind = SourceItem::Kind::kRestart;
+      item.restart_pose = scenario_.start;
+      return item;
+    }
+    item.event = std::move(q.event);
+  }
+  status_.time = headerOf(*item.event).capture;
   item.kind = SourceItem::Kind::kEvent;
-  item.event = std::move(q.event);
   return item;
 }
 

@@ -120,11 +120,8 @@ void StateHistory::recountLocked() {
 }
 
 void StateHistory::keepWithinBoundsLocked() {
-  if (entries_.empty()) return;
-  const Stamp newest = entries_.back().state->stamp;
-  const auto window_ns = static_cast<std::int64_t>(options_.picture_window_s * 1e9);
   bool changed = false;
-  while (light_upto_ < entries_.size() && newest - entries_[light_upto_].state->stamp > window_ns) {
+  const auto lightenNext = [this] {
     Entry& e = entries_[light_upto_];
     if (!e.light) {
       e.state = lightened(*e.state);
@@ -133,6 +130,13 @@ void StateHistory::keepWithinBoundsLocked() {
       e.picture_bytes = 0;
     }
     ++light_upto_;
+  };
+  if (!entries_.empty()) {
+    const Stamp newest = entries_.back().state->stamp;
+    const auto window_ns = static_cast<std::int64_t>(options_.picture_window_s * 1e9);
+    while (light_upto_ < entries_.size() && newest - entries_[light_upto_].state->stamp > window_ns) lightenNext();
+    // Over the budget, pictures go first (the newest state keeps its own).
+    while (bytes_ > options_.max_bytes && light_upto_ + 1 < entries_.size()) lightenNext();
   }
   if (checkpoints_.size() > options_.max_checkpoints && checkpoints_.size() > 2) {
     std::vector<Checkpoint> kept;

@@ -1,5 +1,6 @@
 #include "tankside/core/pipeline/pipeline_worker.h"
 
+#include <algorithm>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -93,7 +94,8 @@ TEST(PipelineWorker, TheQueueOfStatesIsBoundedAndCountsWhatNoOneTook) {
   const PipelineCounters counters = worker.counters();
   const std::vector<StationStatePtr> kept = worker.takePublished();
   EXPECT_EQ(kept.size(), 5u);
-  EXPECT_EQ(counters.states_overflowed + 5, counters.forward_frames + 1);  // one per frame, the end's
+  // One per forward frame, one after the first event and one at the end.
+  EXPECT_EQ(counters.states_overflowed + 5, counters.forward_frames + 2);
 }
 
 TEST(PipelineWorker, ARefusedFilterSettingLeavesLiveLaserEditsWorking) {
@@ -113,13 +115,15 @@ TEST(PipelineWorker, ARefusedFilterSettingLeavesLiveLaserEditsWorking) {
   ASSERT_TRUE(refused);
   EXPECT_NE(refused->refusals.at("slam").find("motion_noise_dof"), std::string::npos) << refused->refusals.at("slam");
   EXPECT_EQ(refused->refusals.count("laser"), 0u);
-  // Walls nearer than 0.3 m only: every segment of the room's walls is refused from now on.
-  registry.set("laser.max_depth_m", 0.3);
+  // Nothing beyond 0.5 m (the nearest wall is over 0.5 m away): no reading is valid from now on.
+  registry.set("laser.max_depth_m", 0.5);
   ASSERT_TRUE(waitFor(worker, [](const StationState& s) {
-    return s.forward && s.laser && s.laser->validCount() == 0 && s.refusals.count("slam") > 0;
+    const auto& readings = s.snapshot->scan.readings;
+    return s.forward && !readings.empty() && s.refusals.count("slam") > 0 &&
+           std::none_of(readings.begin(), readings.end(), [](const RangeReading& r) { return r.valid; });
   }));
   // A pair that does not fit together is refused for the laser alone.
-  registry.set("laser.min_depth_m", 0.5);
+  registry.set("laser.min_depth_m", 0.6);
   const StationStatePtr both = waitFor(worker, [](const StationState& s) { return s.refusals.count("laser") > 0; });
   ASSERT_TRUE(both);
   EXPECT_EQ(both->refusals.count("vo"), 0u);
@@ -142,6 +146,7 @@ TEST(PipelineWorker, ASeekReRunsFromACheckpointToTheNumbersOfAnUninterruptedRun)
   PipelineWorker cli(*headless_source, options, start, headless);
   cli.runToEnd();
   const Pose2 final_pose = cli.pipeline().runner().filter().pose();
+  const std::uint64_t events = cli.pipeline().steps();
 
   // The station's way: on a thread, into a history with a checkpoint every second.
   auto source = MissionLogSource::open(path, unpaced);
@@ -150,7 +155,7 @@ TEST(PipelineWorker, ASeekReRunsFromACheckpointToTheNumbersOfAnUninterruptedRun)
   station.checkpoint_interval_s = 1.0;
   PipelineWorker worker(*source, options, start, station, nullptr, &history);
   worker.start();
-  ASSERT_TRUE(waitFor(worker, [&](const StationState& s) { return source->status().ended && s.stamp.seconds() > 7.9; }));
+  ASSERT_TRUE(waitFor(worker, [&](const StationState& s) { return s.step == events; }));
   EXPECT_EQ(worker.latest()->snapshot->world_from_body.translation(), final_pose.translation());
   EXPECT_EQ(worker.latest()->snapshot->world_from_body.theta(), final_pose.theta());
   EXPECT_GE(history.checkpointCount(), 7u);
@@ -159,7 +164,7 @@ TEST(PipelineWorker, ASeekReRunsFromACheckpointToTheNumbersOfAnUninterruptedRun)
 
   worker.seek(Stamp::fromSeconds(4.5));
   ASSERT_TRUE(waitFor(worker, [&](const StationState& s) {
-    return worker.counters().seeks == 1 && !worker.catchingUp() && source->status().ended && s.stamp.seconds() > 7.9;
+    return worker.counters().seeks == 1 && !worker.catchingUp() && s.step == events;
   }));
   const StationStatePtr again = history.at(Stamp::fromSeconds(4.5));
   ASSERT_TRUE(again);

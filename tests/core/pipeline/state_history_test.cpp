@@ -55,7 +55,7 @@ TEST(StateHistory, FindsTheStateAtAnyTimeAndLetsOldPicturesGo) {
 TEST(StateHistory, StaysWithinItsBudget) {
   StateHistoryOptions options;
   options.picture_window_s = 0.5;
-  options.max_bytes = 200000;
+  options.max_bytes = 400000;  // the whole track (2000 points) takes about 150 kB of it
   StateHistory history(options);
   std::shared_ptr<const ForwardFrame> frame;
   for (int i = 0; i < 2000; ++i) history.add(stateAt(i * 0.01, true, frame));

@@ -2,9 +2,11 @@
 // The simulated tank trial as an EventSource (event_source.h).
 //
 // Real time (the station's demo): the trial runs on its own thread at the wall clock's pace,
-// as a vehicle would, whether or not the consumer keeps up: a camera frame replaced by a newer
-// one of the same camera before it was pulled is dropped and counted; every other event is
-// kept, in order, in a bounded queue whose overflow is counted. When the trial ends it starts
+// as a vehicle would, whether or not the consumer keeps up. Each camera has a latest-only
+// mailbox: a frame replaced by a newer one of the same camera before it was pulled is dropped
+// and counted; every other event is kept, in order, in a bounded queue whose overflow is
+// counted. next() hands out whichever is earliest in capture time, so the order is kept and a
+// waiting frame goes out as soon as the events before it have. When the trial ends it starts
 // again with the next seed (a kRestart from the scenario's start pose), so the demo keeps
 // running.
 //
@@ -16,6 +18,7 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "tankside/core/pipeline/event_source.h"
@@ -63,8 +66,9 @@ class SimulatedTrialSource : public EventSource {
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  std::deque<Queued> queue_;  // guarded by mutex_
-  std::size_t waiting_non_frames_ = 0;
+  std::deque<Queued> queue_;  // guarded by mutex_: every event but frames, and laps
+  std::optional<SensorEvent> forward_mailbox_;   // guarded by mutex_
+  std::optional<SensorEvent> downward_mailbox_;  // guarded by mutex_
   SourceStatus status_;       // guarded by mutex_
   int lap_ = 0;               // guarded by mutex_
   bool stop_ = false;         // guarded by mutex_

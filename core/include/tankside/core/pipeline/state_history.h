@@ -4,9 +4,10 @@
 // the log, and checkpoints (copies of the pipeline) from which a seek re-runs quickly.
 //
 // Bounded: pictures are kept only for the newest picture_window_s of log time (older states
-// keep their overlay, estimate and counters, not the camera images); past max_bytes, every
-// other state of the older half is let go (the track stays whole); past max_checkpoints,
-// every other checkpoint. bytes() is the history's own count of what it holds.
+// keep their overlay, estimate and counters, not the camera images); past max_bytes, older
+// pictures go first, then every other state without pictures (the track stays whole); past
+// max_checkpoints, every other checkpoint. bytes() is the history's own count of what it
+// holds.
 //
 // Thread-safe: the worker adds, the station's views read.
 

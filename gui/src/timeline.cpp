@@ -1,0 +1,211 @@
+#include "timeline.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+namespace tankside::gui {
+
+namespace {
+
+constexpr double kRates[] = {0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 10.0};
+constexpr int kMargin = 8;
+
+QString timeText(core::Stamp t) { return QString::number(t.seconds(), 'f', 2) + " s"; }
+
+}  // namespace
+
+TimelineBar::TimelineBar(QWidget* parent) : QWidget(parent) {
+  setMouseTracking(false);
+  setCursor(Qt::PointingHandCursor);
+}
+
+double TimelineBar::xOf(core::Stamp t) const {
+  if (!first || !last || *last <= *first) return kMargin;
+  const double f = core::nanosecondsToSeconds(t - *first) / core::nanosecondsToSeconds(*last - *first);
+  return kMargin + std::clamp(f, 0.0, 1.0) * (width() - 2 * kMargin);
+}
+
+core::Stamp TimelineBar::timeAt(double x) const {
+  if (!first || !last || *last <= *first) return first.value_or(core::Stamp());
+  const double f = std::clamp((x - kMargin) / std::max(1, width() - 2 * kMargin), 0.0, 1.0);
+  return *first + static_cast<std::int64_t>(std::llround(f * static_cast<double>(*last - *first)));
+}
+
+void TimelineBar::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  const int mid = height() / 2;
+  const QRectF track(kMargin, mid - 4, width() - 2 * kMargin, 8);
+  p.fillRect(rect(), QColor(28, 31, 38));
+  p.fillRect(track, QColor(60, 66, 78));
+  if (processed) {
+    p.fillRect(QRectF(track.left(), track.top(), xOf(*processed) - track.left(), track.height()), QColor(70, 120, 170));
+  }
+  if (loop) {
+    const double a = xOf(loop->first);
+    const double b = xOf(loop->second);
+    p.fillRect(QRectF(a, track.top() - 5, b - a, 3), QColor(240, 200, 80));
+    p.fillRect(QRectF(a, track.bottom() + 2, b - a, 3), QColor(240, 200, 80));
+  }
+  p.setPen(QPen(QColor(120, 220, 255), 2));
+  for (const TimelineBookmark& b : bookmarks) {
+    const double x = xOf(b.time);
+    const QPointF tri[3] = {{x, track.top() - 2}, {x - 5, 2.0}, {x + 5, 2.0}};
+    p.setBrush(QColor(120, 220, 255));
+    p.drawPolygon(tri, 3);
+  }
+  const double x = xOf(cursor);
+  p.setPen(QPen(QColor(255, 255, 255), 2));
+  p.drawLine(QPointF(x, 3), QPointF(x, height() - 3));
+  p.setBrush(QColor(255, 255, 255));
+  p.drawEllipse(QPointF(x, mid), 5, 5);
+}
+
+void TimelineBar::mousePressEvent(QMouseEvent* event) {
+  if (event->button() != Qt::LeftButton || !first) return;
+  dragging = true;
+  cursor = timeAt(event->pos().x());
+  update();
+  emit scrubbed(cursor);
+}
+
+void TimelineBar::mouseMoveEvent(QMouseEvent* event) {
+  if (!dragging) return;
+  cursor = timeAt(event->pos().x());
+  update();
+  emit scrubbed(cursor);
+}
+
+void TimelineBar::mouseReleaseEvent(QMouseEvent* event) {
+  if (!dragging || event->button() != Qt::LeftButton) return;
+  dragging = false;
+  cursor = timeAt(event->pos().x());
+  update();
+  emit released(cursor);
+}
+
+Timeline::Timeline(QWidget* parent) : QWidget(parent) {
+  bar_ = new TimelineBar(this);
+  bar_->setObjectName("timeline_bar");
+  play_ = new QPushButton(tr("Play"), this);
+  play_->setObjectName("timeline_play");
+  play_->setShortcut(Qt::Key_Space);
+  step_ = new QPushButton(tr("Step"), this);
+  step_->setObjectName("timeline_step");
+  step_->setToolTip(tr("Process up to the next forward frame (while paused)"));
+  rate_ = new QComboBox(this);
+  rate_->setObjectName("timeline_rate");
+  for (double r : kRates) rate_->addItem(QString::number(r) + "x", r);
+  rate_->setCurrentIndex(3);
+  loop_in_ = new QPushButton(tr("Loop from"), this);
+  loop_out_ = new QPushButton(tr("Loop to"), this);
+  loop_clear_ = new QPushButton(tr("No loop"), this);
+  live_ = new QPushButton(tr("Live"), this);
+  time_ = new QLabel(this);
+  time_->setMinimumWidth(150);
+  status_ = new QLabel(this);
+  status_->setStyleSheet("color: #e8b04a");
+
+  auto* buttons = new QHBoxLayout();
+  buttons->setContentsMargins(0, 0, 0, 0);
+  for (QWidget* w : std::initializer_list<QWidget*>{play_, step_, rate_, loop_in_, loop_out_, loop_clear_, live_}) {
+    buttons->addWidget(w);
+  }
+  buttons->addWidget(time_);
+  buttons->addWidget(status_, 1);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 2, 4, 2);
+  layout->setSpacing(2);
+  layout->addWidget(bar_);
+  layout->addLayout(buttons);
+
+  connect(play_, &QPushButton::clicked, this, &Timeline::playToggled);
+  connect(step_, &QPushButton::clicked, this, &Timeline::stepRequested);
+  connect(live_, &QPushButton::clicked, this, &Timeline::liveRequested);
+  connect(rate_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+          [this](int i) { emit rateChanged(rate_->itemData(i).toDouble()); });
+  connect(bar_, &TimelineBar::scrubbed, this, [this](core::Stamp t) {
+    time_->setText(timeText(t));
+    emit scrubbed(t);
+  });
+  connect(bar_, &TimelineBar::released, this, [this](core::Stamp t) {
+    time_->setText(timeText(t));
+    emit seekRequested(t);
+  });
+  connect(loop_in_, &QPushButton::clicked, this, [this] {
+    loop_in_time_ = bar_->cursor;
+    if (bar_->loop) {
+      setLoop(std::make_pair(*loop_in_time_, std::max(*loop_in_time_, bar_->loop->second)));
+      emit loopChanged(bar_->loop);
+    }
+  });
+  connect(loop_out_, &QPushButton::clicked, this, [this] {
+    const core::Stamp from = loop_in_time_.value_or(bar_->first.value_or(core::Stamp()));
+    setLoop(std::make_pair(std::min(from, bar_->cursor), std::max(from, bar_->cursor)));
+    emit loopChanged(bar_->loop);
+  });
+  connect(loop_clear_, &QPushButton::clicked, this, [this] {
+    loop_in_time_.reset();
+    setLoop(std::nullopt);
+    emit loopChanged(std::nullopt);
+  });
+  setLive(false);
+}
+
+void Timeline::setSpan(std::optional<core::Stamp> first, std::optional<core::Stamp> last) {
+  bar_->first = first;
+  bar_->last = last;
+  bar_->update();
+}
+
+void Timeline::setProcessed(std::optional<core::Stamp> upto) {
+  bar_->processed = upto;
+  bar_->update();
+}
+
+void Timeline::setCursor(core::Stamp t) {
+  if (bar_->dragging) return;
+  bar_->cursor = t;
+  time_->setText(timeText(t) + (bar_->last ? " / " + timeText(*bar_->last) : QString()));
+  bar_->update();
+}
+
+void Timeline::setPlaying(bool playing) { play_->setText(playing ? tr("Pause") : tr("Play")); }
+
+void Timeline::setLive(bool live) {
+  rate_->setEnabled(!live);
+  step_->setEnabled(!live);
+  loop_in_->setEnabled(!live);
+  loop_out_->setEnabled(!live);
+  loop_clear_->setEnabled(!live);
+  live_->setVisible(live);
+}
+
+void Timeline::setBookmarks(std::vector<TimelineBookmark> bookmarks) {
+  bar_->bookmarks = std::move(bookmarks);
+  bar_->update();
+}
+
+void Timeline::setLoop(std::optional<std::pair<core::Stamp, core::Stamp>> loop) {
+  bar_->loop = loop;
+  bar_->update();
+}
+
+void Timeline::setStatusText(const QString& text) { status_->setText(text); }
+
+core::Stamp Timeline::cursor() const { return bar_->cursor; }
+std::optional<core::Stamp> Timeline::spanFirst() const { return bar_->first; }
+std::optional<core::Stamp> Timeline::spanLast() const { return bar_->last; }
+const std::vector<TimelineBookmark>& Timeline::bookmarks() const { return bar_->bookmarks; }
+std::optional<std::pair<core::Stamp, core::Stamp>> Timeline::loop() const { return bar_->loop; }
+bool Timeline::isDragging() const { return bar_->dragging; }
+
+}  // namespace tankside::gui

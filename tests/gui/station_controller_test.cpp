@@ -1,0 +1,183 @@
+// The station's spine driven through the real window: a mission log opened, played, sought
+// back; the demo's responsiveness.
+#include <QElapsedTimer>
+#include <QTemporaryDir>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../core/pipeline/pipeline_test_log.h"
+#include "camera_view.h"
+#include "cli_run.h"
+#include "gui_test_support.h"
+#include "main_window.h"
+#include "map_view.h"
+#include "responsiveness_probe.h"
+#include "station_controller.h"
+#include "station_parameters.h"
+#include "tankside/core/eval/trajectory_metrics.h"
+#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/sim/scenario_loader.h"
+#include "tankside/core/sim/sim_parameters.h"
+#include "timeline.h"
+
+namespace tankside::gui {
+namespace {
+
+using testing::waitFor;
+
+class StationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(dir_.isValid());
+    core::defineCoreParameters(registry_);
+    defineStationParameters(registry_);
+  }
+  QString settingsPath() const { return dir_.filePath("layout.ini"); }
+
+  QTemporaryDir dir_;
+  core::ParameterRegistry registry_;
+  core::Logger logger_;
+};
+
+TEST_F(StationTest, OpensALogPlaysAndSeeksBackDrawingTheStateAtTheCursor) {
+  const std::string log = core::test::simulatedMissionLog("station-seek", 8.0, 5);
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.openLog(QString::fromStdString(log))) << window.messageText().toStdString();
+  StationController& station = *window.controller();
+  EXPECT_TRUE(window.recentFiles().contains(QFileInfo(QString::fromStdString(log)).absoluteFilePath()));
+  EXPECT_FALSE(station.isLive());
+  station.setRate(4.0);
+  ASSERT_TRUE(waitFor([&] { return station.cursor().seconds() > 5.0; }, 60000)) << station.cursor().seconds();
+  station.setPaused(true);
+  const core::Stamp target = core::Stamp::fromSeconds(2.0);
+  station.seek(target);
+  ASSERT_TRUE(waitFor([&] { return !station.worker()->catchingUp(); }, 30000));
+  station.tickNow();
+  const core::StationStatePtr shown = station.shownState();
+  ASSERT_TRUE(shown);
+  EXPECT_LE(shown->stamp, target);
+  EXPECT_GT(shown->stamp.seconds(), 1.9);
+  EXPECT_EQ(shown, station.history().at(station.cursor()));
+  // The map draws exactly the estimate of the state at the cursor, and its track ends there.
+  const auto drawn = window.mapView()->drawnEstimate();
+  ASSERT_TRUE(drawn.has_value());
+  EXPECT_EQ(drawn->translation(), shown->snapshot->world_from_body.translation());
+  EXPECT_EQ(drawn->theta(), shown->snapshot->world_from_body.theta());
+  EXPECT_GT(window.mapView()->estimateTrackLength(), 2u);
+  EXPECT_LT(window.mapView()->estimateTrackLength(), 60u);  // 2 s of track, not the 5 s played
+  // The re-run brought the pictures back; the overlay is computed from the picture shown.
+  ASSERT_TRUE(shown->forward);
+  ASSERT_TRUE(window.forwardCamera()->hasFrame());
+  EXPECT_EQ(window.forwardCamera()->frameStamp(), shown->forward->header.capture);
+  ASSERT_TRUE(window.forwardCamera()->overlayStamp().has_value());
+  EXPECT_EQ(*window.forwardCamera()->overlayStamp(), window.forwardCamera()->frameStamp());
+  EXPECT_GE(window.forwardCamera()->overlayCount(), 20u);
+  // Paused: the picture is the state at the cursor, not a stale live one.
+  EXPECT_FALSE(window.forwardCamera()->isStale());
+  window.grab().save(QStringLiteral(TANKSIDE_BINARY_DIR "/gui_test_replay.png"));
+
+  // Scrubbing shows what the history kept without re-running.
+  station.scrub(core::Stamp::fromSeconds(1.0));
+  station.tickNow();
+  EXPECT_LE(station.shownState()->stamp.seconds(), 1.0);
+  EXPECT_EQ(window.mapView()->drawnEstimate()->translation(),
+            station.shownState()->snapshot->world_from_body.translation());
+}
+
+TEST_F(StationTest, TheReplayGivesTheTrajectoryOfTheCliBitForBit) {
+  const std::string log = core::test::simulatedMissionLog("station-cli", 6.0, 7);
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.openLog(QString::fromStdString(log)));
+  StationController& station = *window.controller();
+  station.setRate(10.0);
+  ASSERT_TRUE(waitFor([&] {
+    const auto s = station.worker()->latest();
+    return s && s->stamp.seconds() > 5.99 && !station.worker()->catchingUp() &&
+           station.sourceSummary().contains("at the end");
+  }, 120000)) << station.sourceSummary().toStdString();
+  const core::SensorPipeline* replay = station.stopPipeline();
+  ASSERT_NE(replay, nullptr);
+  const core::TrajectoryMetrics station_metrics =
+      core::evaluateTrajectory(replay->runner().trajectory(), replay->runner().truth());
+
+  const cli::Result r = cli::run({"slam", log, "--filter", registry_.text("slam.filter"), "--init-from-truth"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json.at("steps").get<std::size_t>(), replay->runner().trajectory().size());
+  // The JSON prints doubles so that they read back exactly: equal metrics over every row.
+  EXPECT_EQ(json.at("ate_rmse_m").get<double>(), station_metrics.ate_rmse_m.value());
+  EXPECT_EQ(json.at("max_error_m").get<double>(), station_metrics.max_error_m.value());
+  EXPECT_EQ(json.at("final_error_m").get<double>(), station_metrics.final_error_m.value());
+  EXPECT_EQ(json.at("nees_mean").get<double>(), station_metrics.nees_mean.value());
+}
+
+TEST_F(StationTest, AFileThatIsNoLogIsSaidSoAndTheDemoCarriesOn) {
+  registry_.set("sim.floor.texel_m", 0.002);
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.startDemo(core::loadScenarioFile(TANKSIDE_SOURCE_DIR "/resources/scenarios/paper-room.yaml"),
+                               core::simOptionsFrom(registry_)));
+  const QString foreign = dir_.filePath("foreign.mcap");
+  {
+    QFile f(foreign);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write("no MCAP magic here");
+  }
+  EXPECT_FALSE(window.openLog(foreign));
+  EXPECT_TRUE(window.messageText().contains("foreign.mcap")) << window.messageText().toStdString();
+  EXPECT_TRUE(window.messageText().contains("carries on")) << window.messageText().toStdString();
+  EXPECT_TRUE(window.controller()->isLive());  // the demo still runs
+  ASSERT_TRUE(waitFor([&] { return window.forwardCamera()->hasFrame(); }, 30000));
+}
+
+TEST_F(StationTest, TheStaleMarkAppearsWhenFramesStop) {
+  registry_.set("sim.floor.texel_m", 0.002);
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.startDemo(core::loadScenarioFile(TANKSIDE_SOURCE_DIR "/resources/scenarios/paper-room.yaml"),
+                               core::simOptionsFrom(registry_)));
+  ASSERT_TRUE(waitFor([&] { return window.forwardCamera()->hasFrame(); }, 30000));
+  window.forwardCamera()->setStaleAfterMs(300);
+  EXPECT_FALSE(window.forwardCamera()->isStale());
+  window.controller()->closeSource();  // the frames stop: nothing new is drawn
+  ASSERT_TRUE(waitFor([&] { return window.forwardCamera()->isStale(); }, 3000));
+  const QImage shown = window.forwardCamera()->grab().toImage();
+  // The red STALE frame around the picture.
+  int red = 0;
+  for (int x = 0; x < shown.width(); ++x) {
+    for (int y = 0; y < shown.height(); ++y) {
+      const QRgb p = shown.pixel(x, y);
+      red += qRed(p) > 240 && qGreen(p) > 100 && qGreen(p) < 140 && qBlue(p) < 110 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(red, 200);
+}
+
+// The demo for 30 s: the GUI thread never stalls > 100 ms, the state drawn is never older
+// than 200 ms (architecture.md, "Threads").
+TEST_F(StationTest, TheDemoStaysResponsiveFor30Seconds) {
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.startDemo(core::loadScenarioFile(TANKSIDE_SOURCE_DIR "/resources/scenarios/paper-room.yaml"),
+                               core::simOptionsFrom(registry_)));
+  ASSERT_TRUE(waitFor([&] { return window.controller()->shownState() != nullptr; }, 30000));
+  ResponsivenessProbe& probe = *window.controller()->probe();
+  probe.reset();
+  QElapsedTimer run;
+  run.start();
+  waitFor([&] { return run.elapsed() > 30000; }, 40000);
+  std::cout << "demo 30 s: worst GUI stall " << probe.worstStallMs() << " ms, worst drawn state age "
+            << probe.worstDrawnAgeMs() << " ms\n";
+  EXPECT_LT(probe.worstStallMs(), 100.0);
+  EXPECT_LT(probe.worstDrawnAgeMs(), 200.0);
+}
+
+}  // namespace
+}  // namespace tankside::gui
