@@ -14,11 +14,12 @@
 #include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/eval/trajectory_metrics.h"
-#include "slam_input.h"
 #include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/model/input_file.h"
 #include "tankside/core/model/output_file.h"
 #include "tankside/core/pipeline/sensor_pipeline.h"
+#include "tankside/core/pipeline/mission_log_source.h"
+#include "tankside/core/pipeline/pipeline_worker.h"
 #include "tankside/core/slam/fast_slam.h"
 #include "trajectory_output.h"
 
@@ -87,12 +88,15 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   for (const char* option : {"--trajectory", "--map"}) {
     if (const auto path = command_line.value(option)) core::refuseOverwritingInputs(*path, inputs, option + 2);
   }
-  SlamInput source = SlamInput::open(input);
+  core::MissionLogSourceOptions unpaced;
+  unpaced.paced = false;
+  const std::unique_ptr<core::MissionLogSource> source = core::MissionLogSource::open(input, unpaced);
+  const core::SourceDescription description = source->describe();
   nlohmann::json notes = nlohmann::json::array();
   core::Pose2 start;
   if (command_line.has("--init-from-truth")) {
-    if (source.firstTruth()) {
-      start = *source.firstTruth();
+    if (description.initial_pose) {
+      start = *description.initial_pose;
     } else {
       notes.push_back("--init-from-truth: the log has no truth; started at the origin");
     }
@@ -100,24 +104,24 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   core::SensorPipelineOptions pipeline_options = core::sensorPipelineOptionsFrom(registry);
   pipeline_options.slam = run_options;
   pipeline_options.known_ids = command_line.has("--known-ids");
-  if (source.forwardCamera()) {
-    pipeline_options.perception.forward_camera = *source.forwardCamera();
-  } else if (source.isMissionLog()) {
+  if (description.forward_camera) {
+    pipeline_options.perception.forward_camera = *description.forward_camera;
+  } else if (source->isMissionLog()) {
     notes.push_back("the log has no forward camera calibration: the simulated vehicle's camera is assumed");
   }
 
-  core::SensorPipeline pipeline(pipeline_options, start);
+  core::PipelineWorkerOptions headless;
+  headless.publish = false;
+  core::PipelineWorker worker(*source, pipeline_options, start, headless);
   const auto wall_start = std::chrono::steady_clock::now();
   std::uint64_t events = 0;
-  source.forEach([&](core::SensorEvent&& e) {
-    ++events;
-    pipeline.process(e);
-    return true;
-  });
+  worker.runToEnd([&](const core::SensorEvent&, const core::SensorPipeline&) { ++events; });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const core::SensorPipeline& pipeline = worker.pipeline();
   const core::SlamRunner& runner = pipeline.runner();
-  if (!source.problems().empty()) {
-    notes.push_back(std::to_string(source.problems().size()) +
+  const std::vector<std::string> problems = source->status().problems;
+  if (!problems.empty()) {
+    notes.push_back(std::to_string(problems.size()) +
                     " problems in the log, listed in \"problems\"; what they touched was skipped");
   }
   for (const auto& n : pipeline.perception().notes()) notes.push_back(n);
@@ -154,7 +158,7 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
       fast_slam != nullptr && run_options.fastslam.velocity_lag_sigma_s > 0.0) {
     result["velocity_lag_s"] = fast_slam->meanVelocityLag();
   }
-  if (source.isMissionLog()) {
+  if (source->isMissionLog()) {
     const core::PerceptionCounts& p = pipeline.perception().counts();
     const core::VoCounts& vo = pipeline.perception().visualOdometry().counts();
     result["pipeline"] = {{"forward_frames", p.forward_frames},
@@ -168,7 +172,7 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
                           {"vo_increments", vo.increments},
                           {"vo_rejected", vo.rejected}};
   }
-  result["problems"] = source.problems();
+  result["problems"] = problems;
   result["skipped"] = {{"readings", counts.readings_skipped},
                        {"reasons", runner.skipReasons()},
                        {"sightings_beyond_landmark_limit", counts.sightings_beyond_landmark_limit}};
@@ -184,8 +188,8 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   result["notes"] = notes;
   out << result.dump() << "\n";
   for (const auto& n : notes) err << "tankside-cli slam: " << core::excerpt(n.get<std::string>(), 300) << "\n";
-  printProblems("slam", input, source.problems(), err);
-  if (events == 0 && !source.problems().empty()) {
+  printProblems("slam", input, problems, err);
+  if (events == 0 && !problems.empty()) {
     err << "tankside-cli slam: " << input << ": no event of the log could be read\n";
     return kExitBadInput;
   }

@@ -18,19 +18,19 @@
 #include "map_view.h"
 #include "station_parameters.h"
 #include "tankside/core/logging/log_parameters.h"
-#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/model/input_file.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/params/preset_file.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
-#include "tankside/core/sim/trial_player.h"
 #include "tankside/core/version.h"
 
 namespace {
 
 void describeOptions(QCommandLineParser& parser) {
   parser.setApplicationDescription(
-      "Tankside operator station. With no vehicle given it shows a simulated tank trial.");
+      "Tankside operator station. With a mission log (.mcap or .rblog) it replays it through the\n"
+      "whole pipeline; with nothing given it shows a simulated tank trial.");
   parser.addHelpOption();
   parser.addVersionOption();
   parser.addOption({"params", "Load a parameter preset (YAML) before starting.", "file"});
@@ -45,6 +45,7 @@ void describeOptions(QCommandLineParser& parser) {
   parser.addOption({"no-demo", "Start without the simulated trial."});
   parser.addOption({"screenshot-delay", "Wait this long before --screenshot grabs the window.",
                     "ms", "1500"});
+  parser.addPositionalArgument("log", "A mission log (.mcap) or text log (.rblog) to replay.", "[LOG]");
 }
 
 // --help and --version answer without a display.
@@ -62,8 +63,12 @@ bool answeredWithoutDisplay(int argc, char** argv, int& exit_code) {
     }
     if (a == "--version" || a == "-v") {
       std::cout << "tankside " << tankside::core::kVersion << "\n";
+      exit_code = 0;
+      return true;
+    }
   }
   return false;
+}
 
 }  // namespace
 
@@ -75,6 +80,7 @@ int main(int argc, char** argv) {
   if (!display.available) {
     std::cerr << "tankside: " << display.reason << ".\n" << tankside::gui::noDisplayAdvice() << "\n";
     return 2;
+  }
 
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
@@ -86,9 +92,13 @@ int main(int argc, char** argv) {
   describeOptions(parser);
   if (!parser.parse(QCoreApplication::arguments())) {
     std::cerr << "tankside: " << parser.errorText().toStdString() << " (see tankside --help)\n";
-  if (!parser.positionalArguments().isEmpty()) {
+    return 2;
+  }
+  if (parser.positionalArguments().size() > 1) {
     std::cerr << "tankside: unexpected argument '"
-              << parser.positionalArguments().front().toStdString() << "' (see tankside --help)\n";
+              << parser.positionalArguments().at(1).toStdString() << "' (see tankside --help)\n";
+    return 2;
+  }
 
   auto& logger = tankside::core::processLogger();
   logger.addSink(std::make_shared<tankside::core::StreamLogSink>(std::cerr));
@@ -99,11 +109,14 @@ int main(int argc, char** argv) {
   try {
     for (const QString& path : parser.values("params")) {
       tankside::core::loadPresetFile(registry, path.toStdString());
+    }
     for (const QString& assignment : parser.values("set")) {
       registry.applyAssignment(assignment.toStdString());
+    }
   } catch (const std::exception& e) {
     std::cerr << "tankside: " << e.what() << "\n";
     return 1;
+  }
   logger.setMinimumLevel(tankside::core::logLevelFrom(registry));
 
   // The command line is checked whole before any window opens: a bad value is a message and
@@ -119,10 +132,19 @@ int main(int argc, char** argv) {
                 << "' is not a whole number of milliseconds in [0, " << kLongestDelayMs
                 << "] (see tankside --help)\n";
       return 2;
+    }
     if (parser.isSet("screenshot-delay") && !parser.isSet("screenshot")) {
       std::cerr << "tankside: --screenshot-delay goes with --screenshot (see tankside --help)\n";
+      return 2;
+    }
+  }
   std::optional<tankside::core::Scenario> scenario;
-  if (!parser.isSet("no-demo")) {
+  const bool log_given = !parser.positionalArguments().isEmpty();
+  if (log_given && parser.isSet("scenario")) {
+    std::cerr << "tankside: --scenario and a log to replay exclude each other (see tankside --help)\n";
+    return 2;
+  }
+  if (!log_given && !parser.isSet("no-demo")) {
     const QString name = parser.isSet("scenario") ? parser.value("scenario") : QStringLiteral("paper-room");
     try {
       scenario = tankside::core::loadScenarioFile(
@@ -130,17 +152,25 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       std::cerr << "tankside: --scenario: " << tankside::core::excerpt(e.what(), 300)
                 << " (see tankside --help)\n";
+      return 2;
+    }
   } else if (parser.isSet("scenario")) {
     std::cerr << "tankside: --scenario and --no-demo exclude each other (see tankside --help)\n";
+    return 2;
+  }
 
   tankside::gui::MainWindow window(registry, logger, parser.value("settings"));
   window.show();
 
-  if (scenario) {
-      window.startDemo(std::make_unique<tankside::core::TrialPlayer>(
-          std::move(*scenario), tankside::core::simOptionsFrom(registry)));
+  if (log_given) {
+    // A log that cannot be played is said so in the window, which keeps running.
+    window.openLog(parser.positionalArguments().front());
+  } else if (scenario) {
+    try {
+      window.startDemo(std::move(*scenario), tankside::core::simOptionsFrom(registry));
     } catch (const std::exception& e) {
       logger.error("sim", std::string("no simulated trial: ") + e.what());
+      window.showMessage(QString::fromStdString(std::string("no simulated trial: ") + e.what()));
     }
   }
 
