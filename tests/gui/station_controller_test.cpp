@@ -15,7 +15,7 @@
 #include "station_controller.h"
 #include "station_parameters.h"
 #include "tankside/core/eval/trajectory_metrics.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
 #include "timeline.h"
