@@ -29,3 +29,6 @@ target_link_libraries(scan_match_accuracy PRIVATE tankside::core tankside_warnin
 add_executable(vo_rotation_accuracy vo_rotation_accuracy.cpp)
 target_link_libraries(vo_rotation_accuracy PRIVATE tankside::core tankside_warnings)
 target_compile_definitions(vo_rotation_accuracy PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The station's state history: memory per minute of log, seek and scrub times (see its header).
+tankside_add_benchmark(bench_state_history SOURCES state_history_bench.cpp LIBS tankside::core)
+target_compile_definitions(bench_state_history PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
