@@ -40,3 +40,6 @@ target_compile_definitions(link_soak PRIVATE TANKSIDE_BINARY_DIR="${PROJECT_BINA
 target_link_libraries(link_soak PRIVATE tankside::net nlohmann_json::nlohmann_json tankside_warnings)
 add_test(NAME link_soak_short COMMAND link_soak $<TARGET_FILE:tankside-cli> --seconds 6 --stall-at 2 --stall-for 2 --port 5684 --light)
 set_tests_properties(link_soak_short PROPERTIES LABELS net TIMEOUT 120 RUN_SERIAL TRUE)
+# The station's state history: memory per minute of log, seek and scrub times (see its header).
+tankside_add_benchmark(bench_state_history SOURCES state_history_bench.cpp LIBS tankside::core)
+target_compile_definitions(bench_state_history PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
