@@ -235,31 +235,44 @@ TEST(McapHostileInput, DeclaredSizeIsCheckedAgainstTheCompressedBytesBeforeAlloc
 }
 
 TEST(McapHostileInput, AScannedChunkIsNotDecompressedAgainForATopicItDoesNotHold) {
-  testing::TempDir dir;
-  McapWriterOptions options;
-  options.write_summary = false;  // the reader scans
-  options.chunk_size_bytes = 1 << 20;
-  {
-    McapWriter writer(dir.file("t.mcap"), options);
-    const std::uint16_t big = writer.addChannel("/big", "raw", 0);
-    const std::uint16_t small = writer.addChannel("/small", "raw", 0);
-    const std::string payload(200'000, 'p');
-    for (int i = 0; i < 20; ++i) writer.writeMessage(big, 0, 1000 + i, 1000 + i, payload.data(), payload.size());
-    writer.flushChunk();
-    writer.writeMessage(small, 0, 5000, 5000, "s", 1);
-    writer.close();
+  // Chunks without message indexes and no summary, as a killed writer or a writer that skips
+  // them leaves: only the scan can know which channels each chunk holds.
+  Bytes b = startFile();
+  const std::string payload(200'000, 'p');
+  for (int chunk = 0; chunk < 4; ++chunk) {
+    Bytes records;
+    appendChannel(records, {1, 0, "/big", "raw", {}});
+    for (int i = 0; i < 5; ++i) {
+      const std::uint64_t t = 1000 + static_cast<std::uint64_t>(10 * chunk + i);
+      appendMessage(records, {1, 0, t, t}, payload.data(), payload.size());
+    }
+    McapChunkHeader header;
+    header.message_start_time_ns = 1000 + static_cast<std::uint64_t>(10 * chunk);
+    header.message_end_time_ns = header.message_start_time_ns + 4;
+    header.uncompressed_size = records.size();
+    appendChunk(b, header, records.data(), records.size());
   }
-  const Bytes bytes = testing::readAll(dir.file("t.mcap"));
+  Bytes small;
+  appendChannel(small, {2, 0, "/small", "raw", {}});
+  appendMessage(small, {2, 0, 5000, 5000}, "s", 1);
+  McapChunkHeader small_header;
+  small_header.message_start_time_ns = small_header.message_end_time_ns = 5000;
+  small_header.uncompressed_size = small.size();
+  appendChunk(b, small_header, small.data(), small.size());
+  appendDataEnd(b, 0);
+
   std::uint64_t read_bytes = 0;
-  const McapReader reader(std::make_unique<CountingSource>(bytes, read_bytes));
+  const McapReader reader(std::make_unique<CountingSource>(b, read_bytes));
   ASSERT_TRUE(reader.index().scanned);
+  ASSERT_EQ(reader.index().chunks.size(), 5u);
   const std::uint64_t after_scan = read_bytes;
+  EXPECT_GT(after_scan, 4u * 1'000'000);  // the scan read every chunk once
   std::uint64_t messages = 0;
   McapReadOptions only_small;
   only_small.topics = {"/small"};
   reader.readMessages(only_small, [&](const McapMessageView&) { return ++messages > 0; });
   EXPECT_EQ(messages, 1u);
-  // Only the small chunk is read again: well under one of the 1 MiB chunks of /big.
+  // Only the small chunk is read again: none of the four 1 MB chunks of /big.
   EXPECT_LT(read_bytes - after_scan, 10'000u);
 }
 
