@@ -5,8 +5,10 @@
 //       --benchmark_report_aggregates_only=true   (one command line)
 //
 // The 1 GB log is generated once in the system's temporary directory (never in the tree) and
-// deleted when the program ends.
+// deleted when the program ends. BM_Seek1GB seeks in it warm (just written: in the page
+// cache), BM_Seek1GBCold after dropping it from the cache before every seek.
 #include <benchmark/benchmark.h>
+#include <fcntl.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -75,8 +77,14 @@ BENCHMARK(BM_WriteLz4)->Unit(benchmark::kMillisecond)->UseRealTime();
 // A 1 GB mission log: 30 Hz frames of 60 kB on two cameras and 50 Hz headings, lz4.
 class GigabyteLog {
  public:
+  // With the writer's default chunk size.
   static const GigabyteLog& get() {
-    static const GigabyteLog log;
+    static const GigabyteLog log(McapWriterOptions().chunk_size_bytes);
+    return log;
+  }
+  // With the 4 MiB chunks the writer used before: the baseline of the seek figures.
+  static const GigabyteLog& withFourMebibyteChunks() {
+    static const GigabyteLog log(4u << 20);
     return log;
   }
   ~GigabyteLog() { std::filesystem::remove(path_); }
@@ -85,9 +93,11 @@ class GigabyteLog {
   std::uint64_t endNs() const { return end_ns_; }
 
  private:
-  GigabyteLog() : path_(tempPath("1gb.mcap")) {
+  explicit GigabyteLog(std::uint64_t chunk_size_bytes)
+      : path_(tempPath("1gb_" + std::to_string(chunk_size_bytes) + ".mcap")) {
     McapWriterOptions options;
     options.compression = McapCompression::kLz4;
+    options.chunk_size_bytes = chunk_size_bytes;
     McapWriter writer(path_, options);
     const std::uint16_t forward = writer.addChannel("/forward_camera/image", "protobuf", 0);
     const std::uint16_t downward = writer.addChannel("/downward_camera/image", "protobuf", 0);
@@ -125,22 +135,60 @@ void BM_Info1GB(benchmark::State& state) {
 }
 BENCHMARK(BM_Info1GB)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_Seek1GB(benchmark::State& state) {
-  const GigabyteLog& log = GigabyteLog::get();
+// A seek to a random time: the first message at or after it. Two figures, because the page
+// cache decides most of it: "warm" seeks in a file that was just written (or read), as a
+// scrubbing station does after the first pass; "cold" first drops the file's pages from the
+// cache (posix_fadvise DONTNEED, outside the timed region), so every seek reads its chunk from
+// the disk, as the first seek after opening a log does. The chunk size is the writer's
+// default (McapWriterOptions::chunk_size_bytes), which bounds what one seek reads.
+void seekOnce(const GigabyteLog& log, const McapReader& reader, std::mt19937_64& rng) {
+  McapReadOptions seek;
+  seek.start_ns = log.startNs() + rng() % (log.endNs() - log.startNs());
+  std::uint64_t first = 0;
+  reader.readMessages(seek, [&](const McapMessageView& m) {
+    first = m.header.log_time_ns;
+    return false;
+  });
+  benchmark::DoNotOptimize(first);
+}
+
+void dropFromPageCache(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fdatasync(fd);
+  ::posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
+  ::close(fd);
+}
+
+void seekWarm(benchmark::State& state, const GigabyteLog& log) {
+  const McapReader reader = McapReader::open(log.path());
+  std::mt19937_64 rng(3);
+  for (auto _ : state) seekOnce(log, reader, rng);
+  state.SetLabel("warm page cache");
+  state.counters["chunks"] = static_cast<double>(reader.index().chunks.size());
+}
+
+void seekCold(benchmark::State& state, const GigabyteLog& log) {
   const McapReader reader = McapReader::open(log.path());
   std::mt19937_64 rng(3);
   for (auto _ : state) {
-    McapReadOptions seek;
-    seek.start_ns = log.startNs() + rng() % (log.endNs() - log.startNs());
-    std::uint64_t first = 0;
-    reader.readMessages(seek, [&](const McapMessageView& m) {
-      first = m.header.log_time_ns;
-      return false;
-    });
-    benchmark::DoNotOptimize(first);
+    state.PauseTiming();
+    dropFromPageCache(log.path());
+    state.ResumeTiming();
+    seekOnce(log, reader, rng);
   }
+  state.SetLabel("cold: file dropped from the page cache before each seek");
 }
+
+void BM_Seek1GB(benchmark::State& state) { seekWarm(state, GigabyteLog::get()); }
 BENCHMARK(BM_Seek1GB)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_Seek1GBCold(benchmark::State& state) { seekCold(state, GigabyteLog::get()); }
+BENCHMARK(BM_Seek1GBCold)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Baseline: the same log written with 4 MiB chunks.
+void BM_Seek1GB4MiBChunks(benchmark::State& state) { seekWarm(state, GigabyteLog::withFourMebibyteChunks()); }
+BENCHMARK(BM_Seek1GB4MiBChunks)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_Seek1GB4MiBChunksCold(benchmark::State& state) { seekCold(state, GigabyteLog::withFourMebibyteChunks()); }
+BENCHMARK(BM_Seek1GB4MiBChunksCold)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One mission second per iteration: 2 x 30 JPEG frames of 640x480 as they arrive from the
 // link (already encoded), 50 headings. Reports the recorder's CPU time per mission second.

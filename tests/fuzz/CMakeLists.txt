@@ -1,23 +1,33 @@
-# libFuzzer targets for the mission-log reader and the message decoder (clang only; every
-# target of this build is instrumented, see TANKSIDE_BUILD_FUZZERS in the top-level file).
+# libFuzzer targets for the mission-log reader, the message decoder, the rblog reader, the
+# preset parser and the whole `slam` command on small rblog logs (clang only; every target of
+# this build is instrumented, see TANKSIDE_BUILD_FUZZERS in the top-level file). Only clang and
+# libFuzzer are needed beyond the normal dependencies (Debian: clang, libclang-rt-14-dev).
 #
-# Run them for a bounded time (about five minutes in all) from the source tree:
+# Run them for a bounded time (about twelve minutes in all) from the source tree:
 #
 #   CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 #       -DTANKSIDE_BUILD_GUI=OFF -DTANKSIDE_BUILD_BENCHMARKS=OFF -DTANKSIDE_BUILD_FUZZERS=ON
-#   ninja -C build/fuzz -j2 mcap_reader_fuzz event_decode_fuzz mcap_fuzz_seeds
+#   ninja -C build/fuzz -j2 mcap_reader_fuzz event_decode_fuzz mcap_fuzz_seeds \
+#       rblog_reader_fuzz preset_fuzz slam_rblog_fuzz
 #   build/fuzz/tests/fuzz/mcap_fuzz_seeds build/fuzz/corpus/mcap
 #   build/fuzz/tests/fuzz/mcap_reader_fuzz -max_total_time=180 -rss_limit_mb=2048 \
 #       -timeout=10 build/fuzz/corpus/mcap
 #   build/fuzz/tests/fuzz/event_decode_fuzz -max_total_time=120 -rss_limit_mb=2048 \
 #       build/fuzz/corpus/event
-#   ninja -C build/fuzz -j2 rblog_reader_fuzz
 #   mkdir -p build/fuzz/corpus/rblog && cp tests/fuzz/rblog_seed.rblog build/fuzz/corpus/rblog/
 #   build/fuzz/tests/fuzz/rblog_reader_fuzz -max_total_time=120 -rss_limit_mb=2048 \
 #       -dict=tests/fuzz/rblog.dict build/fuzz/corpus/rblog
+#   mkdir -p build/fuzz/corpus/preset && cp tests/fuzz/preset_seed.yaml build/fuzz/corpus/preset/
+#   build/fuzz/tests/fuzz/preset_fuzz -max_total_time=120 -rss_limit_mb=2048 -timeout=10 \
+#       -dict=tests/fuzz/preset.dict build/fuzz/corpus/preset
+#   mkdir -p build/fuzz/corpus/slam && cp tests/fuzz/rblog_seed.rblog build/fuzz/corpus/slam/
+#   build/fuzz/tests/fuzz/slam_rblog_fuzz -max_total_time=180 -rss_limit_mb=1024 -timeout=5 \
+#       -max_len=4096 -dict=tests/fuzz/rblog.dict build/fuzz/corpus/slam
 #
-# A crash leaves crash-<hash> in the working directory: add its bytes as a case of
-# tests/core/log/mcap_hostile_input_test.cpp (rblog: tests/core/log/rblog_reader_test.cpp) so
+# -timeout and -rss_limit_mb make a slow or memory-hungry input a finding (a timeout-<hash> or
+# oom-<hash> file) as a crash is. A crash leaves crash-<hash> in the working directory: add its
+# bytes as a case of tests/core/log/mcap_hostile_input_test.cpp (rblog:
+# tests/core/log/rblog_reader_test.cpp, presets: tests/core/params/preset_file_test.cpp) so
 # that the normal suite keeps checking it.
 
 function(tankside_add_fuzzer name)
@@ -29,6 +39,9 @@ endfunction()
 tankside_add_fuzzer(mcap_reader_fuzz mcap_reader_fuzz.cpp)
 tankside_add_fuzzer(event_decode_fuzz event_decode_fuzz.cpp)
 tankside_add_fuzzer(rblog_reader_fuzz rblog_reader_fuzz.cpp)
+tankside_add_fuzzer(preset_fuzz preset_fuzz.cpp)
+tankside_add_fuzzer(slam_rblog_fuzz slam_rblog_fuzz.cpp)
+target_link_libraries(slam_rblog_fuzz PRIVATE tankside_cli_app)
 
 add_executable(mcap_fuzz_seeds mcap_fuzz_seeds.cpp)
 target_link_libraries(mcap_fuzz_seeds PRIVATE tankside::core)
