@@ -24,8 +24,9 @@
 namespace tankside::core {
 
 struct StateHistoryOptions {
-  std::size_t max_bytes = std::size_t{512} << 20;
-  double picture_window_s = 10.0;
+  std::size_t max_bytes = std::size_t{256} << 20;
+  // Both cameras' full-size pictures at 30 Hz take tens of MB per second of log.
+  double picture_window_s = 2.0;
   std::size_t max_checkpoints = 720;
 };
 
