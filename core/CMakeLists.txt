@@ -20,6 +20,7 @@ add_library(tankside_core
   src/log/rblog_writer.cpp
   src/eval/trajectory_metrics.cpp
   src/slam/compass_gate.cpp
+  src/slam/consistency_monitor.cpp
   src/slam/data_association.cpp
   src/slam/dead_reckoning.cpp
   src/slam/ekf_slam.cpp

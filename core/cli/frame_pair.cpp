@@ -35,7 +35,8 @@ std::string sizeText(const cv::Mat& image) {
 
 FramePairMeasurement measureFramePair(const std::string& previous_path,
                                       const std::string& current_path,
-                                      const core::VoOptions& options) {
+                                      const core::VoOptions& options,
+                                      const std::optional<core::ShiftPrior>& prior) {
   const cv::Mat previous = readImage(previous_path);
   const cv::Mat current = readImage(current_path);
   if (previous.size() != current.size()) {
@@ -47,7 +48,7 @@ FramePairMeasurement measureFramePair(const std::string& previous_path,
   try {
     const core::PreparedFrame a = core::prepareFrame(previous, options);
     const core::PreparedFrame b = core::prepareFrame(current, options);
-    measurement.shift = core::estimateShift(a, b, options);
+    measurement.shift = core::estimateShift(a, b, options, std::nullopt, prior);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(previous_path + ", " + current_path + ": " + e.what());
   }

@@ -3,6 +3,7 @@
 // `vo-scale` share.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "tankside/core/vo/body_motion.h"
@@ -19,9 +20,11 @@ struct FramePairMeasurement {
 
 // Throws std::runtime_error naming the file when an image cannot be read or is not 8-bit,
 // or when the two differ in size.
+// `prior`: the shift known beforehand (--predict), see core::ShiftPrior.
 FramePairMeasurement measureFramePair(const std::string& previous_path,
                                       const std::string& current_path,
-                                      const core::VoOptions& options);
+                                      const core::VoOptions& options,
+                                      const std::optional<core::ShiftPrior>& prior = std::nullopt);
 
 // {"du_px","dv_px","dx_m","dy_m","score","valid","elapsed_ms", "reason" when not valid, ...}
 nlohmann::json measurementJson(const FramePairMeasurement& measurement,

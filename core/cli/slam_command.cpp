@@ -132,6 +132,18 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   result["wall_time_s"] = wall_s;
   result["observations_used"] = counts.observations_used;
   result["observations_rejected"] = counts.observations_rejected;
+  result["limits"] = {{"observations_beyond_limit", counts.observations_beyond_limit},
+                      {"association_budget_exhausted_steps", counts.association_budget_exhausted},
+                      {"landmarks_refused_at_limit", counts.landmarks_refused_at_limit}};
+  if (const core::ConsistencyMonitor* monitor = runner.filter().consistencyMonitor()) {
+    const core::ConsistencyCounts& c = monitor->counts();
+    result["consistency"] = {{"state", core::consistencyStateName(monitor->state())},
+                             {"nis_ratio", monitor->ratio()},
+                             {"windows", c.windows},
+                             {"overconfident_windows", c.overconfident},
+                             {"pessimistic_windows", c.pessimistic},
+                             {"recoveries", c.recoveries}};
+  }
   if (counts.headings > 0) result["compass"] = {{"readings", counts.headings}, {"refused", counts.headings_refused}};
   if (counts.scans_matched + counts.scan_matches_refused > 0) {
     result["scan_matching"] = {{"matched", counts.scans_matched},

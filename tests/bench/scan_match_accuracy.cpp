@@ -82,6 +82,10 @@ int main(int argc, char** argv) {
   std::map<std::string, int> outcomes;
   double nees_sum = 0.0;
   int nees_count = 0;
+  // Signed errors summed over the increments: a bias that per-increment magnitudes hide and
+  // that the trajectory accumulates (heading, and forward / left travel).
+  Eigen::Vector3d drift_matched = Eigen::Vector3d::Zero();
+  Eigen::Vector3d drift_odometry = Eigen::Vector3d::Zero();
   double match_s = 0.0;
   int matches = 0;
   for (const SensorEvent& e : events) {
@@ -117,6 +121,8 @@ int main(int argc, char** argv) {
         heading_odometry.push_back(std::abs(eo.z()));
         position_matched.push_back(em.head<2>().norm());
         position_odometry.push_back(eo.head<2>().norm());
+        drift_matched += em;
+        drift_odometry += eo;
         nees_sum += em.dot(match.increment.covariance.inverse() * em);
         ++nees_count;
       }
@@ -139,6 +145,9 @@ int main(int argc, char** argv) {
               1000 * pm.median, 1000 * pm.p90);
   std::printf("| odometry | %.3f / %.3f | %.1f / %.1f |\n", radiansToDegrees(ho.median), radiansToDegrees(ho.p90),
               1000 * po.median, 1000 * po.p90);
+  std::printf("summed signed error (heading deg, forward m, left m): matched %.2f, %.3f, %.3f; odometry %.2f, %.3f, %.3f\n",
+              radiansToDegrees(drift_matched.z()), drift_matched.x(), drift_matched.y(),
+              radiansToDegrees(drift_odometry.z()), drift_odometry.x(), drift_odometry.y());
   std::printf("matched increments' mean NEES against the truth's: %.2f (%d increments); %.3f ms per match\n",
               nees_sum / nees_count, nees_count, 1000.0 * match_s / matches);
   return 0;

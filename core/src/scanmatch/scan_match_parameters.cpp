@@ -38,6 +38,13 @@ void defineScanMatchParameters(ParameterRegistry& r) {
                                1e6,
                                "a match farther from the odometry (squared Mahalanobis distance, 3 "
                                "degrees of freedom) is refused: it found the wrong walls"));
+  r.define(ParameterSpec::flag("scanmatch.normal_uncertainty", d.normal_uncertainty,
+                               "a pair's residual variance includes its reference normal's angular uncertainty "
+                               "times the squared distance along the surface between the two points"));
+  r.define(ParameterSpec::real("scanmatch.degenerate_information_ratio", d.degenerate_information_ratio, "", 0.0,
+                               1e6,
+                               "directions where the scans' information is below this multiple of the "
+                               "odometry's are left to the odometry (mean and uncertainty); 0: never"));
 }
 
 ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& r) {
@@ -57,6 +64,8 @@ ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& r) {
   o.min_paired_fraction = r.real("scanmatch.min_paired_fraction");
   o.min_pairs = static_cast<int>(r.integer("scanmatch.min_pairs"));
   o.max_odometry_mahalanobis2 = r.real("scanmatch.max_odometry_mahalanobis2");
+  o.normal_uncertainty = r.flag("scanmatch.normal_uncertainty");
+  o.degenerate_information_ratio = r.real("scanmatch.degenerate_information_ratio");
   o.check();
   return o;
 }

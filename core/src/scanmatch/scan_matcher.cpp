@@ -92,6 +92,51 @@ double alignmentCost(const PreparedScan& previous, const PreparedScan& current,
   return cost;
 }
 
+// One Gauss-Newton step of the data (information H, gradient g) with the odometry's prior
+// (information L, gradient g_prior), in the coordinates that whiten the prior: there the
+// data's information is M = C^-1 H C^-T (L = C C^T) with eigenvalues mu. A direction with mu
+// below `degenerate_ratio` is one the scans know less about than the odometry: the step moves
+// it to the odometry's value and the covariance keeps the odometry's variance there, instead
+// of trusting a match that is free to slide (and slides, with every bias of the pairing). In
+// the other directions it is the ordinary step. Also gives the covariance, the smallest mu and
+// the number of degenerate directions. A non-finite step when the prior is not positive
+// definite.
+Eigen::Vector3d degeneracyAwareStep(const Eigen::Matrix3d& H, const Eigen::Vector3d& g, const Eigen::Matrix3d& L,
+                                    const Eigen::Vector3d& g_prior, double degenerate_ratio,
+                                    Eigen::Matrix3d* covariance, double* weakest = nullptr,
+                                    int* degenerate = nullptr) {
+  const Eigen::LLT<Eigen::Matrix3d> prior(L);
+  if (prior.info() != Eigen::Success) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  const Eigen::Matrix3d C = prior.matrixL();
+  // M = C^-1 H C^-T
+  const Eigen::Matrix3d CinvH = C.triangularView<Eigen::Lower>().solve(H);
+  const Eigen::Matrix3d M = C.triangularView<Eigen::Lower>().solve(CinvH.transpose()).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(0.5 * (M + M.transpose()));
+  const Eigen::Matrix3d& U = eigen.eigenvectors();
+  const Eigen::Vector3d mu = eigen.eigenvalues().cwiseMax(0.0);
+  const Eigen::Vector3d whitened_g = U.transpose() * C.triangularView<Eigen::Lower>().solve(g);
+  const Eigen::Vector3d whitened_prior = U.transpose() * C.triangularView<Eigen::Lower>().solve(g_prior);
+  Eigen::Vector3d y;
+  Eigen::Vector3d variance;
+  int count = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (mu(k) < degenerate_ratio) {
+      y(k) = -whitened_prior(k);  // the prior's own step: to the odometry's value
+      variance(k) = 1.0;          // the odometry's variance
+      ++count;
+    } else {
+      y(k) = -(whitened_g(k) + whitened_prior(k)) / (mu(k) + 1.0);
+      variance(k) = 1.0 / (mu(k) + 1.0);
+    }
+  }
+  if (weakest != nullptr) *weakest = mu.minCoeff();
+  if (degenerate != nullptr) *degenerate = count;
+  // Back from whitened coordinates: delta = C^-T U y, covariance = C^-T U V U^T C^-1.
+  const Eigen::Matrix3d back = C.transpose().triangularView<Eigen::Upper>().solve(U);
+  if (covariance != nullptr) *covariance = back * variance.asDiagonal() * back.transpose();
+  return back * y;
+}
+
 }  // namespace
 
 void ScanMatcherOptions::check() const {
@@ -118,6 +163,8 @@ void ScanMatcherOptions::check() const {
   require(min_pairs >= 3, "min_pairs", min_pairs, "must be >= 3");
   require(positive(max_odometry_mahalanobis2), "max_odometry_mahalanobis2", max_odometry_mahalanobis2,
           "must be > 0");
+  require(std::isfinite(degenerate_information_ratio) && degenerate_information_ratio >= 0.0,
+          "degenerate_information_ratio", degenerate_information_ratio, "must be >= 0");
 }
 
 const char* scanMatchStatusName(ScanMatchStatus status) {
@@ -188,6 +235,7 @@ PreparedScan ScanMatcher::prepare(const RangeScan& scan) const {
   }
   const auto n = static_cast<std::ptrdiff_t>(prepared.points_m.size());
   prepared.normals.assign(prepared.points_m.size(), Eigen::Vector2d::Zero());
+  prepared.normal_variances_rad2.assign(prepared.points_m.size(), 0.0);
   const auto half = static_cast<std::ptrdiff_t>(options_.normal_neighbours);
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Eigen::Vector2d& centre = prepared.points_m[static_cast<std::size_t>(i)];
@@ -216,6 +264,12 @@ PreparedScan ScanMatcher::prepare(const RangeScan& scan) const {
       continue;
     }
     prepared.normals[static_cast<std::size_t>(i)] = eigen.eigenvectors().col(0).normalized();
+    // The fitted direction's variance: the points' variance across the line (at least the
+    // point noise) over their spread along it.
+    const double across = std::max(options_.point_sigma_m * options_.point_sigma_m,
+                                   eigen.eigenvalues()(0) / std::max(1, count - 2));
+    prepared.normal_variances_rad2[static_cast<std::size_t>(i)] =
+        across / std::max(eigen.eigenvalues()(1), 1e-12);
   }
   prepared.grid = buildGrid(prepared.points_m, prepared.normals);
   return prepared;
@@ -279,11 +333,19 @@ ScanMatch ScanMatcher::match(const PreparedScan& previous, const PreparedScan& c
       const Eigen::Vector2d moved(c * p.x() - s * p.y() + xi.x(), s * p.x() + c * p.y() + xi.y());
       const Pairing pair = nearest(previous, moved, pair_distance);
       if (pair.reference < 0) continue;
-      const Eigen::Vector2d& n = previous.normals[static_cast<std::size_t>(pair.reference)];
-      const double r = n.dot(moved - previous.points_m[static_cast<std::size_t>(pair.reference)]);
+      const auto ref = static_cast<std::size_t>(pair.reference);
+      const Eigen::Vector2d& n = previous.normals[ref];
+      const Eigen::Vector2d offset = moved - previous.points_m[ref];
+      const double r = n.dot(offset);
       const Eigen::Vector2d d_rotation(-s * p.x() - c * p.y(), c * p.x() - s * p.y());
       const Eigen::Vector3d J(n.x(), n.y(), n.dot(d_rotation));
-      const double w = 1.0 / (1.0 + r * r / c2);  // Cauchy
+      // Relative weight of the pair: the point noise over the pair's whole residual variance.
+      double relative = 1.0;
+      if (options_.normal_uncertainty) {
+        const double along = n.x() * offset.y() - n.y() * offset.x();
+        relative = 1.0 / (1.0 + along * along * previous.normal_variances_rad2[ref] * inv_sigma2);
+      }
+      const double w = relative / (1.0 + relative * r * r / c2);  // Cauchy on the normalised residual
       H += w * J * J.transpose();
       g += w * J * r;
       residual_sum2 += r * r;
@@ -293,14 +355,13 @@ ScanMatch ScanMatcher::match(const PreparedScan& previous, const PreparedScan& c
     const double scale =
         paired > 0 ? inv_sigma2 * std::min(1.0, options_.max_independent_points / paired) : 0.0;
     data_hessian = scale * H;
-    const Eigen::Matrix3d total = data_hessian + prior_information;
-    const Eigen::Vector3d gradient = scale * g + prior_information * priorDifference(xi);
-    const Eigen::LDLT<Eigen::Matrix3d> solver(total);
-    if (solver.info() != Eigen::Success) {
+    const Eigen::Vector3d step =
+        degeneracyAwareStep(data_hessian, scale * g, prior_information, prior_information * priorDifference(xi),
+                            options_.degenerate_information_ratio, nullptr);
+    if (!step.allFinite()) {
       result.status = ScanMatchStatus::kNotPositiveDefinite;
       return result;
     }
-    const Eigen::Vector3d step = -solver.solve(gradient);
     xi += step;
     xi.z() = wrapAngle(xi.z());
     result.iterations = iteration + 1;
@@ -315,9 +376,12 @@ ScanMatch ScanMatcher::match(const PreparedScan& previous, const PreparedScan& c
     result.status = ScanMatchStatus::kTooFewPairs;
     return result;
   }
-  const Eigen::Matrix3d total = data_hessian + prior_information;
-  const Eigen::LDLT<Eigen::Matrix3d> solver(total);
-  if (solver.info() != Eigen::Success || !(solver.vectorD().array() > 0.0).all()) {
+  Eigen::Matrix3d covariance;
+  const Eigen::Vector3d unused = degeneracyAwareStep(data_hessian, Eigen::Vector3d::Zero(), prior_information,
+                                                     Eigen::Vector3d::Zero(), options_.degenerate_information_ratio,
+                                                     &covariance, &result.weakest_information_ratio,
+                                                     &result.degenerate_directions);
+  if (!unused.allFinite() || !covariance.allFinite()) {
     result.status = ScanMatchStatus::kNotPositiveDefinite;
     return result;
   }
@@ -329,7 +393,6 @@ ScanMatch ScanMatcher::match(const PreparedScan& previous, const PreparedScan& c
   }
   result.status = ScanMatchStatus::kMatched;
   result.increment.delta = Pose2::fromVector(xi);
-  Eigen::Matrix3d covariance = solver.solve(Eigen::Matrix3d::Identity());
   result.increment.covariance = 0.5 * (covariance + covariance.transpose());
   return result;
 }

@@ -1,5 +1,8 @@
 #include "tankside/core/slam/dead_reckoning.h"
 
+#include <cmath>
+#include <stdexcept>
+
 namespace tankside::core {
 
 DeadReckoning::DeadReckoning(const Pose2& initial_pose, const Eigen::Matrix3d& initial_covariance)
@@ -33,6 +36,11 @@ CorrectionReport DeadReckoning::correct(const std::vector<Observation>& observat
   CorrectionReport report;
   report.landmark_ids.assign(observations.size(), -1);
   return report;
+}
+
+void DeadReckoning::widenPoseUncertainty(double factor) {
+  if (!(factor >= 1.0) || !std::isfinite(factor)) throw std::invalid_argument("widening factor must be >= 1");
+  covariance_ *= factor;
 }
 
 void DeadReckoning::fillSnapshot(Snapshot& snapshot) const {

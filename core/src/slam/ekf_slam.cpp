@@ -28,11 +28,12 @@ void requirePositive(const Eigen::Matrix2d& covariance) {
 void EkfSlamOptions::check() const {
   association.check();
   lifecycle.check();
+  consistency.check();
 }
 
 EkfSlam::EkfSlam(const EkfSlamOptions& options, const Pose2& initial_pose,
                  const Eigen::Matrix3d& initial_covariance)
-    : options_(options), gates_((options.check(), options.association)) {
+    : options_(options), gates_((options.check(), options.association)), monitor_(options.consistency) {
   if (!initial_covariance.allFinite()) throw std::invalid_argument("initial pose covariance is not finite");
   reserve(3 + 2 * 32);
   x_.head<3>() = initial_pose.vector();
@@ -42,7 +43,9 @@ EkfSlam::EkfSlam(const EkfSlamOptions& options, const Pose2& initial_pose,
 
 void EkfSlam::reserve(Eigen::Index dimension) {
   if (P_.rows() >= dimension) return;
-  const Eigen::Index capacity = std::max<Eigen::Index>(dimension, 2 * P_.rows());
+  // Doubling, but never beyond the largest map the options allow.
+  const Eigen::Index largest = 3 + 2 * static_cast<Eigen::Index>(options_.lifecycle.max_landmarks);
+  const Eigen::Index capacity = std::max<Eigen::Index>(dimension, std::min(2 * P_.rows(), largest));
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(capacity, capacity);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(capacity);
   if (P_.rows() > 0) {
@@ -249,10 +252,29 @@ Eigen::MatrixXd EkfSlam::jointInnovationCovariance(const std::vector<Observation
   return S;
 }
 
+Eigen::Matrix2d EkfSlam::innovationCrossCovariance(const std::vector<Observation>& /*observations*/,
+                                                   std::pair<int, int> a, std::pair<int, int> b) const {
+  Eigen::Matrix<double, 2, 3> Hpa;
+  Eigen::Matrix<double, 2, 3> Hpb;
+  Eigen::Matrix2d Hla;
+  Eigen::Matrix2d Hlb;
+  const Eigen::Index la = 3 + 2 * a.second;
+  const Eigen::Index lb = 3 + 2 * b.second;
+  predictRangeBearing(pose(), x_.segment<2>(la), &Hpa, &Hla);
+  predictRangeBearing(pose(), x_.segment<2>(lb), &Hpb, &Hlb);
+  // Distinct observations share no noise: only the state's covariance couples them.
+  return Hpa * P_.topLeftCorner<3, 3>() * Hpb.transpose() + Hpa * P_.block<3, 2>(0, lb) * Hlb.transpose() +
+         Hla * P_.block<2, 3>(la, 0) * Hpb.transpose() + Hla * P_.block<2, 2>(la, lb) * Hlb.transpose();
+}
+
 CorrectionReport EkfSlam::correct(const std::vector<Observation>& observations, Stamp stamp) {
   CorrectionReport report;
   report.landmark_ids.assign(observations.size(), -1);
-  const std::vector<int> decisions = associate(*this, observations, options_.association, gates_);
+  AssociationStats stats;
+  const std::vector<int> decisions = associate(*this, observations, options_.association, gates_, &stats);
+  report.association_budget_exhausted = stats.budget_exhausted;
+  report.nis = stats.nis;
+  report.nis_dof = stats.nis_dof;
   for (std::size_t i = 0; i < observations.size(); ++i) {
     const int decision = decisions[i];
     if (decision == kRejected) {
@@ -260,6 +282,11 @@ CorrectionReport EkfSlam::correct(const std::vector<Observation>& observations, 
       continue;
     }
     int slot = decision;
+    if (decision == kNewLandmark && landmarkCount() >= options_.lifecycle.max_landmarks) {
+      ++report.rejected;
+      ++report.refused_at_landmark_limit;
+      continue;
+    }
     if (decision == kNewLandmark) {
       const bool use_known = options_.association.method == AssociationMethod::kKnownIds &&
                              observations[i].known_id.has_value();
@@ -280,6 +307,11 @@ CorrectionReport EkfSlam::correct(const std::vector<Observation>& observations, 
     }
     report.landmark_ids[i] = landmarks_[static_cast<std::size_t>(slot)].id;
   }
+  if (monitor_.add(report.nis, report.nis_dof) == ConsistencyState::kOverconfident && options_.consistency_recovery) {
+    widenPoseUncertainty(monitor_.ratio());
+    monitor_.countRecovery();
+    monitor_.restart();
+  }
   // Known ids are trusted to be real landmarks; only self-made ones can be spurious.
   if (options_.association.method == AssociationMethod::kKnownIds) return report;
   for (int slot = landmarkCount() - 1; slot >= 0; --slot) {
@@ -288,7 +320,17 @@ CorrectionReport EkfSlam::correct(const std::vector<Observation>& observations, 
   return report;
 }
 
+void EkfSlam::widenPoseUncertainty(double factor) {
+  if (!(factor >= 1.0) || !std::isfinite(factor)) throw std::invalid_argument("widening factor must be >= 1");
+  // P + (factor - 1) diag(P_pp, 0): a positive semi-definite addition, as process noise is.
+  P_.topLeftCorner<3, 3>() *= factor;
+}
+
 void EkfSlam::fillSnapshot(Snapshot& snapshot) const {
+  snapshot.consistency.state = consistencyStateName(monitor_.state());
+  snapshot.consistency.nis_ratio = monitor_.ratio();
+  snapshot.consistency.upper_ratio = monitor_.upperRatio();
+  snapshot.consistency.recoveries = monitor_.counts().recoveries;
   snapshot.filter = "ekf";
   snapshot.world_from_body = pose();
   snapshot.pose_covariance = poseCovariance();

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Cholesky>
+
 #include "tankside/core/model/angle.h"
 #include "tankside/core/slam/particle_association.h"
 #include "tankside/core/slam/particle_loop.h"
@@ -24,6 +26,8 @@ constexpr double kMaxPendingHeadingSigma = 0.05;  // rad
 
 // The resampling draw has its own stream, apart from every particle's.
 constexpr std::uint64_t kResampleStream = ~0ULL;
+// Streams of the widening draws: particle p draws from stream kWidenStreamBase - p.
+constexpr std::uint64_t kWidenStreamBase = ~0ULL - 1;
 
 // The candidate search reaches twice the linearised gate distance: the bound is exact only
 // for a linear measurement, and a few extra candidates cost far less than a missed match.
@@ -62,10 +66,11 @@ void FastSlamOptions::check() const {
   }
   association.check();
   lifecycle.check();
+  consistency.check();
 }
 
 FastSlam::FastSlam(const FastSlamOptions& options, const Pose2& initial_pose, const Eigen::Matrix3d& initial_covariance)
-    : options_(options), gates_((options.check(), options.association)) {
+    : options_(options), gates_((options.check(), options.association)), monitor_(options.consistency) {
   if (!initial_covariance.allFinite()) throw std::invalid_argument("initial pose covariance is not finite");
   known_ids_ = options_.association.method == AssociationMethod::kKnownIds;
   candidate_scale_ = kCandidateSafety * std::sqrt(gates_.newLandmark());
@@ -281,18 +286,33 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
   // Association, per particle, on the landmarks that can be near a sighting.
   decisions_.assign(static_cast<std::size_t>(n) * m, kRejected);
   matched_.assign(static_cast<std::size_t>(n) * m, nullptr);
+  budget_exhausted_.assign(static_cast<std::size_t>(n), 0);
+  limit_refused_.assign(static_cast<std::size_t>(n) * m, 0);
   const AssociationCandidates candidates(candidateSlots(observations));
   if (m > 0) {
     forEachParticleChunk(n, options_.threads, [&](int begin, int end) {
       for (int p = begin; p < end; ++p) {
-        const ParticleAssociationModel model(particles_[static_cast<std::size_t>(p)], candidates, slot_of_id_);
-        const std::vector<int> decided = associate(model, observations, options_.association, gates_);
+        const Particle& particle = particles_[static_cast<std::size_t>(p)];
+        const ParticleAssociationModel model(particle, candidates, slot_of_id_);
+        AssociationStats stats;
+        const std::vector<int> decided = associate(model, observations, options_.association, gates_, &stats);
+        budget_exhausted_[static_cast<std::size_t>(p)] = stats.budget_exhausted ? 1 : 0;
+        int room = options_.lifecycle.max_landmarks - particle.landmarks.size();
         for (std::size_t i = 0; i < m; ++i) {
-          decisions_[static_cast<std::size_t>(p) * m + i] = decided[i] >= 0 ? model.filterSlot(decided[i]) : decided[i];
-          matched_[static_cast<std::size_t>(p) * m + i] = decided[i] >= 0 ? model.landmarkAt(decided[i]) : nullptr;
+          const std::size_t at = static_cast<std::size_t>(p) * m + i;
+          decisions_[at] = decided[i] >= 0 ? model.filterSlot(decided[i]) : decided[i];
+          matched_[at] = decided[i] >= 0 ? model.landmarkAt(decided[i]) : nullptr;
+          if (decided[i] == kNewLandmark && room-- <= 0) {  // the particle's map is full
+            decisions_[at] = kRejected;
+            limit_refused_[at] = 1;
+          }
         }
       }
     });
+    if (std::find(budget_exhausted_.begin(), budget_exhausted_.end(), 1) != budget_exhausted_.end()) {
+      report.association_budget_exhausted = true;
+    }
+    cloudNis(observations, report);
   }
   // One slot per sighting that some particle calls new, so that slot s means the same
   // landmark hypothesis in every particle; allocated here, in observation order.
@@ -334,6 +354,7 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
   for (std::size_t i = 0; i < m; ++i) {
     if (best[i] == kRejected) {
       ++report.rejected;
+      if (limit_refused_[static_cast<std::size_t>(best_) * m + i] != 0) ++report.refused_at_landmark_limit;
       continue;
     }
     const int slot = best[i] >= 0 ? best[i] : new_slots[i];
@@ -341,7 +362,79 @@ CorrectionReport FastSlam::correct(const std::vector<Observation>& observations,
     report.landmark_ids[i] = slot_ids_[static_cast<std::size_t>(slot)];
   }
   resampleIfDegenerate();
+  if (monitor_.add(report.nis, report.nis_dof) == ConsistencyState::kOverconfident && options_.consistency_recovery) {
+    widenPoseUncertainty(monitor_.ratio());
+    monitor_.countRecovery();
+    monitor_.restart();
+  }
   return report;
+}
+
+void FastSlam::cloudNis(const std::vector<Observation>& observations, CorrectionReport& report) const {
+  const std::size_t m = observations.size();
+  const int* reference = decisions_.data() + static_cast<std::size_t>(best_) * m;
+  std::vector<std::size_t> paired;
+  for (std::size_t i = 0; i < m; ++i) {
+    if (reference[i] >= 0) paired.push_back(i);
+  }
+  if (paired.empty()) return;
+  const auto d = static_cast<Eigen::Index>(2 * paired.size());
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(d);
+  Eigen::MatrixXd second = Eigen::MatrixXd::Zero(d, d);
+  Eigen::VectorXd nu(d);
+  double total = 0.0;
+  std::vector<Eigen::Matrix2d> S(paired.size());
+  for (std::size_t p = 0; p < particles_.size(); ++p) {
+    const Particle& particle = particles_[p];
+    bool holds_all = true;
+    for (std::size_t a = 0; a < paired.size() && holds_all; ++a) {
+      const std::size_t i = paired[a];
+      const int slot = reference[i];
+      const std::size_t at = p * m + i;
+      const ParticleLandmark* landmark = decisions_[at] == slot ? matched_[at] : particle.landmarks.find(slot);
+      if (landmark == nullptr) {
+        holds_all = false;
+        break;
+      }
+      const LandmarkInnovation in = landmarkInnovation(particle.world_from_body, *landmark, observations[i]);
+      nu.segment<2>(2 * static_cast<Eigen::Index>(a)) = in.nu;
+      S[a] = in.S;
+    }
+    if (!holds_all) continue;
+    const double w = std::exp(particle.log_weight);
+    mean += w * nu;
+    second.noalias() += w * nu * nu.transpose();
+    for (std::size_t a = 0; a < paired.size(); ++a) {
+      second.block<2, 2>(2 * static_cast<Eigen::Index>(a), 2 * static_cast<Eigen::Index>(a)) += w * S[a];
+    }
+    total += w;
+  }
+  if (!(total > 0.0)) return;
+  mean /= total;
+  const Eigen::MatrixXd covariance = second / total - mean * mean.transpose();
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(covariance);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return;
+  report.nis = mean.dot(ldlt.solve(mean));
+  report.nis_dof = static_cast<int>(d);
+}
+
+void FastSlam::widenPoseUncertainty(double factor) {
+  if (!(factor >= 1.0) || !std::isfinite(factor)) throw std::invalid_argument("widening factor must be >= 1");
+  applyPendingMotion();
+  updateSummary();
+  const Eigen::Matrix3d added = (factor - 1.0) * covariance_;
+  const Eigen::Matrix3d root = covarianceSqrt(added);
+  const std::uint64_t step = step_++;
+  forEachParticleChunk(options_.particles, options_.threads, [&](int begin, int end) {
+    for (int p = begin; p < end; ++p) {
+      ParticleRandom random(options_.seed, step, kWidenStreamBase - static_cast<std::uint64_t>(p));
+      Particle& particle = particles_[static_cast<std::size_t>(p)];
+      const Eigen::Vector3d draw = random.normal3(root);
+      const Pose2& q = particle.world_from_body;
+      particle.world_from_body = Pose2(q.x() + draw.x(), q.y() + draw.y(), wrapAngle(q.theta() + draw.z()));
+    }
+  });
+  updateSummary();
 }
 
 void FastSlam::normaliseWeights() {
@@ -421,6 +514,10 @@ double FastSlam::meanVelocityLag() const {
 int FastSlam::landmarkCount() const { return particles_[static_cast<std::size_t>(best_)].landmarks.size(); }
 
 void FastSlam::fillSnapshot(Snapshot& snapshot) const {
+  snapshot.consistency.state = consistencyStateName(monitor_.state());
+  snapshot.consistency.nis_ratio = monitor_.ratio();
+  snapshot.consistency.upper_ratio = monitor_.upperRatio();
+  snapshot.consistency.recoveries = monitor_.counts().recoveries;
   snapshot.filter = "fastslam";
   snapshot.world_from_body = mean_;
   snapshot.pose_covariance = covariance_;

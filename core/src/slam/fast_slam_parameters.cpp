@@ -28,6 +28,9 @@ void defineFastSlamParameters(ParameterRegistry& r) {
                                   "sightings that make a new landmark permanent"));
   r.define(ParameterSpec::real("fastslam.tentative_timeout_s", d.lifecycle.tentative_timeout_s, "s", 0.1, 3600.0,
                                "a tentative landmark not seen again for this long is dropped"));
+  r.define(ParameterSpec::integer("fastslam.max_landmarks", d.lifecycle.max_landmarks, "", 1, 100000,
+                                  "landmarks a particle's map holds at most; sightings that would add more are "
+                                  "refused"));
 }
 
 FastSlamOptions fastSlamOptionsFrom(const ParameterRegistry& r) {
@@ -42,6 +45,7 @@ FastSlamOptions fastSlamOptionsFrom(const ParameterRegistry& r) {
   o.association = associationOptionsFrom(r, "fastslam");
   o.lifecycle.confirm_sightings = static_cast<int>(r.integer("fastslam.confirm_sightings"));
   o.lifecycle.tentative_timeout_s = r.real("fastslam.tentative_timeout_s");
+  o.lifecycle.max_landmarks = static_cast<int>(r.integer("fastslam.max_landmarks"));
   o.check();
   return o;
 }

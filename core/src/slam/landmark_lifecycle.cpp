@@ -10,6 +10,9 @@ void LandmarkLifecycleOptions::check() const {
     throw std::invalid_argument("landmark confirm_sightings = " + std::to_string(confirm_sightings) +
                                 " must be >= 1");
   }
+  if (max_landmarks < 1) {
+    throw std::invalid_argument("landmark max_landmarks = " + std::to_string(max_landmarks) + " must be >= 1");
+  }
   if (!(tentative_timeout_s > 0.0) || !std::isfinite(tentative_timeout_s)) {
     throw std::invalid_argument("landmark tentative_timeout_s = " + std::to_string(tentative_timeout_s) +
                                 " must be > 0");

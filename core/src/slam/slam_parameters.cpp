@@ -41,6 +41,11 @@ void SlamRunOptions::check() const {
   }
   if (!(corner_position_sigma_m >= 0.0)) throw std::invalid_argument("slam corner_position_sigma_m must be >= 0");
   if (!(scan_update_interval_s >= 0.0)) throw std::invalid_argument("slam scan_update_interval_s must be >= 0");
+  if (max_observations_per_set < 1) {
+    throw std::invalid_argument("slam max_observations_per_set = " + std::to_string(max_observations_per_set) +
+                                " must be >= 1");
+  }
+
   odometry.check();
   ekf.check();
   fastslam.check();
@@ -65,6 +70,9 @@ void defineAssociationParameters(ParameterRegistry& r, const std::string& prefix
   r.define(ParameterSpec::real(prefix + ".known_id_gate_probability", d.known_id_gate_probability, "",
                                0.5, 0.99999999,
                                "with known ids, a sighting outside this gate is an outlier"));
+  r.define(ParameterSpec::integer(prefix + ".max_search_nodes", d.max_search_nodes, "", 1, 100000000,
+                                  "joint association: nodes of the search visited at most per observation set; "
+                                  "beyond it only unambiguous pairings are made"));
 }
 
 AssociationOptions associationOptionsFrom(const ParameterRegistry& r, const std::string& prefix) {
@@ -74,6 +82,7 @@ AssociationOptions associationOptionsFrom(const ParameterRegistry& r, const std:
   o.gate_probability = r.real(prefix + ".gate_probability");
   o.new_landmark_probability = r.real(prefix + ".new_landmark_probability");
   o.known_id_gate_probability = r.real(prefix + ".known_id_gate_probability");
+  o.max_search_nodes = static_cast<long>(r.integer(prefix + ".max_search_nodes"));
   o.check();
   return o;
 }
@@ -113,6 +122,18 @@ void defineSlamParameters(ParameterRegistry& r) {
                                "dense scans (60 readings or more) are matched to the previous one and the "
                                "match, with the odometry as its prior, is the motion between them; the "
                                "odometry waits for the next scan"));
+  r.define(ParameterSpec::integer("slam.max_observations_per_set", d.max_observations_per_set, "", 1, 100000,
+                                  "an observation set keeps at most this many sightings (the nearest); the rest "
+                                  "are refused and counted"));
+  r.define(ParameterSpec::integer("slam.consistency_window_dof", ConsistencyMonitorOptions{}.window_dof, "", 2, 100000,
+                                  "consistency check: degrees of freedom (2 per pairing) of the window of "
+                                  "innovations whose NIS is tested against its chi-square bounds"));
+  r.define(ParameterSpec::real("slam.consistency_probability", ConsistencyMonitorOptions{}.probability, "", 0.6, 0.999999,
+                               "consistency check: the window's NIS beyond this chi-square quantile (or below "
+                               "the opposite one) calls the filter overconfident (pessimistic)"));
+  r.define(ParameterSpec::flag("slam.consistency_recovery", EkfSlamOptions{}.consistency_recovery,
+                               "an overconfident filter widens its pose uncertainty by the ratio of the "
+                               "window's NIS to its degrees of freedom, and the window restarts"));
   r.define(ParameterSpec::real("slam.initial_position_sigma_m", d.initial_position_sigma_m, "m",
                                1e-6, 100.0, "uncertainty of the start position"));
   r.define(ParameterSpec::real("slam.initial_heading_sigma_rad", d.initial_heading_sigma_rad, "rad",
@@ -149,6 +170,8 @@ void defineSlamParameters(ParameterRegistry& r) {
                                   "sightings that make a new landmark permanent"));
   r.define(ParameterSpec::real("ekf.tentative_timeout_s", l.tentative_timeout_s, "s", 0.1, 3600.0,
                                "a tentative landmark not seen again for this long is dropped"));
+  r.define(ParameterSpec::integer("ekf.max_landmarks", l.max_landmarks, "", 1, 100000,
+                                  "landmarks the map holds at most; sightings that would add more are refused"));
   defineFastSlamParameters(r);
   defineScanMatchParameters(r);
 }
@@ -185,7 +208,14 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.ekf.lifecycle.confirm_sightings = static_cast<int>(r.integer("ekf.confirm_sightings"));
   o.ekf.first_estimate_jacobians = r.flag("ekf.first_estimate_jacobians");
   o.ekf.lifecycle.tentative_timeout_s = r.real("ekf.tentative_timeout_s");
+  o.ekf.lifecycle.max_landmarks = static_cast<int>(r.integer("ekf.max_landmarks"));
+  o.max_observations_per_set = static_cast<int>(r.integer("slam.max_observations_per_set"));
   o.fastslam = fastSlamOptionsFrom(r);
+  ConsistencyMonitorOptions consistency;
+  consistency.window_dof = static_cast<int>(r.integer("slam.consistency_window_dof"));
+  consistency.probability = r.real("slam.consistency_probability");
+  o.ekf.consistency = o.fastslam.consistency = consistency;
+  o.ekf.consistency_recovery = o.fastslam.consistency_recovery = r.flag("slam.consistency_recovery");
   o.feature_profile = fixedFeatureProfile(r);
   o.rangefinder_features = featureOptionsFrom(r, FeatureProfile::kRangefinder);
   o.dense_features = featureOptionsFrom(r, FeatureProfile::kDense);

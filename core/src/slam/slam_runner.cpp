@@ -121,10 +121,24 @@ Observation SlamRunner::toObservation(const LandmarkSighting& sighting) const {
 
 void SlamRunner::correct(const std::vector<Observation>& observations, Stamp stamp) {
   CorrectionReport report;
+  const auto limit = static_cast<std::size_t>(options_.max_observations_per_set);
+  std::vector<Observation> nearest;
+  if (observations.size() > limit) {
+    // The nearest sightings are the most precise; the rest of an oversized set is refused.
+    nearest = observations;
+    std::stable_sort(nearest.begin(), nearest.end(), [](const Observation& a, const Observation& b) {
+      return a.range_bearing.x() < b.range_bearing.x();
+    });
+    nearest.resize(limit);
+    counts_.observations_beyond_limit += observations.size() - limit;
+    counts_.observations_rejected += observations.size() - limit;
+  }
   {
     const Stopwatch watch(filter_seconds_);
-    report = filter_->correct(observations, stamp);
+    report = filter_->correct(observations.size() > limit ? nearest : observations, stamp);
   }
+  if (report.association_budget_exhausted) ++counts_.association_budget_exhausted;
+  counts_.landmarks_refused_at_limit += static_cast<std::size_t>(report.refused_at_landmark_limit);
   ++counts_.observation_sets;
   counts_.observations_used += static_cast<std::size_t>(report.updated + report.added);
   counts_.observations_rejected += static_cast<std::size_t>(report.rejected);

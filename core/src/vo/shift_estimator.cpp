@@ -49,7 +49,13 @@ ShiftEstimate invalid(ShiftEstimate estimate, std::string reason) {
 
 ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& current,
                             const VoOptions& options,
-                            const std::optional<Eigen::Vector2d>& predicted_px) {
+                            const std::optional<Eigen::Vector2d>& predicted_shift_px,
+                            const std::optional<ShiftPrior>& prior) {
+  // A prior is a prediction too, with its own gate.
+  const bool has_prediction = prior.has_value() || predicted_shift_px.has_value();
+  const Eigen::Vector2d prediction_px =
+      prior ? prior->shift_px : predicted_shift_px.value_or(Eigen::Vector2d::Zero());
+  const double prediction_gate_px = prior ? prior->gate_px : options.prediction_gate_px;
   if (previous.size != current.size) {
     throw std::invalid_argument(
         "visual odometry: frames differ in size (" + std::to_string(previous.size.width) + "x" +
@@ -63,8 +69,8 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   }
   const bool refined = options.method == VoMethod::kRefined;
   const int factor = options.resample_factor;
-  const Eigen::Vector2d offset = refined && options.predict_template && predicted_px
-                                     ? Eigen::Vector2d(-*predicted_px / factor)
+  const Eigen::Vector2d offset = refined && options.predict_template && has_prediction
+                                     ? Eigen::Vector2d(-prediction_px / factor)
                                      : Eigen::Vector2d::Zero();
   const cv::Rect rect = templateRect(previous.resampled.size(), options.template_fraction, offset);
   const cv::Mat templ = previous.resampled(rect);
@@ -135,20 +141,47 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     candidate.refinement = refineWarp(previous.smoothed, current.spline, region, start, refine);
     candidates.push_back(candidate);
   }
+  if (prior) {
+    // The prior is a start of its own: on a periodic floor the period it names need not
+    // be among the highest resampled peaks, which are all about equally high.
+    Candidate candidate;
+    candidate.initial.translation_px = prior->shift_px;
+    const WarpRefinement sparse =
+        refineWarp(previous.smoothed, current.spline, region, candidate.initial, sparse_pass);
+    const RigidWarp start = sparse.converged ? sparse.warp : candidate.initial;
+    candidate.refinement = refineWarp(previous.smoothed, current.spline, region, start, refine);
+    candidates.push_back(candidate);
+  }
+  const auto shiftOf = [&](const Candidate& c) {
+    const Eigen::Vector2d middle(0.5 * (previous.size.width - 1), 0.5 * (previous.size.height - 1));
+    return Eigen::Vector2d(c.refinement.map(middle) - middle);
+  };
   const auto acceptable = [&](const Candidate& c) {
-    return c.refinement.converged &&
-           (c.refinement.warp.translation_px - c.initial.translation_px).norm() <= 1.5 * factor;
+    if (!c.refinement.converged ||
+        (c.refinement.warp.translation_px - c.initial.translation_px).norm() > 1.5 * factor) {
+      return false;
+    }
+    // With a prior, only the solutions it allows compete: the other periods of a
+    // periodic floor are not rivals of the one the motion is known to be near.
+    return !prior || (shiftOf(c) - prior->shift_px).norm() <= prior->gate_px;
   };
   const Candidate* chosen = nullptr;
   const Candidate* rival = nullptr;
   for (const Candidate& c : candidates) {
     if (!acceptable(c)) continue;
     if (chosen == nullptr || c.refinement.score > chosen->refinement.score) {
-      rival = chosen;
+      // Two starts that end at the same alignment are one solution, not rivals.
+      if (chosen == nullptr || (shiftOf(c) - shiftOf(*chosen)).norm() > 1.0) rival = chosen;
       chosen = &c;
-    } else if (rival == nullptr || c.refinement.score > rival->refinement.score) {
+    } else if ((shiftOf(c) - shiftOf(*chosen)).norm() > 1.0 &&
+               (rival == nullptr || c.refinement.score > rival->refinement.score)) {
       rival = &c;
     }
+  }
+  if (chosen == nullptr && prior) {
+    return invalid(estimate, "no alignment within " + formatNumber(prior->gate_px) +
+                                 " px of the predicted shift (" + formatNumber(prior->shift_px.x()) + ", " +
+                                 formatNumber(prior->shift_px.y()) + ")");
   }
   if (chosen == nullptr) {
     const WarpRefinement& first = candidates.front().refinement;
@@ -177,7 +210,7 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   // A shift that continues the previous motion needs less correlation to be believed: on a
   // blurred or noisy stretch of floor the true match stays the best one, only lower.
   const bool as_predicted =
-      predicted_px && (shift - *predicted_px).norm() <= options.prediction_gate_px;
+      has_prediction && (shift - prediction_px).norm() <= prediction_gate_px;
   const double min_score = as_predicted ? options.min_score_when_predicted : options.min_score;
   if (estimate.score < min_score) {
     return invalid(estimate, "weak match: correlation " + formatNumber(estimate.score) + " < " +

@@ -224,5 +224,107 @@ TEST(SlamCommand, UsageErrors) {
   EXPECT_EQ(slam({"--help"}).code, 0);
 }
 
+// Bounded work per step. Landmarks crowded within 30 cm and seen together make every
+// sighting compatible with every landmark: the joint search has n! hypotheses (before its node
+// budget, 10 such landmarks took over a minute per filter). The log is written by the test.
+fs::path writeCrowdedLog(int landmarks, int sets) {
+  const fs::path path = testDirectory() / ("crowded_" + std::to_string(landmarks) + ".rblog");
+  std::ofstream out(path);
+  out.precision(10);
+  out << "# rblog 1\n";
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<Eigen::Vector2d> cluster;
+  for (int j = 0; j < landmarks; ++j) cluster.emplace_back(2.0 + 0.1 * (j % 3), 0.1 * (j / 3) - 0.15);
+  const Pose2 truth(0.0, 0.0, 0.0);
+  for (int k = 0; k < sets; ++k) {
+    const double t = 0.2 * k;
+    out << t << " truth 0 0 0\n";
+    out << t << " odom_vw 0 0\n";
+    for (const Eigen::Vector2d& p : cluster) {
+      const Eigen::Vector2d z = core::predictRangeBearing(truth, p);
+      out << t << " landmark " << z.x() + 0.02 * n(rng) << " " << z.y() + 0.005 * n(rng) << "\n";
+    }
+  }
+  return path;
+}
+
+TEST(SlamCommand, CrowdedLandmarksSeenTogetherStopAtTheSearchBudget) {
+  const fs::path log = writeCrowdedLog(10, 8);
+  for (const std::string filter : {"ekf", "fastslam"}) {
+    const SlamRun r = slam({log.string(), "--filter", filter, "--init-from-truth"});
+    ASSERT_EQ(r.code, 0) << filter << ": " << r.err;
+    const auto& limits = r.json["limits"];
+    // The first set makes the landmarks; from the second on every set is ambiguous ...
+    EXPECT_EQ(limits["association_budget_exhausted_steps"].get<int>(), 7) << filter;
+    EXPECT_EQ(limits["observations_beyond_limit"].get<int>(), 0);
+    // ... and nothing was guessed: only the first set's sightings were used (as new landmarks).
+    EXPECT_EQ(r.json["observations_used"].get<int>(), 10) << filter;
+    EXPECT_EQ(r.json["observations_rejected"].get<int>(), 70) << filter;
+    EXPECT_EQ(r.json["landmarks"].get<int>(), 10) << filter;
+  }
+}
+
+TEST(SlamCommand, ThousandsOfSightingsAtOneTimeAreCutToTheNearest) {
+  const fs::path path = testDirectory() / "flood.rblog";
+  {
+    std::ofstream out(path);
+    out.precision(10);
+    out << "# rblog 1\n";
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> range(0.5, 30.0);
+    std::uniform_real_distribution<double> bearing(-3.0, 3.0);
+    for (int k = 0; k < 3; ++k) {
+      const double t = 0.5 * k;
+      out << t << " truth 0 0 0\n" << t << " odom_vw 0 0\n";
+      for (int i = 0; i < 3000; ++i) out << t << " landmark " << range(rng) << " " << bearing(rng) << "\n";
+    }
+  }
+  for (const std::string filter : {"ekf", "fastslam"}) {
+    const SlamRun r = slam({path.string(), "--filter", filter, "--init-from-truth"});
+    ASSERT_EQ(r.code, 0) << filter << ": " << r.err;
+    EXPECT_EQ(r.json["limits"]["observations_beyond_limit"].get<int>(), 3 * (3000 - 64)) << filter;
+    EXPECT_LE(r.json["landmarks"].get<int>(), 3 * 64) << filter;
+  }
+  // The map's own bound: at most max_landmarks, the rest refused and counted.
+  const SlamRun capped = slam({path.string(), "--filter", "ekf", "--set", "ekf.max_landmarks=50"});
+  ASSERT_EQ(capped.code, 0) << capped.err;
+  EXPECT_EQ(capped.json["landmarks"].get<int>(), 50);
+  EXPECT_GT(capped.json["limits"]["landmarks_refused_at_limit"].get<int>(), 0);
+}
+
+TEST(SlamCommand, TheConsistencyCheckIsReported) {
+  // The log's sightings have range noise 0.05 m and bearing noise 0.01 rad.
+  const fs::path log = writeCircleLog(true, true, 5);
+  const auto run = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {log.string(), "--filter", "ekf", "--init-from-truth"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const SlamRun r = slam(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.json["consistency"];
+  };
+  // The defaults believe the sightings noisier than they are (0.1 m + 2 %, 1.5 degrees): the
+  // innovations are smaller than the filter expects.
+  const auto defaults = run({});
+  EXPECT_GT(defaults["windows"].get<int>(), 10);
+  EXPECT_EQ(defaults["state"].get<std::string>(), "pessimistic");
+  EXPECT_EQ(defaults["overconfident_windows"].get<int>(), 0);
+  // Told the truth about the noise, the filter is consistent.
+  const auto told = run({"--set", "slam.range_sigma_m=0.05", "--set", "slam.range_sigma_per_m=0", "--set",
+                         "slam.bearing_sigma_rad=0.01"});
+  EXPECT_EQ(told["state"].get<std::string>(), "consistent");
+  EXPECT_EQ(told["recoveries"].get<int>(), 0);
+  // Believing the sightings 2.5 times better than they are, it is overconfident, says so and
+  // widens its pose uncertainty. (Far more overconfident, its gates refuse the sightings
+  // instead: that shows in observations_rejected, not here.)
+  const auto overconfident = run({"--set", "slam.range_sigma_m=0.02", "--set", "slam.range_sigma_per_m=0",
+                                  "--set", "slam.bearing_sigma_rad=0.004"});
+  EXPECT_GT(overconfident["overconfident_windows"].get<int>(), 0);
+  EXPECT_GT(overconfident["recoveries"].get<int>(), 0);
+  const SlamRun dr = slam({log.string(), "--filter", "deadreckon"});
+  ASSERT_EQ(dr.code, 0) << dr.err;
+  EXPECT_FALSE(dr.json.contains("consistency"));
+}
+
 }  // namespace
 }  // namespace tankside::cli

@@ -60,6 +60,17 @@ struct PipelineDiagnostics {
   std::vector<std::string> notes;  // per-step remarks ("no laser light", ...)
 };
 
+// The filter's check of its own consistency (slam/consistency_monitor.h): the normalised
+// innovation squared of its recent pairings against their chi-square bounds. "overconfident"
+// means the drawn uncertainty (ellipse, particle cloud) is smaller than the filter's errors:
+// the station should not let a pilot trust it.
+struct FilterConsistency {
+  std::string state = "unknown";  // unknown | consistent | overconfident | pessimistic
+  double nis_ratio = 0.0;         // windowed NIS per degree of freedom (1 when consistent)
+  double upper_ratio = 0.0;       // the bound above which the state is overconfident
+  std::uint64_t recoveries = 0;   // times the filter widened its pose uncertainty to recover
+};
+
 struct Snapshot {
   Stamp stamp;
   std::uint64_t step = 0;
@@ -73,6 +84,7 @@ struct Snapshot {
   std::vector<CornerFeature> corners;
   std::optional<Pose2> truth;  // for display only, when the source has it
   PipelineDiagnostics diagnostics;
+  FilterConsistency consistency;
 };
 
 using SnapshotPtr = std::shared_ptr<const Snapshot>;

@@ -59,6 +59,19 @@ struct ScanMatcherOptions {
   // ... and end within this squared Mahalanobis distance of the odometry (3 degrees of
   // freedom; 21.1 is the 0.9999 chi-square quantile).
   double max_odometry_mahalanobis2 = 21.1;
+  // A reference normal is fitted to a few neighbours and is off by an angle whose variance
+  // the fit gives; a point paired with it at a tangential distance d has that much more
+  // residual variance, d^2 times it. Counted (the default), a point far along a wall from its
+  // partner (a wall seen at a grazing angle, a long corridor's far walls) weighs as little as
+  // it tells.
+  bool normal_uncertainty = true;
+  // Directions in which the scans tell next to nothing: with the data's information whitened
+  // by the odometry's, eigenvalues below this ratio mark directions the match leaves to the
+  // odometry, mean and uncertainty both (a straight corridor's length), so that the pairing's
+  // biases cannot slide the match along them. 0.1: the scans would change the variance there
+  // by under 10 %. (At 1, "less than the odometry", frequent scans a centimetre apart leave
+  // real information to an odometry that is 3 % long.) 0 turns it off.
+  double degenerate_information_ratio = 0.1;
 
   // Throws std::invalid_argument naming the first bad value.
   void check() const;
@@ -78,6 +91,7 @@ struct PointGrid {
 struct PreparedScan {
   std::vector<Eigen::Vector2d> points_m;
   std::vector<Eigen::Vector2d> normals;  // zero where the point has no normal
+  std::vector<double> normal_variances_rad2;  // of each normal's direction, from its fit
   PointGrid grid;
   std::size_t withNormals() const;
   // The nearest point with a normal within max_distance_m of p, or -1.
@@ -102,6 +116,11 @@ struct ScanMatch {
   int iterations = 0;
   double rms_residual_m = 0.0;  // of the paired points along their normals
   double odometry_mahalanobis2 = 0.0;
+  // The smallest eigenvalue of the data's information whitened by the odometry's (how much
+  // the scans tell in their weakest direction, against the odometry), and how many
+  // directions fell below degenerate_information_ratio and were left to the odometry.
+  double weakest_information_ratio = 0.0;
+  int degenerate_directions = 0;
   bool matched() const { return status == ScanMatchStatus::kMatched; }
 };
 

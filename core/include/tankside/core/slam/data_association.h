@@ -9,7 +9,13 @@
 //    new; in between it is rejected as ambiguous.
 //  - joint: joint compatibility branch and bound over the whole set (Neira & Tardos 2001),
 //    so that two observations cannot both claim one landmark and a set that is only
-//    compatible piecewise is not accepted.
+//    compatible piecewise is not accepted. The joint NIS of a hypothesis is extended pairing
+//    by pairing through a growing Cholesky factor (O(k^2) per node, not O(k^3)), and the search
+//    visits at most max_search_nodes nodes: landmarks crowded together and seen together make
+//    the number of hypotheses grow factorially. When the budget runs out, only the pairings
+//    that admit no alternative (one candidate each way) are kept, if jointly compatible, and
+//    every other observation that had a candidate is rejected: the set is ambiguous, and an
+//    ambiguous sighting used for nothing costs far less than a wrong one.
 //  - known ids: the source's ids, still gated (a misread barcode is an outlier to reject).
 
 #include <string>
@@ -32,6 +38,8 @@ struct AssociationOptions {
   double gate_probability = 0.99;        // chi-square gate on the NIS (2 dof), per observation
   double new_landmark_probability = 0.9999;  // beyond this NIS to every landmark: a new one
   double known_id_gate_probability = 0.9999;  // known ids: NIS gate against outliers
+  // joint: nodes of the search tree visited at most per observation set (see above).
+  long max_search_nodes = 2000;
 
   void check() const;
 };
@@ -56,6 +64,7 @@ class AssociationGates {
   double new_landmark_;
   double known_id_;
   std::vector<double> joint_;  // [k] for k pairings, precomputed up to a typical set size
+  double z_ = 0.0;             // normal quantile of the probability, for larger sets
 };
 
 // The filter's side of association: innovations of observation-landmark pairs.
@@ -79,11 +88,27 @@ class AssociationModel {
   // Joint innovation covariance of several (observation, slot) pairs, 2k x 2k.
   virtual Eigen::MatrixXd jointInnovationCovariance(const std::vector<Observation>& observations,
                                                     const std::vector<std::pair<int, int>>& pairs) const = 0;
+  // The 2x2 covariance between the innovations of pairs a and b (different observations and
+  // landmarks): the off-diagonal block of jointInnovationCovariance({a, b}), which is how the
+  // default computes it.
+  virtual Eigen::Matrix2d innovationCrossCovariance(const std::vector<Observation>& observations,
+                                                    std::pair<int, int> a, std::pair<int, int> b) const;
+};
+
+// What one association call did, beyond its decisions.
+struct AssociationStats {
+  long search_nodes = 0;          // joint: nodes of the search tree visited
+  bool budget_exhausted = false;  // joint: the search stopped at max_search_nodes
+  // NIS of the pairings made (joint: their joint NIS; otherwise the sum of theirs) and its
+  // degrees of freedom (2 per pairing): for a consistency check of the filter.
+  double nis = 0.0;
+  int nis_dof = 0;
 };
 
 // One decision per observation: a landmark slot, kNewLandmark or kRejected.
 std::vector<int> associate(const AssociationModel& model, const std::vector<Observation>& observations,
-                           const AssociationOptions& options, const AssociationGates& gates);
+                           const AssociationOptions& options, const AssociationGates& gates,
+                           AssociationStats* stats = nullptr);
 // The same, computing the gates for this one call.
 std::vector<int> associate(const AssociationModel& model, const std::vector<Observation>& observations,
                            const AssociationOptions& options);

@@ -18,6 +18,7 @@ class DeadReckoning : public SlamFilter {
   // A compass reading replaces the heading, as the seed's dead reckoning does.
   void correctHeading(double heading_rad, double sigma_rad) override;
   CorrectionReport correct(const std::vector<Observation>& observations, Stamp stamp) override;
+  void widenPoseUncertainty(double factor) override;
 
   Pose2 pose() const override { return pose_; }
   Eigen::Matrix3d poseCovariance() const override { return covariance_; }

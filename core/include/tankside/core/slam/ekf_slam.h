@@ -25,6 +25,7 @@
 #include "tankside/core/model/pose2.h"
 #include "tankside/core/model/snapshot.h"
 #include "tankside/core/model/stamp.h"
+#include "tankside/core/slam/consistency_monitor.h"
 #include "tankside/core/slam/data_association.h"
 #include "tankside/core/slam/landmark_lifecycle.h"
 #include "tankside/core/slam/motion_model.h"
@@ -37,6 +38,11 @@ struct EkfSlamOptions {
   AssociationOptions association;
   LandmarkLifecycleOptions lifecycle;
   bool first_estimate_jacobians = true;
+  // The windowed NIS check (consistency_monitor.h) and, when it finds the filter
+  // overconfident, recovery: the pose uncertainty widened by the window's NIS per degree of
+  // freedom (widenPoseUncertainty), and a new window.
+  ConsistencyMonitorOptions consistency;
+  bool consistency_recovery = true;
   void check() const;
 };
 
@@ -53,6 +59,8 @@ class EkfSlam : public SlamFilter, private AssociationModel {
   void correctHeading(double heading_rad, double sigma_rad) override;
   // Associates the set, applies matched observations, adds new landmarks, and ages the rest.
   CorrectionReport correct(const std::vector<Observation>& observations, Stamp stamp) override;
+  // The pose block grows by (factor - 1) times itself; cross-covariances are kept.
+  void widenPoseUncertainty(double factor) override;
 
   // Lower-level steps (tests, benchmarks): apply one observation to landmark `slot` (false,
   // changing nothing, when its innovation covariance is not positive definite), or add it.
@@ -70,6 +78,7 @@ class EkfSlam : public SlamFilter, private AssociationModel {
   Eigen::Block<const Eigen::MatrixXd> covariance() const { return P_.topLeftCorner(dim_, dim_); }
 
   void fillSnapshot(Snapshot& snapshot) const override;
+  const ConsistencyMonitor* consistencyMonitor() const override { return &monitor_; }
 
  private:
   // AssociationModel
@@ -79,6 +88,8 @@ class EkfSlam : public SlamFilter, private AssociationModel {
   Eigen::Vector2d observedPosition(const Observation& obs) const override;
   Eigen::MatrixXd jointInnovationCovariance(const std::vector<Observation>& observations,
                                             const std::vector<std::pair<int, int>>& pairs) const override;
+  Eigen::Matrix2d innovationCrossCovariance(const std::vector<Observation>& observations, std::pair<int, int> a,
+                                            std::pair<int, int> b) const override;
 
   void reserve(Eigen::Index dimension);
   void removeLandmark(int slot);
@@ -95,6 +106,7 @@ class EkfSlam : public SlamFilter, private AssociationModel {
   Eigen::Vector3d predicted_pose_ = Eigen::Vector3d::Zero();  // after the last prediction
   // Range-bearing Jacobians for `slot`: at the first estimates, or at the current ones.
   void measurementJacobians(int slot, Eigen::Matrix<double, 2, 3>* Hp, Eigen::Matrix2d* Hl) const;
+  ConsistencyMonitor monitor_;
   std::uint64_t updates_since_symmetrise_ = 0;
   int next_id_ = 0;
 };

@@ -35,6 +35,7 @@
 
 #include <Eigen/Core>
 
+#include "tankside/core/slam/consistency_monitor.h"
 #include "tankside/core/slam/data_association.h"
 #include "tankside/core/slam/landmark_lifecycle.h"
 #include "tankside/core/slam/particle.h"
@@ -66,6 +67,11 @@ struct FastSlamOptions {
   int motion_noise_dof = 4;
   AssociationOptions association;
   LandmarkLifecycleOptions lifecycle;
+  // The windowed NIS check (consistency_monitor.h) and, when it finds the filter
+  // overconfident, recovery: the pose uncertainty widened by the window's NIS per degree of
+  // freedom (widenPoseUncertainty), and a new window.
+  ConsistencyMonitorOptions consistency;
+  bool consistency_recovery = true;
 
   void check() const;  // throws std::invalid_argument naming the refused value
 };
@@ -84,12 +90,15 @@ class FastSlam : public SlamFilter {
   void correctHeading(double heading_rad, double sigma_rad) override;
   // The report describes the particle of largest weight.
   CorrectionReport correct(const std::vector<Observation>& observations, Stamp stamp) override;
+  // Each particle moves by a draw of the added covariance (factor - 1) times the cloud's.
+  void widenPoseUncertainty(double factor) override;
 
   // The weighted mean (circular for the heading) and covariance of the particles.
   Pose2 pose() const override { return mean_; }
   Eigen::Matrix3d poseCovariance() const override { return covariance_; }
   int landmarkCount() const override;  // of the best particle
   void fillSnapshot(Snapshot& snapshot) const override;
+  const ConsistencyMonitor* consistencyMonitor() const override { return &monitor_; }
 
   // Inspection and lower-level steps (tests, benchmarks). The particles as last sampled:
   // motion predicted since then is applied by the next correction, resampling or
@@ -117,6 +126,10 @@ class FastSlam : public SlamFilter {
                          std::vector<int>& dropped) const;
   void ageLandmarks(Particle& particle, Stamp stamp, std::vector<int>& dropped) const;
   double unmatchedLogLikelihood(const Observation& observation) const;
+  // The NIS of the pairings the best particle made, under the whole cloud's predictive
+  // distribution (the weighted mixture of every particle's innovation, moment-matched): the
+  // pose spread is in it, so it tests whether the cloud is as wide as its errors.
+  void cloudNis(const std::vector<Observation>& observations, CorrectionReport& report) const;
   void normaliseWeights();      // log-sum-exp, ESS, best particle
   void resampleIfDegenerate();  // the ESS rule, then the pose summary
   void updateSummary();
@@ -132,6 +145,9 @@ class FastSlam : public SlamFilter {
   ParticleLandmarkIndex index_;
   std::vector<int> decisions_;                 // particles x observations, scratch
   std::vector<const ParticleLandmark*> matched_;  // the landmarks decisions_ name, scratch
+  std::vector<char> budget_exhausted_;         // per particle, scratch
+  std::vector<char> limit_refused_;            // particles x observations, scratch
+  ConsistencyMonitor monitor_;
   std::uint64_t step_ = 0;                     // counts random-stream uses
   std::uint64_t resamplings_ = 0;
   int next_id_ = 0;

@@ -12,6 +12,9 @@ namespace tankside::core {
 struct LandmarkLifecycleOptions {
   int confirm_sightings = 3;
   double tentative_timeout_s = 20.0;
+  // Landmarks a map holds at most: a sighting that would add one more is refused (each one
+  // costs O(n^2) memory and O(n^2) per update in the EKF).
+  int max_landmarks = 2000;
   void check() const;
 };
 

@@ -51,6 +51,10 @@ struct SlamRunOptions {
   // pilot's or a planner's does, moves the vehicle only as fast as its actuators follow.
   double velocity_timing_sigma_s = 0.05;
   OdometryNoise odometry;
+  // An observation set holds at most this many observations, the nearest kept, the others
+  // refused and counted: association and update cost grow with the set, and a source that
+  // reports thousands of sightings at one time is faulty, not informative.
+  int max_observations_per_set = 64;
   // Dense scans (kDenseScanMinReadings or more) are matched to the previous one, and the
   // match, with the odometry as its prior, becomes the motion between them (the odometry
   // is held back until the scan arrives); a refused match leaves the odometry as it was.

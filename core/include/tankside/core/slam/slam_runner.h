@@ -32,6 +32,12 @@ struct SlamRunCounts {
   std::size_t scans_matched = 0;  // dense scans whose match to the previous one was the motion
   std::size_t scan_matches_refused = 0;  // ... and those whose match was refused (odometry used)
   std::size_t truth_samples = 0;
+  // Bounds on the work of one step: observations beyond slam.max_observations_per_set,
+  // sets whose joint association ran out of its node budget, and new landmarks refused
+  // because the map was full.
+  std::size_t observations_beyond_limit = 0;
+  std::size_t association_budget_exhausted = 0;
+  std::size_t landmarks_refused_at_limit = 0;
 };
 
 class SlamRunner {

@@ -32,6 +32,16 @@ struct ShiftEstimate {
   Eigen::Matrix2d covariance_px2 = Eigen::Matrix2d::Zero();  // of (du, dv)
 };
 
+// A shift known beforehand within gate_px (a prior from the vehicle's own motion, not a guess
+// from the last frame): only solutions within the gate are considered, and alignment also
+// starts from the prior itself. On a periodic floor (tiles, bricks) the other periods are
+// then no rivals, and the period the prior names is tracked even where it is not among the
+// highest resampled peaks.
+struct ShiftPrior {
+  Eigen::Vector2d shift_px = Eigen::Vector2d::Zero();
+  double gate_px = 3.0;
+};
+
 // `predicted_px`, when known, is the expected (du, dv) (from the previous motion): the
 // refined method places its template so that it lands near the current frame's centre, and
 // accepts a lower correlation (min_score_when_predicted) for a shift that agrees with it
@@ -39,6 +49,7 @@ struct ShiftEstimate {
 // the same options (std::invalid_argument otherwise).
 ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& current,
                             const VoOptions& options,
-                            const std::optional<Eigen::Vector2d>& predicted_px = std::nullopt);
+                            const std::optional<Eigen::Vector2d>& predicted_px = std::nullopt,
+                            const std::optional<ShiftPrior>& prior = std::nullopt);
 
 }  // namespace tankside::core
