@@ -23,6 +23,7 @@ add_library(tankside_core
   src/eval/rangefinder_accuracy_study.cpp
   src/eval/trajectory_metrics.cpp
   src/slam/compass_gate.cpp
+  src/slam/consistency_monitor.cpp
   src/slam/data_association.cpp
   src/slam/dead_reckoning.cpp
   src/slam/ekf_slam.cpp

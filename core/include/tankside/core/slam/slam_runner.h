@@ -40,6 +40,12 @@ struct SlamRunCounts {
   // Observation sets (or sightings of new known ids) left out because the map had reached
   // kMaxMapLandmarks.
   std::size_t sightings_beyond_landmark_limit = 0;
+  // Bounds on the work of one step: observations beyond slam.max_observations_per_set,
+  // sets whose joint association ran out of its node budget, and new landmarks refused
+  // because the map was full.
+  std::size_t observations_beyond_limit = 0;
+  std::size_t association_budget_exhausted = 0;
+  std::size_t landmarks_refused_at_limit = 0;
 };
 
 // The map never grows past this many landmarks (an EKF's covariance is quadratic in it):
