@@ -24,6 +24,7 @@
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
 #include "tankside/core/version.h"
+#include "tankside/net/link_parameters.h"
 
 namespace {
 
@@ -45,6 +46,8 @@ void describeOptions(QCommandLineParser& parser) {
   parser.addOption({"no-demo", "Start without the simulated trial."});
   parser.addOption({"screenshot-delay", "Wait this long before --screenshot grabs the window.",
                     "ms", "1500"});
+  parser.addOption({"connect", "Watch the live vehicle at this endpoint (host:port, e.g. "
+                                "127.0.0.1:5600, as 'tankside-cli vehicle' binds it).", "endpoint"});
   parser.addPositionalArgument("log", "A mission log (.mcap) or text log (.rblog) to replay.", "[LOG]");
 }
 
@@ -106,6 +109,7 @@ int main(int argc, char** argv) {
   tankside::core::ParameterRegistry registry;
   tankside::core::defineCoreParameters(registry);
   tankside::gui::defineStationParameters(registry);
+  tankside::net::defineLinkParameters(registry);
   try {
     for (const QString& path : parser.values("params")) {
       tankside::core::loadPresetFile(registry, path.toStdString());
@@ -140,11 +144,19 @@ int main(int argc, char** argv) {
   }
   std::optional<tankside::core::Scenario> scenario;
   const bool log_given = !parser.positionalArguments().isEmpty();
+  if (log_given && parser.isSet("connect")) {
+    std::cerr << "tankside: --connect and a log to replay exclude each other (see tankside --help)\n";
+    return 2;
+  }
+  if (parser.isSet("connect") && parser.isSet("scenario")) {
+    std::cerr << "tankside: --connect and --scenario exclude each other (see tankside --help)\n";
+    return 2;
+  }
   if (log_given && parser.isSet("scenario")) {
     std::cerr << "tankside: --scenario and a log to replay exclude each other (see tankside --help)\n";
     return 2;
   }
-  if (!log_given && !parser.isSet("no-demo")) {
+  if (!log_given && !parser.isSet("connect") && !parser.isSet("no-demo")) {
     const QString name = parser.isSet("scenario") ? parser.value("scenario") : QStringLiteral("paper-room");
     try {
       scenario = tankside::core::loadScenarioFile(
@@ -162,7 +174,9 @@ int main(int argc, char** argv) {
   tankside::gui::MainWindow window(registry, logger, parser.value("settings"));
   window.show();
 
-  if (log_given) {
+  if (parser.isSet("connect")) {
+    window.connectVehicle(parser.value("connect"));
+  } else if (log_given) {
     // A log that cannot be played is said so in the window, which keeps running.
     window.openLog(parser.positionalArguments().front());
   } else if (scenario) {

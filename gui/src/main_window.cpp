@@ -126,6 +126,18 @@ bool MainWindow::startDemo(const core::Scenario& scenario, const core::SimOption
   return true;
 }
 
+bool MainWindow::connectVehicle(const QString& endpoint) {
+  showMessage({});
+  const QString why = controller_->openVehicle(endpoint);
+  if (!why.isEmpty()) {
+    logger_.error("link", why.toStdString());
+    showMessage(why);
+    return false;
+  }
+  setWindowTitle(QStringLiteral("Tankside %1 - vehicle at %2").arg(QLatin1String(core::kVersion), endpoint));
+  return true;
+}
+
 bool MainWindow::openLog(const QString& path) {
   showMessage({});
   const QString why = controller_->openLog(path);

@@ -63,6 +63,8 @@ class MainWindow : public QMainWindow {
   // A mission log (.mcap) or text log (.rblog); a file that cannot be played leaves what runs
   // now running and says why in the message bar.
   bool openLog(const QString& path);
+  // The live vehicle at `endpoint` (host:port); a bad endpoint is said in the message bar.
+  bool connectVehicle(const QString& endpoint);
   void showMessage(const QString& text);
 
   QDockWidget* addViewDock(const QString& title, const QString& object_name, QWidget* content,

@@ -10,6 +10,8 @@
 #include "responsiveness_probe.h"
 #include "timeline.h"
 #include "tankside/core/pipeline/mission_log_source.h"
+#include "tankside/net/endpoint.h"
+#include "tankside/net/vehicle_link_source.h"
 #include "tankside/core/pipeline/simulated_trial_source.h"
 #include "tankside/core/sim/forward_camera_renderer.h"
 
@@ -100,6 +102,26 @@ QString StationController::openLog(const QString& path) {
     for (const std::string& p : index_problems) logger_.warning("log", path.toStdString() + ": " + p);
     emit problem(text);
   }
+  return {};
+}
+
+QString StationController::openVehicle(const QString& endpoint) {
+  std::unique_ptr<net::VehicleLinkSource> link;
+  try {
+    net::VehicleLinkOptions options;
+    options.vehicle = net::parseEndpoint(endpoint.toStdString(), "127.0.0.1");
+    link = std::make_unique<net::VehicleLinkSource>(options);
+  } catch (const std::exception& e) {
+    return QStringLiteral("cannot connect to %1: %2; the station carries on with what it was showing")
+        .arg(endpoint, QString::fromStdString(e.what()));
+  }
+  const core::Pose2 start = link->describe().initial_pose.value_or(core::Pose2());
+  try {
+    this->start(std::move(link), start);
+  } catch (const std::exception& e) {
+    return QStringLiteral("the pipeline cannot run with these parameters: %1").arg(QString::fromStdString(e.what()));
+  }
+  logger_.info("station", "watching the vehicle at " + endpoint.toStdString());
   return {};
 }
 

@@ -52,6 +52,9 @@ class StationController : public QObject {
   // (then what ran before keeps running).
   QString openSimulation(const core::Scenario& scenario, const core::SimOptions& options, double speed = 1.0);
   QString openLog(const QString& path);
+  // A live vehicle (tankside-cli vehicle ...) at `endpoint` (host:port): the link connects
+  // in the background and reconnects by itself, so a vehicle started later is picked up.
+  QString openVehicle(const QString& endpoint);
   void closeSource();
 
   void togglePlay();
