@@ -109,6 +109,23 @@ TEST_F(VoCliTest, BadUsageExitsTwo) {
   EXPECT_EQ(run({"deadreckon", "--help"}).code, 0);
 }
 
+TEST_F(VoCliTest, PredictIsAPriorOnTheShift) {
+  const std::string prior = std::to_string(pair_.du_px + 0.8) + "," + std::to_string(pair_.dv_px - 0.6) + ",1";
+  const Result r = run({"vo", path("previous.png"), path("current.png"), "--predict", prior});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(json.at("du_px").get<double>(), pair_.du_px, 0.1);
+  EXPECT_NEAR(json.at("dv_px").get<double>(), pair_.dv_px, 0.1);
+  // A prediction 20 px off with a 1 px sigma admits no alignment near the true shift.
+  const std::string off = std::to_string(pair_.du_px + 20.0) + "," + std::to_string(pair_.dv_px) + ",1";
+  const Result far = run({"vo", path("previous.png"), path("current.png"), "--predict", off});
+  EXPECT_EQ(far.code, 1);
+  EXPECT_NE(far.err.find("predicted shift"), std::string::npos) << far.err;
+  for (const char* bad : {"1", "1,2,3,4", "a,b", "1,2,0", "1,2,-1", "nan,0", "1,,2"}) {
+    EXPECT_EQ(run({"vo", path("previous.png"), path("current.png"), "--predict", bad}).code, 2) << bad;
+  }
+}
+
 TEST_F(VoCliTest, VoScaleMeasuresTheScaleAndWritesAPreset) {
   // The vehicle moved by the pair's true shift at 1 mm per pixel: that distance in metres.
   const double shift_px = std::hypot(pair_.du_px, pair_.dv_px);

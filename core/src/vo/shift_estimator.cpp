@@ -200,8 +200,11 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   // The resampled peak's height depends on where the motion falls between resampled pixels;
   // the aligned full-resolution correlation does not, so it is the one that is judged.
   estimate.score = refinement.score;
-  if (rival != nullptr)
+  if (rival != nullptr) {
     estimate.peak_ratio = std::max(0.0, rival->refinement.score) / refinement.score;
+  } else if (prior) {
+    estimate.peak_ratio = 0.0;  // the resampled surface's other peaks lie outside the prior's gate
+  }
   const Eigen::Vector2d centre(0.5 * (previous.size.width - 1), 0.5 * (previous.size.height - 1));
   const Eigen::Vector2d shift = refinement.map(centre) - centre;
   estimate.du_px = shift.x();

@@ -161,6 +161,45 @@ TEST(ShiftEstimator, PeriodicBricksGiveNoConfidentWrongAnswer) {
   EXPECT_EQ(wrong, 0) << valid << " valid";
 }
 
+TEST(ShiftEstimator, APriorTracksPeriodicBricks) {
+  // The motion known to within 2 px (as the pipeline knows it from the vehicle), a fraction of
+  // the 64 x 24 px brick: the other periods are no rivals, and every pair is answered right.
+  const VoOptions options;
+  const cv::Mat wall = test::brickTexture({1200, 900}, {64, 24}, 3);
+  const cv::Rect frame(280, 210, 640, 480);
+  const double gate_px = 3.72;  // 0.999 chi-square gate (2 dof) of a 1 px sigma
+  int valid = 0;
+  int wrong = 0;
+  int without_prior = 0;
+  std::string reasons;
+  const std::vector<cv::Point2d> shifts = {{64.3, 0.2},  {-31.6, 24.4}, {3.3, -1.7}, {96.2, 48.1},
+                                           {-20.5, 11.9}, {0.4, 23.8},  {128.1, -0.3}, {-64.2, -24.1},
+                                           {10.7, 5.2},  {-45.0, 36.6}};
+  for (std::size_t k = 0; k < shifts.size(); ++k) {
+    const cv::Point2d d = shifts[k];
+    const cv::Mat previous = wall(frame).clone();
+    const cv::Mat current = translated(wall, d.x, d.y)(frame).clone();
+    const Eigen::Vector2d error(k % 2 == 0 ? 1.5 : -1.2, k % 3 == 0 ? -1.3 : 0.9);
+    const ShiftPrior prior{Eigen::Vector2d(d.x, d.y) + error, gate_px};
+    const ShiftEstimate e =
+        estimateShift(prepareFrame(previous, options), prepareFrame(current, options), options, std::nullopt, prior);
+    if (match(previous, current, options).valid) ++without_prior;
+    if (!e.valid) {
+      reasons += e.reason + "; ";
+      continue;
+    }
+    ++valid;
+    if (std::hypot(e.du_px - d.x, e.dv_px - d.y) > 0.5) ++wrong;
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GE(valid, 9) << "of 10; without the prior " << without_prior << "; refused: " << reasons;
+  // A uniform floor stays refused whatever the prior.
+  const cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(90));
+  const ShiftEstimate none = estimateShift(prepareFrame(flat, options), prepareFrame(flat, options), options,
+                                           std::nullopt, ShiftPrior{Eigen::Vector2d(5.0, 0.0), gate_px});
+  EXPECT_FALSE(none.valid);
+}
+
 TEST(ShiftEstimator, RefusesFramesOfDifferentSizes) {
   const VoOptions options;
   const cv::Mat a(480, 640, CV_8UC1, cv::Scalar(1));
