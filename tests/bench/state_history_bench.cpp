@@ -20,7 +20,7 @@
 #include <unistd.h>
 
 #include "tankside/core/log/mission_recorder.h"
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/pipeline/mission_log_source.h"
 #include "tankside/core/pipeline/pipeline_worker.h"
 #include "tankside/core/pipeline/state_history.h"

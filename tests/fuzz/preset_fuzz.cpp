@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "tankside/core/params/core_parameters.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/params/preset_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
