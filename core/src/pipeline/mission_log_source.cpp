@@ -59,7 +59,9 @@ std::unique_ptr<MissionLogSource> MissionLogSource::open(const std::string& path
   try {
     source->mcap_ = std::make_unique<log::McapReader>(log::McapReader::open(path));
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    // The reader's own errors name the file already; the path is said once.
+    const std::string what = e.what();
+    throw std::runtime_error(what.rfind(path, 0) == 0 ? what : path + ": " + what);
   }
   const log::McapReader& reader = *source->mcap_;
   for (const log::McapProblem& p : reader.problems()) source->index_problems_.push_back(p.toString());
