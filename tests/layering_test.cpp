@@ -144,6 +144,14 @@ const std::map<std::string, std::set<std::string>>& moduleOrder() {
   return order;
 }
 
+// Calls `visit(number, line)` for each line of the file, numbered from 1.
+void forEachLine(const fs::path& path, const std::function<void(int, const std::string&)>& visit) {
+  std::ifstream in(path);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) visit(++number, line);
+}
+
 struct ModuleInclude {
   std::string from_module;
   std::string to_module;
@@ -162,16 +170,12 @@ std::vector<ModuleInclude> moduleIncludes(const fs::path& core_root) {
       const std::string module = module_dir.path().filename().string();
       for (const auto& entry : fs::recursive_directory_iterator(module_dir.path())) {
         if (!entry.is_regular_file()) continue;
-        std::ifstream in(entry.path());
-        std::string line;
-        int number = 0;
-        while (std::getline(in, line)) {
-          ++number;
+        forEachLine(entry.path(), [&](int number, const std::string& line) {
           std::smatch m;
-          if (!std::regex_search(line, m, include_re)) continue;
+          if (!std::regex_search(line, m, include_re)) return;
           const std::string to = m[2].matched ? m[2].str() : m[1].str();
           found.push_back({module, to, entry.path().string() + ":" + std::to_string(number) + ": " + line});
-        }
+        });
       }
     }
   }
@@ -275,19 +279,15 @@ TEST(Layering, CoreModulesIncludeNothingOfTheCommandLine) {
   for (const fs::path& base : {core / "include", core / "src"}) {
     for (const auto& entry : fs::recursive_directory_iterator(base)) {
       if (!entry.is_regular_file()) continue;
-      std::ifstream in(entry.path());
-      std::string line;
-      int number = 0;
-      while (std::getline(in, line)) {
-        ++number;
+      forEachLine(entry.path(), [&](int number, const std::string& line) {
         std::smatch m;
-        if (!std::regex_search(line, m, include_re)) continue;
+        if (!std::regex_search(line, m, include_re)) return;
         const std::string header = m[1].str();
         const std::string base_name = header.substr(header.rfind('/') == std::string::npos ? 0 : header.rfind('/') + 1);
         if (cli_headers.count(base_name) && header.rfind("tankside/", 0) != 0) {
           found.push_back(entry.path().string() + ":" + std::to_string(number) + ": " + line);
         }
-      }
+      });
     }
   }
   EXPECT_TRUE(found.empty()) << joined(found);
