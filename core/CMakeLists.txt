@@ -135,6 +135,8 @@ add_library(tankside_cli_app STATIC
   cli/laser_study_command.cpp
   cli/sim_command.cpp
   cli/eval_command.cpp
+  cli/eval_merge.cpp
+  cli/eval_summary.cpp
   cli/trajectory_output.cpp
   cli/log_problems.cpp
   cli/input_files.cpp

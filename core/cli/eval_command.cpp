@@ -1,8 +1,6 @@
 #include <algorithm>
 #include <atomic>
-#include <cmath>
-#include <cstdio>
-#include <map>
+#include <filesystem>
 #include <mutex>
 #include <ostream>
 #include <thread>
@@ -10,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "command_line.h"
+#include "eval_merge.h"
+#include "eval_summary.h"
 #include "number_arguments.h"
 #include "parameter_arguments.h"
 #include "subcommands.h"
@@ -30,18 +30,21 @@ namespace {
 constexpr const char* kUsage =
     "usage: tankside-cli eval --scenario NAME|FILE.yaml --seeds K [--first-seed S]\n"
     "                         [--filter ekf|fastslam|deadreckon]... [--duration S] [--jobs N]\n"
-    "                         [--table] [--params P.yaml] [--set key=value]...\n\n"
+    "                         [--table] [--params P.yaml] [--set key=value]...\n"
+    "       tankside-cli eval --merge RESULT.json... [--table]\n\n"
     "Monte-Carlo trials on the simulator: for each of K seeds (S, S+1, ...) the scenario is\n"
     "simulated and its frames run through the whole pipeline (rangefinder, visual odometry,\n"
     "compass, corners) into each filter given (default: all three; deadreckon is visual\n"
     "odometry with the compass as the heading, the seed paper's Fig. 27 baseline), all\n"
-    "started at the scenario's start pose. Prints {\"scenario\",\"seeds\",\"runs\":[{\"seed\",\n"
+    "started at the scenario's start pose. Prints {\"scenario\",\"seeds\",\"first_seed\",\n"
+    "\"filters\",\"parameters\" (the settings that differ from the defaults),\"runs\":[{\"seed\",\n"
     "\"filter\",\"ate_rmse_m\",\"rmse_unaligned_m\",\"max_error_m\",\"final_error_m\",\"nees_mean\",\n"
     "\"landmarks\",\"distance_m\",\"runtime_s\"}],\"summary\":{filter:{metric:{\"median\",\"worst\"}}}}\n"
     "or, with --table, a Markdown table of the summary. The sim.* parameters set the trial\n"
-    "(sim.seed is replaced by each seed). --jobs runs seeds in parallel (results do not change).\n";
-
-const char* const kMetricNames[] = {"ate_rmse_m", "rmse_unaligned_m", "max_error_m", "final_error_m", "nees_mean"};
+    "(sim.seed is replaced by each seed). --jobs runs seeds in parallel (results do not change).\n\n"
+    "--merge combines the results of shards of one evaluation (same scenario, filters and\n"
+    "parameters, disjoint seeds, e.g. run on many machines with --first-seed) into the result\n"
+    "one run over all their seeds prints: the runs in seed order, the summary recomputed.\n";
 
 struct Run {
   std::uint64_t seed = 0;
@@ -51,14 +54,6 @@ struct Run {
   double distance_m = 0.0;
   double runtime_s = 0.0;
 };
-
-std::optional<double> metricOf(const core::TrajectoryMetrics& m, const std::string& name) {
-  if (name == "ate_rmse_m") return m.ate_rmse_m;
-  if (name == "rmse_unaligned_m") return m.rmse_unaligned_m;
-  if (name == "max_error_m") return m.max_error_m;
-  if (name == "final_error_m") return m.final_error_m;
-  return m.nees_mean;
-}
 
 // One seed: one simulated trial through the pipeline, one perception stage feeding one
 // runner per filter.
@@ -94,15 +89,6 @@ std::vector<Run> runSeed(const core::Scenario& scenario, core::SimOptions sim_op
   return runs;
 }
 
-std::string cell(const nlohmann::json& summary, const std::string& metric, int decimals) {
-  const auto& m = summary.at(metric);
-  if (m.at("median").is_null()) return "-";
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f / %.*f", decimals, m.at("median").get<double>(), decimals,
-                m.at("worst").get<double>());
-  return text;
-}
-
 }  // namespace
 
 int runEvalCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -112,10 +98,25 @@ int runEvalCommand(const std::vector<std::string>& args, std::ostream& out, std:
   }
   options.push_back({"--filter", true, true});
   options.push_back({"--table", false, false});
+  options.push_back({"--merge", false, false});
   CommandLine command_line("eval", options);
   command_line.parse(args);
   if (command_line.helpRequested()) {
     out << kUsage;
+    return kExitOk;
+  }
+  if (command_line.has("--merge")) {
+    for (const char* name : {"--scenario", "--seeds", "--first-seed", "--duration", "--jobs", "--filter", "--params", "--set"}) {
+      if (command_line.has(name)) throw UsageError(std::string("eval: --merge takes result files only, not ") + name);
+    }
+    command_line.requirePositionals(1, 1u << 20, "the eval results to merge");
+    std::vector<std::filesystem::path> files(command_line.positionals().begin(), command_line.positionals().end());
+    const nlohmann::json merged = mergeEvalResults(files);
+    if (command_line.has("--table")) {
+      writeEvalTable(merged, out);
+    } else {
+      out << merged.dump() << "\n";
+    }
     return kExitOk;
   }
   command_line.requirePositionals(0, 0, "no positional arguments");
@@ -179,7 +180,6 @@ int runEvalCommand(const std::vector<std::string>& args, std::ostream& out, std:
   }
 
   nlohmann::json runs = nlohmann::json::array();
-  std::map<std::string, std::map<std::string, std::vector<double>>> values;
   for (const auto& seed_runs : per_seed) {
     for (const Run& run : seed_runs) {
       nlohmann::json j = {{"seed", run.seed}, {"filter", run.filter}};
@@ -188,50 +188,21 @@ int runEvalCommand(const std::vector<std::string>& args, std::ostream& out, std:
       j["distance_m"] = run.distance_m;
       j["runtime_s"] = run.runtime_s;
       runs.push_back(j);
-      for (const char* metric : kMetricNames) {
-        if (const auto v = metricOf(run.metrics, metric)) values[run.filter][metric].push_back(*v);
-      }
     }
   }
-  nlohmann::json summary = nlohmann::json::object();
-  for (const auto& f : filter_names) {
-    nlohmann::json s = nlohmann::json::object();
-    for (const char* metric : kMetricNames) {
-      std::vector<double> v = values[f][metric];
-      if (v.empty()) {
-        s[metric] = {{"median", nullptr}, {"worst", nullptr}};
-        continue;
-      }
-      std::sort(v.begin(), v.end());
-      const double median = v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-      // The worst NEES is the one farthest from consistency (3 for a 3-DOF pose), either way.
-      double worst = v.back();
-      if (std::string(metric) == "nees_mean") {
-        worst = std::abs(std::log(v.front() / 3.0)) > std::abs(std::log(v.back() / 3.0)) ? v.front() : v.back();
-      }
-      s[metric] = {{"median", median}, {"worst", worst}};
-    }
-    summary[f] = s;
+  // What the runs were made with beyond the defaults, so that shards can be merged safely.
+  nlohmann::json parameters = nlohmann::json::object();
+  for (const core::ParameterSpec& spec : registry.specs()) {
+    if (spec.name == "sim.seed" || spec.name == "slam.filter") continue;
+    const core::ParameterValue value = registry.value(spec.name);
+    if (value != spec.default_value) parameters[spec.name] = core::formatParameterValue(value);
   }
-
+  const nlohmann::json result = evalResult(scenario.name, seeds, first_seed, filter_names, parameters, runs);
   if (command_line.has("--table")) {
-    out << "| filter | ATE (median / worst) m | max error m | final error m | mean NEES |\n"
-           "|---|---|---|---|---|\n";
-    for (const auto& f : filter_names) {
-      out << "| " << f << " | " << cell(summary[f], "ate_rmse_m", 3) << " | " << cell(summary[f], "max_error_m", 3)
-          << " | " << cell(summary[f], "final_error_m", 3) << " | " << cell(summary[f], "nees_mean", 2) << " |\n";
-    }
-    out << "\n" << seeds << " seeds from " << first_seed << ", scenario " << scenario.name
-        << "; the 95 % chi-square band of a 3-DOF NEES is [0.216, 9.35].\n";
-    return kExitOk;
+    writeEvalTable(result, out);
+  } else {
+    out << result.dump() << "\n";
   }
-  out << nlohmann::json{{"scenario", scenario.name},
-                        {"seeds", seeds},
-                        {"first_seed", first_seed},
-                        {"runs", runs},
-                        {"summary", summary}}
-             .dump()
-      << "\n";
   return kExitOk;
 }
 
