@@ -13,8 +13,10 @@ add_library(tankside_core
   src/model/input_file.cpp
   src/model/output_file.cpp
   src/model/reading_check.cpp
+  src/model/bundled_resources.cpp
   src/params/parameter_registry.cpp
   src/params/parameter_spec.cpp
+  src/params/bundled_presets.cpp
   src/params/preset_file.cpp
   src/logging/log_parameters.cpp
   src/logging/logger.cpp
@@ -118,6 +120,8 @@ target_link_libraries(tankside_core
 # bundledScenarioDirectories(): the source tree's scenarios, for programs run from a build tree.
 set_source_files_properties(src/sim/scenario_loader.cpp PROPERTIES COMPILE_DEFINITIONS
   TANKSIDE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
+set_source_files_properties(src/params/bundled_presets.cpp PROPERTIES COMPILE_DEFINITIONS
+  TANKSIDE_PRESET_DIR="${PROJECT_SOURCE_DIR}/resources/presets")
 
 # tankside-cli: the headless command line; links neither Qt nor VTK.
 add_library(tankside_cli_app STATIC
@@ -162,7 +166,8 @@ target_link_libraries(tankside_cli_app
 
 # The sim command dumps frames as PNG.
 target_link_libraries(tankside_cli_app PRIVATE opencv_imgcodecs opencv_calib3d opencv_imgproc)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/scenarios DESTINATION share/tankside)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/scenarios ${PROJECT_SOURCE_DIR}/resources/presets
+        DESTINATION share/tankside)
 
 add_executable(tankside-cli cli/main.cpp)
 target_link_libraries(tankside-cli PRIVATE tankside_cli_app tankside_warnings)

@@ -23,7 +23,7 @@ tankside_add_test(core_model_test
 
 tankside_add_test(core_params_test
   SOURCES core/params/parameter_spec_test.cpp core/params/parameter_registry_test.cpp
-          core/params/preset_file_test.cpp
+          core/params/preset_file_test.cpp core/params/bundled_presets_test.cpp
   LIBS tankside::core LABELS core)
 
 tankside_add_test(core_logging_test

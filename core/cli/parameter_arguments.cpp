@@ -1,5 +1,6 @@
 #include "parameter_arguments.h"
 
+#include "tankside/core/params/bundled_presets.h"
 #include "tankside/core/params/preset_file.h"
 
 namespace tankside::cli {
@@ -10,7 +11,7 @@ std::vector<OptionSpec> parameterOptions() {
 
 void applyParameterArguments(const CommandLine& command_line, core::ParameterRegistry& registry) {
   for (const std::string& path : command_line.values("--params")) {
-    core::loadPresetFile(registry, path);
+    core::loadPresetFile(registry, core::resolvePreset(path, core::bundledPresetDirectories()));
   }
   for (const std::string& assignment : command_line.values("--set")) {
     try {

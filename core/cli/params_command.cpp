@@ -7,6 +7,7 @@
 #include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/pipeline/core_parameters.h"
+#include "tankside/core/params/bundled_presets.h"
 #include "tankside/core/params/preset_file.h"
 #include "tankside/net/link_parameters.h"
 
@@ -21,7 +22,9 @@ constexpr const char* kUsage =
     "{\"parameters\":[{\"name\",\"type\",\"value\",\"default\",\"unit\",\"minimum\",\"maximum\",\n"
     "                 \"choices\",\"description\"}, ...]}\n"
     "A bad file or value is refused with FILE:LINE: reason (exit 1). --save writes the result\n"
-    "as a preset file (only the values that differ from their defaults with --changed-only).\n";
+    "as a preset file (only the values that differ from their defaults with --changed-only).\n"
+    "A preset given by name without a path or extension is one shipped with Tankside\n"
+    "(under share/tankside/presets):";
 
 nlohmann::json toJson(const core::ParameterValue& value) {
   return std::visit([](const auto& v) { return nlohmann::json(v); }, value);
@@ -37,6 +40,9 @@ int runParamsCommand(const std::vector<std::string>& args, std::ostream& out, st
   command_line.parse(args);
   if (command_line.helpRequested()) {
     out << kUsage;
+    const std::vector<std::string> shipped = core::bundledPresetNames(core::bundledPresetDirectories());
+    for (const std::string& name : shipped) out << " " << name;
+    out << (shipped.empty() ? " none found.\n" : ".\n");
     return kExitOk;
   }
   command_line.requirePositionals(0, 0, "no positional arguments");
@@ -52,9 +58,11 @@ int runParamsCommand(const std::vector<std::string>& args, std::ostream& out, st
   }
 
   if (const auto path = command_line.value("--save")) {
-    const std::vector<std::string>& presets = command_line.values("--params");
-    core::savePresetFile(registry, *path, command_line.has("--changed-only"),
-                         std::vector<std::filesystem::path>(presets.begin(), presets.end()));
+    std::vector<std::filesystem::path> presets;
+    for (const std::string& preset : command_line.values("--params")) {
+      presets.push_back(core::resolvePreset(preset, core::bundledPresetDirectories()));
+    }
+    core::savePresetFile(registry, *path, command_line.has("--changed-only"), presets);
   }
 
   nlohmann::json list = nlohmann::json::array();

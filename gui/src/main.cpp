@@ -20,6 +20,7 @@
 #include "tankside/core/logging/log_parameters.h"
 #include "tankside/core/model/input_file.h"
 #include "tankside/core/pipeline/core_parameters.h"
+#include "tankside/core/params/bundled_presets.h"
 #include "tankside/core/params/preset_file.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
@@ -34,7 +35,7 @@ void describeOptions(QCommandLineParser& parser) {
       "whole pipeline; with nothing given it shows a simulated tank trial.");
   parser.addHelpOption();
   parser.addVersionOption();
-  parser.addOption({"params", "Load a parameter preset (YAML) before starting.", "file"});
+  parser.addOption({"params", "Load a parameter preset before starting: a YAML file, or a preset shipped with Tankside by name (paper-method, fastslam, small-cameras).", "file"});
   parser.addOption({"set", "Set one parameter, e.g. --set display.grid_spacing_m=0.25.",
                     "key=value"});
   parser.addOption({"settings", "Keep the window layout in this INI file.", "file"});
@@ -112,7 +113,8 @@ int main(int argc, char** argv) {
   tankside::net::defineLinkParameters(registry);
   try {
     for (const QString& path : parser.values("params")) {
-      tankside::core::loadPresetFile(registry, path.toStdString());
+      tankside::core::loadPresetFile(
+          registry, tankside::core::resolvePreset(path.toStdString(), tankside::core::bundledPresetDirectories()));
     }
     for (const QString& assignment : parser.values("set")) {
       registry.applyAssignment(assignment.toStdString());

@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "tankside/core/model/bundled_resources.h"
 #include "tankside/core/model/input_file.h"
 
 namespace tankside::core {
@@ -210,16 +211,7 @@ std::filesystem::path resolveScenario(std::string_view name_or_path,
 }
 
 std::vector<std::filesystem::path> bundledScenarioDirectories() {
-  namespace fs = std::filesystem;
-  std::vector<fs::path> dirs;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    dirs.push_back(exe.parent_path().parent_path() / "share" / "tankside" / "scenarios");
-    dirs.push_back(exe.parent_path() / "scenarios");
-  }
-  dirs.emplace_back(TANKSIDE_SCENARIO_DIR);
-  return dirs;
+  return bundledResourceDirectories("scenarios", TANKSIDE_SCENARIO_DIR);
 }
 
 }  // namespace tankside::core
