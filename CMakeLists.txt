@@ -74,6 +74,9 @@ if(TANKSIDE_BUILD_GUI)
   add_subdirectory(gui)
 endif()
 
+# Installation and the Debian package (after the programs it installs).
+add_subdirectory(packaging)
+
 if(TANKSIDE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -166,8 +166,6 @@ target_link_libraries(tankside_cli_app
 
 # The sim command dumps frames as PNG.
 target_link_libraries(tankside_cli_app PRIVATE opencv_imgcodecs opencv_calib3d opencv_imgproc)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/scenarios ${PROJECT_SOURCE_DIR}/resources/presets
-        DESTINATION share/tankside)
 
 add_executable(tankside-cli cli/main.cpp)
 target_link_libraries(tankside-cli PRIVATE tankside_cli_app tankside_warnings)

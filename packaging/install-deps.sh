@@ -16,6 +16,7 @@ packages=(
   libxcb1-dev
   xvfb xauth libgl1-mesa-dri mesa-utils
   imagemagick
+  help2man librsvg2-bin lintian desktop-file-utils
   nodejs
 )
 

@@ -162,6 +162,15 @@ if(TANKSIDE_BUILD_GUI)
 endif()
 
 add_subdirectory(conformance)
+
+# The Debian package built from this tree, unpacked and run as a user gets it (the station
+# is part of the package, so only with the GUI).
+if(TANKSIDE_BUILD_GUI)
+  add_test(NAME packaging_debian_package
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/package_test.sh ${PROJECT_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/package-test)
+  set_tests_properties(packaging_debian_package PROPERTIES LABELS packaging TIMEOUT 900)
+endif()
 if(TANKSIDE_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   add_subdirectory(fuzz)
 endif()

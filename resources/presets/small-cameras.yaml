@@ -1,8 +1,9 @@
-# Tankside parameter preset: the simulator's cameras at 320 x 240 pixels (intrinsics halved
-# with them) and a coarser floor texture, for machines too slow to simulate and process the
-# full-size pictures in real time. The rangefinder reads the forward calibration the
-# simulator publishes; the visual odometry's scale is set here: 0.4 m above the floor at a
-# focal length of 200 px, 2 mm of floor per pixel.
+# Tankside parameter preset: the simulator's cameras at 320 x 240 pixels (the forward
+# camera's intrinsics halved with it) and a coarser floor texture, for machines too slow to
+# simulate and process the full-size pictures in real time. The rangefinder reads the
+# forward calibration the simulator publishes; the downward camera keeps its focal length,
+# so it sees half as much floor at the same 1 mm per pixel and the visual odometry's scale
+# (vo.scale_m_per_px) stays right.
 
 sim:
   floor:
@@ -17,6 +18,3 @@ sim:
   downward:
     width_px: 320
     height_px: 240
-    focal_px: 200
-vo:
-  scale_m_per_px: 0.002
