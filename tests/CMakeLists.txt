@@ -87,6 +87,7 @@ tankside_add_test(core_camera_test
 tankside_add_test(core_sim_test
   SOURCES core/sim/scenario_loader_test.cpp core/sim/tank_geometry_test.cpp
           core/sim/vehicle_model_test.cpp core/sim/vehicle_disturbance_test.cpp core/sim/compass_model_test.cpp
+          core/sim/procedural_texture_test.cpp
           core/sim/forward_camera_renderer_test.cpp core/sim/downward_camera_renderer_test.cpp
           core/sim/simulated_trial_test.cpp core/sim/sim_parameters_test.cpp
   LIBS tankside::core opencv_imgproc LABELS core)

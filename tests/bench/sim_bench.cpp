@@ -9,6 +9,7 @@
 #include "tankside/core/sim/downward_camera_renderer.h"
 #include "tankside/core/sim/floor_texture.h"
 #include "tankside/core/sim/forward_camera_renderer.h"
+#include "tankside/core/sim/procedural_texture.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_random.h"
 #include "tankside/core/sim/simulated_trial.h"
@@ -66,6 +67,19 @@ void BM_DownwardFrameMotionBlur(benchmark::State& state) {
 }
 BENCHMARK(BM_DownwardFrameMotionBlur)->Unit(benchmark::kMillisecond);
 
+// The floor's metre-wide gain field (one lattice cell of 1000 texels over 4.7 m x 4.2 m), by
+// the banded resize (the baseline) and by the separable interpolation; argument 0 or 1.
+void BM_LargeCellLattice(benchmark::State& state) {
+  const auto how = state.range(0) == 0 ? LatticeInterpolation::kResize : LatticeInterpolation::kSeparable;
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    cv::Mat field = latticeNoise(cv::Size(4700, 4200), 1000.0, 1000.0, seed++, how);
+    benchmark::DoNotOptimize(field.data);
+  }
+  state.SetLabel(state.range(0) == 0 ? "resize (baseline)" : "separable");
+}
+BENCHMARK(BM_LargeCellLattice)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // One second of a whole trial: 30 + 30 frames, 20 headings, 100 truth poses, the vehicle.
 // Real time is 1000 ms; the target is at most 200 ms.
 void BM_TrialSecond(benchmark::State& state) {
@@ -85,7 +99,8 @@ void BM_TrialSecond(benchmark::State& state) {
 }
 BENCHMARK(BM_TrialSecond)->Unit(benchmark::kMillisecond);
 
-// Generating the whole floor of the paper room once per trial (1 mm texels).
+// Generating the whole floor of the paper room once per trial (1 mm texels): what a trial,
+// and the station's demo, waits for before its first frame.
 void BM_FloorTexture(benchmark::State& state) {
   const TankGeometry tank(paperRoom());
   for (auto _ : state) {
