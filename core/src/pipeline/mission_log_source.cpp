@@ -283,4 +283,14 @@ void MissionLogSource::fastForwardTo(Stamp until) {
   wake_.notify_all();
 }
 
+void MissionLogSource::cancelFastForward() {
+  {
+    const std::lock_guard lock(mutex_);
+    if (!fast_forward_until_) return;
+    fast_forward_until_.reset();
+    controls_changed_ = true;
+  }
+  wake_.notify_all();
+}
+
 }  // namespace tankside::core

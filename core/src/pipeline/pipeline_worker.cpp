@@ -1,5 +1,7 @@
 #include "tankside/core/pipeline/pipeline_worker.h"
 
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #include "tankside/core/laser/laser_parameters.h"
@@ -81,7 +83,7 @@ std::string PipelineWorker::error() const {
 
 bool PipelineWorker::catchingUp() const {
   const std::lock_guard lock(mutex_);
-  return catching_up_ || seek_request_.has_value();
+  return catching_up_ || seek_request_.has_value() || run_request_.has_value();
 }
 
 void PipelineWorker::seek(Stamp to) {
@@ -98,6 +100,36 @@ void PipelineWorker::stepFrame() {
     ++step_requests_;
   }
   source_.interrupt();
+}
+
+void PipelineWorker::runTo(std::optional<Stamp> until) {
+  {
+    const std::lock_guard lock(mutex_);
+    run_request_ = until.value_or(Stamp::fromNanoseconds(std::numeric_limits<std::int64_t>::max()));
+    cancel_request_ = false;
+    // Running from the request on, so that no one sees a run asked for as done.
+    run_.running = !description_.live;
+  }
+  source_.interrupt();
+}
+
+void PipelineWorker::cancelRun() {
+  {
+    const std::lock_guard lock(mutex_);
+    run_request_.reset();
+    cancel_request_ = true;
+  }
+  source_.interrupt();
+}
+
+double PipelineWorker::RunProgress::fraction() const {
+  if (to <= from) return running ? 0.0 : 1.0;
+  return std::clamp(nanosecondsToSeconds(at - from) / nanosecondsToSeconds(to - from), 0.0, 1.0);
+}
+
+PipelineWorker::RunProgress PipelineWorker::runProgress() const {
+  const std::lock_guard lock(mutex_);
+  return run_;
 }
 
 void PipelineWorker::setLoop(std::optional<std::pair<Stamp, Stamp>> range) {
@@ -117,6 +149,8 @@ void PipelineWorker::loop(bool until_end, const EventObserver& on_event) {
           {
             const std::lock_guard lock(mutex_);
             catching_up_ = false;
+            if (run_.running) run_.at = run_.to;
+            run_.running = false;
           }
           publish();
         }
@@ -128,6 +162,8 @@ void PipelineWorker::loop(bool until_end, const EventObserver& on_event) {
           {
             const std::lock_guard lock(mutex_);
             catching_up_ = false;
+            if (run_.running) run_.at = run_.to;
+            run_.running = false;
           }
           end_published_ = true;
           publish();
@@ -156,16 +192,46 @@ void PipelineWorker::loop(bool until_end, const EventObserver& on_event) {
 
 void PipelineWorker::handleRequests() {
   std::optional<Stamp> seek_to;
+  std::optional<Stamp> run_to;
+  bool cancel = false;
   int steps = 0;
   {
     const std::lock_guard lock(mutex_);
     seek_to = seek_request_;
     seek_request_.reset();
+    run_to = run_request_;
+    run_request_.reset();
+    cancel = cancel_request_;
+    cancel_request_ = false;
     steps = step_requests_;
     step_requests_ = 0;
     if (seek_to) catching_up_ = description_.seekable;
   }
   if (seek_to && description_.seekable) doSeek(*seek_to);
+  if (cancel) {
+    source_.cancelFastForward();
+    const bool was_running = catching_up_local_;
+    catching_up_local_ = false;
+    {
+      const std::lock_guard lock(mutex_);
+      catching_up_ = false;
+      run_.running = false;
+    }
+    if (was_running) publish();
+  }
+  if (run_to && !description_.live) {
+    const Stamp at = last_stamp_.value_or(description_.first_stamp.value_or(Stamp()));
+    const std::optional<Stamp> end = description_.last_stamp;
+    source_.fastForwardTo(*run_to);
+    catching_up_local_ = true;
+    target_ = *run_to;
+    const std::lock_guard lock(mutex_);
+    catching_up_ = true;
+    run_.running = true;
+    run_.from = at;
+    run_.at = at;
+    run_.to = end && *end < *run_to ? *end : *run_to;
+  }
   if (steps > 0 && !step_pending_) {
     step_pending_ = true;
     source_.stepOnce();
@@ -284,6 +350,7 @@ void PipelineWorker::processEvent(SensorEvent event, const EventObserver& on_eve
   {
     const std::lock_guard lock(mutex_);
     ++counters_.events;
+    run_.at = std::max(run_.at, t);
     counters_.forward_frames += forward ? 1 : 0;
     counters_.downward_frames += downward ? 1 : 0;
     loop = loop_;
@@ -294,6 +361,7 @@ void PipelineWorker::processEvent(SensorEvent event, const EventObserver& on_eve
     reached = true;
     const std::lock_guard lock(mutex_);
     catching_up_ = false;
+    run_.running = false;
   }
   if (worker_.publish &&
       (forward || reached || !last_publish_ || nanosecondsToSeconds(t - *last_publish_) >= worker_.publish_interval_s)) {
@@ -324,6 +392,8 @@ void PipelineWorker::publish() {
   state->laser_stamp = laser_stamp_;
   state->downward = downward_;
   state->vo = vo_;
+  if (forward_) state->forward_stamp = forward_->header.capture;
+  if (downward_) state->downward_stamp = downward_->header.capture;
   state->snapshot = pipeline_->snapshot();
   state->published = std::chrono::steady_clock::now();
   last_publish_ = state->stamp;

@@ -231,6 +231,13 @@ StationStatePtr StateHistory::at(Stamp t) const {
   return after == entries_.begin() ? entries_.front().state : (after - 1)->state;
 }
 
+StationStatePtr StateHistory::after(Stamp t) const {
+  const std::lock_guard lock(mutex_);
+  const auto later = std::upper_bound(entries_.begin(), entries_.end(), t,
+                                      [](Stamp s, const Entry& e) { return s < e.state->stamp; });
+  return later == entries_.end() ? nullptr : later->state;
+}
+
 StationStatePtr StateHistory::newest() const {
   const std::lock_guard lock(mutex_);
   return entries_.empty() ? nullptr : entries_.back().state;
@@ -268,6 +275,18 @@ std::size_t StateHistory::checkpointCount() const {
 std::size_t StateHistory::bytes() const {
   const std::lock_guard lock(mutex_);
   return bytes_;
+}
+
+StateHistory::Usage StateHistory::usage() const {
+  const std::lock_guard lock(mutex_);
+  Usage u;
+  for (const Entry& e : entries_) {
+    u.states += e.bytes;
+    u.pictures += e.picture_bytes;
+  }
+  u.track = track_.capacity() * sizeof(TrackPoint);
+  for (std::size_t b : checkpoint_bytes_) u.checkpoints += b;
+  return u;
 }
 
 std::uint64_t StateHistory::revision() const {

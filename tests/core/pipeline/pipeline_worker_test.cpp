@@ -176,5 +176,110 @@ TEST(PipelineWorker, ASeekReRunsFromACheckpointToTheNumbersOfAnUninterruptedRun)
   worker.stop();
 }
 
+// The station's replay: the source held, the worker run only as far as asked.
+struct HeldReplay {
+  std::unique_ptr<MissionLogSource> source;
+  StateHistory history;
+  std::unique_ptr<PipelineWorker> worker;
+  HeldReplay(const std::string& path, const SensorPipelineOptions& options, const Pose2& start) {
+    MissionLogSourceOptions held;
+    held.start_paused = true;
+    source = MissionLogSource::open(path, held);
+    PipelineWorkerOptions station;
+    station.checkpoint_interval_s = 0.0;
+    worker = std::make_unique<PipelineWorker>(*source, options, start, station, nullptr, &history);
+    worker->start();
+  }
+  bool waitUntilRunEnds() const {
+    for (int i = 0; i < 6000; ++i) {
+      if (!worker->runProgress().running && !worker->catchingUp()) return true;
+      std::this_thread::sleep_for(10ms);
+    }
+    return false;
+  }
+};
+
+struct HeadlessRun {
+  Pose2 final_pose;
+  std::uint64_t events = 0;
+};
+
+HeadlessRun headlessRun(const std::string& path, const SensorPipelineOptions& options, const Pose2& start) {
+  MissionLogSourceOptions unpaced;
+  unpaced.paced = false;
+  auto source = MissionLogSource::open(path, unpaced);
+  PipelineWorkerOptions headless;
+  headless.publish = false;
+  PipelineWorker cli(*source, options, start, headless);
+  cli.runToEnd();
+  return {cli.pipeline().runner().filter().pose(), cli.pipeline().steps()};
+}
+
+TEST(PipelineWorker, ARunToATimeHoldsThereAndCarriesOnToTheNumbersOfAnUninterruptedRun) {
+  const std::string path = test::simulatedMissionLog("run-to", 6.0, 13);
+  ParameterRegistry registry;
+  defineCoreParameters(registry);
+  const SensorPipelineOptions options = sensorPipelineOptionsFrom(registry);
+  const Pose2 start = MissionLogSource::open(path)->describe().initial_pose.value();
+  const HeadlessRun cli = headlessRun(path, options, start);
+
+  HeldReplay replay(path, options, start);
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(replay.worker->counters().events, 0u);  // held: nothing runs until asked
+  replay.worker->runTo(Stamp::fromSeconds(3.0));
+  ASSERT_TRUE(waitFor(*replay.worker, [](const StationState& s) { return s.stamp.seconds() > 2.9; }));
+  ASSERT_TRUE(replay.waitUntilRunEnds());
+  const StationStatePtr at3 = replay.worker->latest();  // every event captured before 3 s
+  EXPECT_LT(at3->stamp.seconds(), 3.0);
+  EXPECT_GT(at3->stamp.seconds(), 2.9);
+  EXPECT_EQ(replay.worker->runProgress().to, Stamp::fromSeconds(3.0));
+  EXPECT_EQ(replay.worker->runProgress().fraction(), 1.0);
+  std::this_thread::sleep_for(150ms);
+  EXPECT_EQ(replay.worker->latest(), at3);  // held again
+  const std::size_t kept = replay.history.size();
+
+  replay.worker->runTo();  // to the end
+  ASSERT_TRUE(waitFor(*replay.worker, [&](const StationState& s) { return s.step == cli.events; }));
+  ASSERT_TRUE(replay.waitUntilRunEnds());
+  EXPECT_EQ(replay.worker->latest()->snapshot->world_from_body.translation(), cli.final_pose.translation());
+  EXPECT_EQ(replay.worker->latest()->snapshot->world_from_body.theta(), cli.final_pose.theta());
+  // What was run stays as it was (the same snapshot, its pictures let go since): carried on,
+  // never re-run, no checkpoint taken.
+  EXPECT_EQ(replay.history.at(at3->stamp)->snapshot, at3->snapshot);
+  EXPECT_GT(replay.history.size(), kept);
+  EXPECT_EQ(replay.worker->counters().seeks, 0u);
+  EXPECT_EQ(replay.worker->counters().restarts, 0u);
+  EXPECT_EQ(replay.history.checkpointCount(), 0u);
+}
+
+TEST(PipelineWorker, ACancelledRunStopsWhereItIsAndLosesNothing) {
+  const std::string path = test::simulatedMissionLog("run-cancel", 6.0, 13);
+  ParameterRegistry registry;
+  defineCoreParameters(registry);
+  const SensorPipelineOptions options = sensorPipelineOptionsFrom(registry);
+  const Pose2 start = MissionLogSource::open(path)->describe().initial_pose.value();
+  const HeadlessRun cli = headlessRun(path, options, start);
+
+  HeldReplay replay(path, options, start);
+  replay.worker->runTo();
+  ASSERT_TRUE(waitFor(*replay.worker, [](const StationState& s) { return s.stamp.seconds() > 1.0; }));
+  replay.worker->cancelRun();
+  ASSERT_TRUE(replay.waitUntilRunEnds());
+  const StationStatePtr where = replay.worker->latest();
+  const std::size_t kept = replay.history.size();
+  EXPECT_LT(where->stamp.seconds(), 5.0);
+  EXPECT_GT(replay.worker->runProgress().fraction(), 0.1);
+  EXPECT_LT(replay.worker->runProgress().fraction(), 0.9);
+  std::this_thread::sleep_for(150ms);
+  EXPECT_EQ(replay.worker->latest(), where);
+  EXPECT_EQ(replay.history.size(), kept);
+  EXPECT_EQ(replay.history.newest(), where);
+
+  replay.worker->runTo();  // carried on from where it stopped, to the numbers of one run
+  ASSERT_TRUE(waitFor(*replay.worker, [&](const StationState& s) { return s.step == cli.events; }));
+  EXPECT_EQ(replay.worker->latest()->snapshot->world_from_body.translation(), cli.final_pose.translation());
+  EXPECT_EQ(replay.history.at(where->stamp)->snapshot, where->snapshot);
+}
+
 }  // namespace
 }  // namespace tankside::core

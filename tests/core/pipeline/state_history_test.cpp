@@ -36,6 +36,17 @@ TEST(StateHistory, FindsTheStateAtAnyTimeAndLetsOldPicturesGo) {
   EXPECT_FALSE(history.at(Stamp::fromSeconds(5.0))->forward);   // older than the window: no picture
   EXPECT_TRUE(history.at(Stamp::fromSeconds(9.5))->forward);    // the newest second keeps them
   EXPECT_EQ(history.at(Stamp::fromSeconds(5.0))->snapshot->world_from_body.x(), 5.0);
+  EXPECT_EQ(history.after(Stamp::fromSeconds(5.0))->stamp, Stamp::fromSeconds(5.1));  // the next step
+  EXPECT_EQ(history.after(Stamp::fromSeconds(-1.0))->stamp, Stamp());
+  EXPECT_FALSE(history.after(Stamp::fromSeconds(10.0)));
+  // By kind: the pictures are those of the window, the states without them about 1 kB each.
+  const StateHistory::Usage usage = history.usage();
+  EXPECT_GT(usage.pictures, 6u * 30000u);
+  EXPECT_LT(usage.pictures, 7u * 30000u);
+  EXPECT_GT(usage.states, 101u * sizeof(StationState));
+  EXPECT_LT(usage.states, 101u * 2000u);
+  EXPECT_EQ(usage.track, 128u * sizeof(StateHistory::TrackPoint));  // 101 points, grown by doubling
+  EXPECT_EQ(usage.checkpoints, 0u);
   // 6 pictures of 30 000 bytes in the window (9.0, 9.2, ... 10.0), counted once each.
   EXPECT_GT(history.bytes(), 6u * 30000u);
   EXPECT_LT(history.bytes(), 7u * 30000u + 101u * 2000u);

@@ -97,6 +97,8 @@ class EventSource {
   // paused, then pace again from there: a consumer re-running the stretch between a
   // checkpoint and a seek's target. Called after seek().
   virtual void fastForwardTo(Stamp /*until*/) {}
+  // Ends a fastForwardTo() before its time: the next event is paced (or held, when paused).
+  virtual void cancelFastForward() {}
 };
 
 }  // namespace tankside::core

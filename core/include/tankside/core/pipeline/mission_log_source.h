@@ -59,6 +59,7 @@ class MissionLogSource : public EventSource {
   void seek(Stamp to) override;
   void stepOnce() override;
   void fastForwardTo(Stamp until) override;
+  void cancelFastForward() override;
 
   bool isMissionLog() const { return mcap_ != nullptr; }
   const log::McapReader* reader() const { return mcap_.get(); }

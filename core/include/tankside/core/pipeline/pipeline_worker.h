@@ -17,6 +17,12 @@
 // restart, each module on its own: a refused `fastslam.*` value is reported in the state's
 // refusals and leaves live `laser.*` and `vo.*` edits working.
 //
+// A run (recorded sources) carries the pipeline on from where it is up to a time, or to the
+// log's end, without pacing: the whole-log pre-run of a review, or a seek past what was run.
+// Nothing is re-run and nothing is dropped, so every state it publishes into the history is
+// the one of the uninterrupted run (the station scrubs them back without the pipeline);
+// runProgress() says how far it is, cancelRun() stops it where it is.
+//
 // A seek (seekable sources) restores the history's last checkpoint at or before the target
 // (a copy of the pipeline), seeks the source there and re-runs the stretch up to the target
 // without pacing, so the state at the target is the one an uninterrupted run gives. A loop
@@ -87,6 +93,19 @@ class PipelineWorker {
   void setLoop(std::optional<std::pair<Stamp, Stamp>> range);
   bool catchingUp() const;
 
+  // Recorded sources, while the source is paused: process every event captured before
+  // `until` (nullopt: to the end) at once, then hold again (see above).
+  void runTo(std::optional<Stamp> until = std::nullopt);
+  void cancelRun();
+  struct RunProgress {
+    bool running = false;
+    Stamp from;  // where the run began
+    Stamp at;    // the last event processed
+    Stamp to;    // its target (the log's end for a run to the end)
+    double fraction() const;  // of the way from `from` to `to`, in [0, 1]
+  };
+  RunProgress runProgress() const;
+
  private:
   void loop(bool until_end, const EventObserver& on_event);
   void handleRequests();
@@ -129,6 +148,9 @@ class PipelineWorker {
   bool stop_ = false;                                   // guarded by mutex_
   std::optional<Stamp> seek_request_;                   // guarded by mutex_
   int step_requests_ = 0;                               // guarded by mutex_
+  std::optional<Stamp> run_request_;                    // guarded by mutex_
+  bool cancel_request_ = false;                         // guarded by mutex_
+  RunProgress run_;                                     // guarded by mutex_
   std::optional<std::pair<Stamp, Stamp>> loop_;         // guarded by mutex_
   bool catching_up_ = false;                            // guarded by mutex_
   StationStatePtr latest_;                              // guarded by mutex_

@@ -1,7 +1,14 @@
 #pragma once
 // The station's memory of a run (architecture.md, "The station's spine"): the states the
 // pipeline worker published, by time, so that every view can show the state at any time of
-// the log, and checkpoints (copies of the pipeline) from which a seek re-runs quickly.
+// the log, and optional checkpoints (copies of the pipeline) from which a seek re-runs. A
+// replay's pre-run fills it with every state of the log, so that a seek back is a lookup and
+// needs no checkpoint; a state whose pictures were let go keeps their capture stamps, and a
+// mission log gives them back (picture_recall.h).
+//
+// What a state costs (measured by bench_state_history): about 5 kB without its pictures (the
+// rangefinder's segments, the scan, the landmarks, the notes), plus the particle cloud with
+// FastSLAM; a forward picture 0.9 MB, a downward one 0.3 MB.
 //
 // Bounded: pictures are kept only for the newest picture_window_s of log time (older states
 // keep their overlay, estimate and counters, not the camera images); past max_bytes, older
@@ -59,6 +66,8 @@ class StateHistory {
 
   // The last state at or before `t` (the first one when `t` is earlier); null when empty.
   StationStatePtr at(Stamp t) const;
+  // The first state later than `t`; null when there is none (the next step of a replay).
+  StationStatePtr after(Stamp t) const;
   StationStatePtr newest() const;
   std::optional<Stamp> firstStamp() const;
   std::optional<Stamp> lastStamp() const;
@@ -68,6 +77,15 @@ class StateHistory {
   std::size_t size() const;
   std::size_t checkpointCount() const;
   std::size_t bytes() const;
+  // bytes() by kind: the states without their pictures, the pictures (within the picture
+  // window), the track, the checkpoints.
+  struct Usage {
+    std::size_t states = 0;
+    std::size_t pictures = 0;
+    std::size_t track = 0;
+    std::size_t checkpoints = 0;
+  };
+  Usage usage() const;
   // Moves on every change, so a view can tell that its drawing is out of date.
   std::uint64_t revision() const;
 

@@ -41,6 +41,10 @@ struct StationState {
   // The last downward frame processed and the visual odometry's result on exactly it.
   std::shared_ptr<const DownwardFrame> downward;
   std::optional<VoFrameResult> vo;
+  // The capture stamps of those two pictures. They stay when the history lets the pictures
+  // go, so that a recorded source can read them back from its log (picture_recall.h).
+  std::optional<Stamp> forward_stamp;
+  std::optional<Stamp> downward_stamp;
   SnapshotPtr snapshot;  // the estimate after this step
   PipelineCounters counters;
   // Per module ("laser", "vo", "slam"): the last refused change, the previous values stay in
