@@ -60,6 +60,7 @@ add_library(tankside_core
   src/pipeline/core_parameters.cpp
   src/pipeline/mission_log_source.cpp
   src/pipeline/perception_stage.cpp
+  src/pipeline/picture_recall.cpp
   src/pipeline/pipeline_worker.cpp
   src/pipeline/sensor_pipeline.cpp
   src/pipeline/simulated_trial_source.cpp

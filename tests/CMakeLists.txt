@@ -72,6 +72,7 @@ target_include_directories(core_laser_cli_test PRIVATE support)
 tankside_add_test(core_pipeline_test
   SOURCES core/pipeline/sensor_pipeline_test.cpp core/pipeline/pipeline_worker_test.cpp
           core/pipeline/mission_log_source_test.cpp core/pipeline/state_history_test.cpp
+          core/pipeline/picture_recall_test.cpp
   LIBS tankside::core LABELS core)
 
 tankside_add_test(core_pipeline_cli_test
