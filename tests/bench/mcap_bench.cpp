@@ -82,9 +82,9 @@ class GigabyteLog {
     static const GigabyteLog log(McapWriterOptions().chunk_size_bytes);
     return log;
   }
-  // With the 4 MiB chunks the writer used before: the baseline of the seek figures.
-  static const GigabyteLog& withFourMebibyteChunks() {
-    static const GigabyteLog log(4u << 20);
+  // With the 1 MiB chunks the writer used before: the baseline of the seek figures.
+  static const GigabyteLog& withOneMebibyteChunks() {
+    static const GigabyteLog log(1u << 20);
     return log;
   }
   ~GigabyteLog() { std::filesystem::remove(path_); }
@@ -184,11 +184,11 @@ void BM_Seek1GB(benchmark::State& state) { seekWarm(state, GigabyteLog::get()); 
 BENCHMARK(BM_Seek1GB)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_Seek1GBCold(benchmark::State& state) { seekCold(state, GigabyteLog::get()); }
 BENCHMARK(BM_Seek1GBCold)->Unit(benchmark::kMillisecond)->UseRealTime();
-// Baseline: the same log written with 4 MiB chunks.
-void BM_Seek1GB4MiBChunks(benchmark::State& state) { seekWarm(state, GigabyteLog::withFourMebibyteChunks()); }
-BENCHMARK(BM_Seek1GB4MiBChunks)->Unit(benchmark::kMillisecond)->UseRealTime();
-void BM_Seek1GB4MiBChunksCold(benchmark::State& state) { seekCold(state, GigabyteLog::withFourMebibyteChunks()); }
-BENCHMARK(BM_Seek1GB4MiBChunksCold)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Baseline: the same log written with the former 1 MiB chunks.
+void BM_Seek1GB1MiBChunks(benchmark::State& state) { seekWarm(state, GigabyteLog::withOneMebibyteChunks()); }
+BENCHMARK(BM_Seek1GB1MiBChunks)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_Seek1GB1MiBChunksCold(benchmark::State& state) { seekCold(state, GigabyteLog::withOneMebibyteChunks()); }
+BENCHMARK(BM_Seek1GB1MiBChunksCold)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One mission second per iteration: 2 x 30 JPEG frames of 640x480 as they arrive from the
 // link (already encoded), 50 headings. Reports the recorder's CPU time per mission second.

@@ -26,11 +26,11 @@ namespace tankside::core::log {
 struct McapWriterOptions {
   McapCompression compression = McapCompression::kZstd;
   int zstd_level = 3;
-  // A chunk is closed when its uncompressed records reach this size... A seek reads and
-  // checks one whole chunk, so this bounds its cost: 1 MiB is about 16 camera frames, a few
-  // milliseconds from a cold disk, while the summary's chunk index stays small (a 1 GB log
-  // has about a thousand entries).
-  std::uint64_t chunk_size_bytes = 1u << 20;
+  // A chunk is closed when its uncompressed records reach this size... A seek reads,
+  // decompresses and checks one whole chunk, so this bounds its cost: 256 KiB is about four
+  // camera frames, while the summary's chunk index stays small (a 1 GB log has about four
+  // thousand entries, some 400 kB read once at opening).
+  std::uint64_t chunk_size_bytes = 256u << 10;
   // ...or span this much log time, which bounds what a killed recorder loses.
   std::int64_t chunk_duration_ns = 1'000'000'000;
   std::string profile;
