@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "camera_view.h"
 #include "image_conversion.h"
@@ -21,6 +22,9 @@ namespace {
 
 constexpr int kTickMs = 33;          // about 30 Hz: the cameras' rate
 constexpr double kTrackSpacingM = 0.01;  // a drawn track point every centimetre
+// Playing past what was run carries the run on this far ahead of the cursor.
+constexpr std::int64_t kPlayAheadNs = 2'000'000'000;
+constexpr double kLogPictureWindowS = 0.5;
 
 std::vector<Eigen::Vector2d> spaced(const std::vector<Eigen::Vector2d>& points) {
   std::vector<Eigen::Vector2d> out;
@@ -48,6 +52,9 @@ StationController::StationController(core::ParameterRegistry& registry, core::Lo
     connect(t, &Timeline::seekRequested, this, &StationController::seek);
     connect(t, &Timeline::loopChanged, this, &StationController::setLoop);
     connect(t, &Timeline::liveRequested, this, &StationController::followNewest);
+    connect(t, &Timeline::runToEndRequested, this, &StationController::runToEnd);
+    connect(t, &Timeline::cancelRunRequested, this, &StationController::cancelRun);
+    connect(t, &Timeline::rerunRequested, this, &StationController::rerun);
   }
   tick_timer_.start();
 }
@@ -57,6 +64,7 @@ StationController::~StationController() { stop(); }
 void StationController::stop() {
   worker_.reset();  // it pulls from the source: it goes first
   source_.reset();
+  recall_.reset();
 }
 
 QString StationController::openSimulation(const core::Scenario& scenario, const core::SimOptions& options,
@@ -80,8 +88,13 @@ QString StationController::openSimulation(const core::Scenario& scenario, const 
 
 QString StationController::openLog(const QString& path) {
   std::unique_ptr<core::MissionLogSource> log;
+  std::unique_ptr<core::PictureRecall> recall;
   try {
-    log = core::MissionLogSource::open(path.toStdString());
+    // Held: the worker runs it only as far as asked (the pre-run, a seek past what was run).
+    core::MissionLogSourceOptions options;
+    options.start_paused = true;
+    log = core::MissionLogSource::open(path.toStdString(), options);
+    if (log->isMissionLog()) recall = std::make_unique<core::PictureRecall>(path.toStdString());
   } catch (const std::exception& e) {
     return QStringLiteral("cannot open %1: %2; the station carries on with what it was showing")
         .arg(path, QString::fromStdString(e.what()));
@@ -93,7 +106,9 @@ QString StationController::openLog(const QString& path) {
   } catch (const std::exception& e) {
     return QStringLiteral("the pipeline cannot run with these parameters: %1").arg(QString::fromStdString(e.what()));
   }
-  logger_.info("station", "playing " + path.toStdString());
+  recall_ = std::move(recall);
+  runToEnd();
+  logger_.info("station", "playing " + path.toStdString() + " (the pipeline runs over the whole log first)");
   if (!index_problems.empty()) {
     QString text = QStringLiteral("%1: %2 problem(s) in the file, playing what could be read; first: %3")
                        .arg(path)
@@ -137,9 +152,15 @@ void StationController::start(std::unique_ptr<core::EventSource> source, const c
   const core::CameraModel camera = description.forward_camera.value_or(core::ForwardCameraOptions().camera());
   core::SensorPipelineOptions options = core::sensorPipelineOptionsFrom(*registry_.snapshot());
   options.perception.forward_camera = camera;
-  auto history = std::make_unique<core::StateHistory>();
+  core::StateHistoryOptions history_options;
+  // A log's pictures are read back from it when wanted: the history keeps only the newest.
+  if (description.kind == "mission_log") history_options.picture_window_s = kLogPictureWindowS;
+  auto history = std::make_unique<core::StateHistory>(history_options);
+  core::PipelineWorkerOptions worker_options;
+  // A replay keeps every state it ran: a seek back is a lookup, so it needs no checkpoint.
+  if (!description.live) worker_options.checkpoint_interval_s = 0.0;
   auto worker =
-      std::make_unique<core::PipelineWorker>(*source, options, start, core::PipelineWorkerOptions{}, &registry_, history.get());
+      std::make_unique<core::PipelineWorker>(*source, options, start, worker_options, &registry_, history.get());
   stop();
   source_ = std::move(source);
   history_ = std::move(history);
@@ -156,6 +177,15 @@ void StationController::start(std::unique_ptr<core::EventSource> source, const c
   problems_reported_ = 0;
   refusals_reported_.clear();
   error_reported_ = false;
+  rate_ = 1.0;
+  loop_.reset();
+  run_shown_ = false;
+  waiting_for_run_ = false;
+  step_waiting_ = false;
+  recall_wanted_ = {};
+  recalled_.reset();
+  recalled_new_ = false;
+  anchorPlayback();
   if (views_.map != nullptr) {
     views_.map->clearEstimate();
     views_.map->setTrack({});
@@ -168,6 +198,8 @@ void StationController::start(std::unique_ptr<core::EventSource> source, const c
     views_.timeline->setLoop(std::nullopt);
     views_.timeline->setSpan(description.first_stamp, description.live ? std::nullopt : description.last_stamp);
     views_.timeline->setPlaying(true);
+    views_.timeline->setRunProgress(std::nullopt, {});
+    views_.timeline->setRunControls(!description.live && description.seekable, false);
   }
   worker_->start();
   probe_->reset();
@@ -182,14 +214,19 @@ const core::SensorPipeline* StationController::stopPipeline() {
 
 void StationController::togglePlay() { setPaused(!paused_); }
 
+void StationController::anchorPlayback() {
+  anchor_wall_ = std::chrono::steady_clock::now();
+  anchor_stamp_ = cursor_;
+}
+
 void StationController::setPaused(bool paused) {
   if (!source_) return;
   paused_ = paused;
   if (description_.live) {
     following_ = !paused;
   } else {
-    source_->setPaused(paused);
-    if (!paused) following_ = true;
+    following_ = false;  // a replay's cursor is the playback's, through the history
+    anchorPlayback();
   }
   if (views_.timeline != nullptr) views_.timeline->setPlaying(!paused);
 }
@@ -197,28 +234,65 @@ void StationController::setPaused(bool paused) {
 void StationController::stepFrame() {
   if (!source_ || description_.live) return;
   setPaused(true);
-  following_ = true;
-  worker_->stepFrame();
+  if (const core::StationStatePtr next = history_->after(cursor_)) {
+    cursor_ = next->stamp;
+  } else if (!worker_->runProgress().running) {
+    step_waiting_ = true;  // past what was run: the worker steps one frame further
+    worker_->stepFrame();
+  }
+  anchorPlayback();
 }
 
 void StationController::setRate(double rate) {
-  if (source_) source_->setRate(rate);
+  if (!source_) return;
+  rate_ = std::clamp(rate, core::MissionLogSource::kMinRate, core::MissionLogSource::kMaxRate);
+  anchorPlayback();
+  source_->setRate(rate);
 }
 
 void StationController::seek(core::Stamp t) {
   if (!source_) return;
   cursor_ = t;
-  if (description_.seekable) {
-    worker_->seek(t);
-    following_ = false;  // until the re-run reaches t
-  } else {
-    following_ = false;
+  following_ = false;
+  anchorPlayback();
+  if (description_.live || !description_.seekable) return;
+  // What was run is looked up; past it, the run carries on to `t` (unless it is on its way).
+  const std::optional<core::Stamp> processed = history_->lastStamp();
+  const core::PipelineWorker::RunProgress run = worker_->runProgress();
+  if ((!processed || *processed < t) && !(run.running && run.to >= t)) {
+    worker_->runTo(t);
+    run_shown_ = true;
   }
 }
 
 void StationController::scrub(core::Stamp t) {
   cursor_ = t;
   following_ = false;
+  anchorPlayback();
+}
+
+void StationController::runToEnd() {
+  if (!worker_ || description_.live || !description_.seekable) return;
+  worker_->runTo();
+  run_shown_ = true;
+}
+
+void StationController::cancelRun() {
+  if (!worker_) return;
+  worker_->cancelRun();
+  run_shown_ = false;
+  waiting_for_run_ = false;
+}
+
+void StationController::rerun() {
+  if (!worker_ || description_.live || !description_.seekable) return;
+  // Without checkpoints the seek starts afresh from the log's start, with the parameters in
+  // force; the history is emptied and filled again by the run.
+  worker_->seek(description_.first_stamp.value_or(core::Stamp()));
+  worker_->runTo();
+  run_shown_ = true;
+  recalled_.reset();
+  recall_wanted_ = {};
 }
 
 void StationController::followNewest() {
@@ -228,7 +302,7 @@ void StationController::followNewest() {
 }
 
 void StationController::setLoop(std::optional<std::pair<core::Stamp, core::Stamp>> loop) {
-  if (worker_) worker_->setLoop(loop);
+  loop_ = loop;  // a replay loops its playback through the history; live sources do not loop
 }
 
 QString StationController::sourceSummary() const {
@@ -265,11 +339,17 @@ void StationController::tick() {
     logger_.warning("log", description_.name + ": " + p);
     emit problem(QString::fromStdString(description_.name + ": " + p + " (skipped; the rest plays on)"));
   }
-  const bool catching_up = worker_->catchingUp();
-  if (!following_ && !paused_ && !catching_up && !(views_.timeline != nullptr && views_.timeline->isDragging()) &&
-      !description_.live) {
-    following_ = true;  // a seek while playing has reached its target
+  if (recall_) {
+    if (std::optional<core::RecalledPictures> r = recall_->take()) {
+      for (const std::string& p : r->problems) logger_.warning("log", p);
+      if (r->request == recall_wanted_) {
+        recalled_ = std::move(r);
+        recalled_new_ = true;
+      }
+    }
   }
+  const bool catching_up = worker_->catchingUp();
+  if (!description_.live) tickReplay(status);
   core::StationStatePtr state;
   if (following_) {
     state = worker_->latest();
@@ -277,12 +357,12 @@ void StationController::tick() {
   } else {
     state = history_->at(cursor_);
   }
-  if (state && (state != shown_ || history_->revision() != drawn_history_revision_)) draw(state);
-  if (following_ && state && !paused_ && !status.ended && !catching_up) {
+  if (state && (state != shown_ || recalled_new_ || history_->revision() != drawn_history_revision_)) draw(state);
+  if (description_.live && following_ && state && !paused_ && !status.ended && !catching_up) {
     probe_->recordDrawnAge(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - state->published).count());
   }
-  const bool expecting_frames = description_.live ? following_ : (!paused_ && !status.ended && following_);
+  const bool expecting_frames = description_.live && following_;
   if (views_.forward != nullptr) views_.forward->setExpectingFrames(expecting_frames);
   if (views_.downward != nullptr) views_.downward->setExpectingFrames(expecting_frames);
   if (state) {
@@ -299,42 +379,73 @@ void StationController::tick() {
     t->setProcessed(history_->lastStamp());
     t->setCursor(cursor_);
     QString text;
-    if (catching_up) {
-      text = tr("re-running to %1 s").arg(cursor_.seconds(), 0, 'f', 2);
-      if (const auto last = history_->lastStamp()) text += tr(" (at %1 s)").arg(last->seconds(), 0, 'f', 2);
-    } else if (status.lagging) {
-      text = tr("lagging: the replay runs slower than %1x").arg(status.rate);
-    } else if (!following_ && !description_.live && !state) {
-      text = tr("nothing processed here yet");
+    if (description_.live) {
+      if (!following_ && !state) text = tr("nothing kept here");
+    } else if (waiting_for_run_) {
+      text = tr("waiting for the pipeline: it runs slower than %1x here").arg(rate_);
+    } else if (!state || (history_->lastStamp() && *history_->lastStamp() < cursor_ && !status.ended)) {
+      text = tr("not run up to here yet");
     }
     t->setStatusText(text);
+    const core::PipelineWorker::RunProgress run = worker_->runProgress();
+    if (!description_.live && run_shown_ && run.running) {
+      t->setRunProgress(run.fraction(), tr("running the pipeline: %1 of %2 s")
+                                            .arg(run.at.seconds(), 0, 'f', 1)
+                                            .arg(run.to.seconds(), 0, 'f', 1));
+    } else {
+      if (!run.running) run_shown_ = false;
+      t->setRunProgress(std::nullopt, {});
+    }
+    t->setRunControls(!description_.live && description_.seekable, !description_.live && !run.running && !status.ended);
   }
   emit summaryChanged(sourceSummary());
 }
 
+void StationController::tickReplay(const core::SourceStatus& status) {
+  following_ = false;
+  const std::optional<core::Stamp> processed = history_->lastStamp();
+  const core::PipelineWorker::RunProgress run = worker_->runProgress();
+  if (step_waiting_) {
+    if (const core::StationStatePtr next = history_->after(cursor_)) {
+      cursor_ = next->stamp;
+      step_waiting_ = false;
+      anchorPlayback();
+    }
+  }
+  waiting_for_run_ = false;
+  const bool dragging = views_.timeline != nullptr && views_.timeline->isDragging();
+  if (paused_ || dragging) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed_s = std::chrono::duration<double>(now - anchor_wall_).count();
+  core::Stamp t = anchor_stamp_ + static_cast<std::int64_t>(std::llround(elapsed_s * rate_ * 1e9));
+  if (loop_ && t > loop_->second) {
+    t = loop_->first;
+    cursor_ = t;
+    anchorPlayback();
+    return;
+  }
+  if (processed && t <= *processed) {
+    cursor_ = t;
+    return;
+  }
+  if (status.ended && !run.running) {
+    // The end of the log: the replay stops there.
+    if (processed) cursor_ = *processed;
+    setPaused(true);
+    return;
+  }
+  // Ahead of what was run: wait there for the run (carrying it on when it was stopped).
+  waiting_for_run_ = true;
+  if (processed) cursor_ = std::max(cursor_, *processed);
+  anchorPlayback();
+  if (!run.running) worker_->runTo(t + kPlayAheadNs);
+}
+
 void StationController::draw(const core::StationStatePtr& state) {
   shown_ = state;
+  recalled_new_ = false;
   drawn_history_revision_ = history_->revision();
-  if (views_.forward != nullptr) {
-    if (state->forward != drawn_forward_) {
-      drawn_forward_ = state->forward;
-      if (state->forward) {
-        views_.forward->setFrame(toQImage(state->forward->image_bgr), state->forward->header.capture);
-      } else {
-        views_.forward->clearFrame(tr("picture not kept at this time: release the timeline to re-run here"));
-      }
-    }
-    views_.forward->setOverlay(state->laser ? laserOverlay(*state->laser, forward_camera_) : std::vector<OverlayMark>{},
-                               state->laser_stamp);
-  }
-  if (views_.downward != nullptr && state->downward != drawn_downward_) {
-    drawn_downward_ = state->downward;
-    if (state->downward) {
-      views_.downward->setFrame(toQImage(state->downward->image), state->downward->header.capture);
-    } else {
-      views_.downward->clearFrame(tr("picture not kept at this time: release the timeline to re-run here"));
-    }
-  }
+  drawPictures(*state);
   if (views_.map != nullptr && state->snapshot) {
     const core::Snapshot& snapshot = *state->snapshot;
     views_.map->setEstimate(snapshot);
@@ -349,6 +460,47 @@ void StationController::draw(const core::StationStatePtr& state) {
     views_.map->setEstimatedTrack(spaced(estimated));
     views_.map->setTrack(spaced(truth));
     if (snapshot.truth) views_.map->setVehiclePose(*snapshot.truth);
+  }
+}
+
+void StationController::drawPictures(const core::StationState& state) {
+  // The state's own pictures, or the ones read back from the log at its stamps; a picture is
+  // drawn only together with the overlay of the same state.
+  std::shared_ptr<const core::ForwardFrame> forward = state.forward;
+  std::shared_ptr<const core::DownwardFrame> downward = state.downward;
+  const core::PictureRequest wanted{forward ? std::nullopt : state.forward_stamp,
+                                    downward ? std::nullopt : state.downward_stamp};
+  if (recalled_ && recalled_->request == wanted) {
+    if (!forward) forward = recalled_->forward;
+    if (!downward) downward = recalled_->downward;
+  } else if (recall_ && (wanted.forward || wanted.downward)) {
+    if (!(wanted == recall_wanted_)) {
+      recall_wanted_ = wanted;
+      recall_->request(wanted);
+    }
+  }
+  const bool recalling = recall_ != nullptr && recall_wanted_ == wanted && !(recalled_ && recalled_->request == wanted);
+  const QString not_kept = tr("picture not kept at this time (older than the history's picture window)");
+  if (views_.forward != nullptr) {
+    if (forward) {
+      if (forward != drawn_forward_) views_.forward->setFrame(toQImage(forward->image_bgr), forward->header.capture);
+      views_.forward->setOverlay(state.laser ? laserOverlay(*state.laser, forward_camera_) : std::vector<OverlayMark>{},
+                                 state.laser_stamp);
+      drawn_forward_ = forward;
+    } else if (!(recalling && wanted.forward)) {  // while reading back, the last pair stays
+      views_.forward->clearFrame(state.forward_stamp ? not_kept : QString());
+      views_.forward->setOverlay({}, std::nullopt);
+      drawn_forward_.reset();
+    }
+  }
+  if (views_.downward != nullptr) {
+    if (downward) {
+      if (downward != drawn_downward_) views_.downward->setFrame(toQImage(downward->image), downward->header.capture);
+      drawn_downward_ = downward;
+    } else if (!(recalling && wanted.downward)) {
+      views_.downward->clearFrame(state.downward_stamp ? not_kept : QString());
+      drawn_downward_.reset();
+    }
   }
 }
 

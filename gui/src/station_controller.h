@@ -4,11 +4,17 @@
 // ~30 Hz tick hands the state at the timeline's cursor to every view. The views draw what
 // they are given and keep no history of their own.
 //
-// Replay: playing, the cursor follows the newest state; paused, the cursor stays; dragging
-// the timeline shows the states kept in the history, and releasing it seeks (the worker
-// re-runs from the nearest checkpoint, so the pictures come back too). Live: the cursor
-// follows the newest state unless dragged back; "Live" returns to it.
+// Replay (a recorded log): opening starts the pre-run, the pipeline run over the whole log
+// at once (unpaced, in the background, with its progress on the timeline, cancellable), which
+// fills the history with every published state. Playing moves the cursor through the history
+// at the chosen rate (waiting at the end of what was run while the pre-run is behind); a
+// seek or a drag anywhere in what was run is a lookup in the history, nothing is re-run; the
+// pictures older than the history's picture window are read back from the log at the state's
+// stamps (PictureRecall, on its own thread) and drawn with that state's overlay. A seek past
+// what was run carries the run on to there. Live: the cursor follows the newest state unless
+// dragged back; "Live" returns to it.
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -20,6 +26,7 @@
 #include "tankside/core/logging/logger.h"
 #include "tankside/core/params/parameter_registry.h"
 #include "tankside/core/pipeline/event_source.h"
+#include "tankside/core/pipeline/picture_recall.h"
 #include "tankside/core/pipeline/pipeline_worker.h"
 #include "tankside/core/pipeline/state_history.h"
 #include "tankside/core/pipeline/station_state.h"
@@ -65,6 +72,11 @@ class StationController : public QObject {
   void scrub(core::Stamp t);  // show the history at t, nothing re-run
   void followNewest();
   void setLoop(std::optional<std::pair<core::Stamp, core::Stamp>> loop);
+  // Replay: the run over the whole log (opening starts it); cancelled, the history keeps what
+  // was run; re-run starts afresh from the log's start with the parameters now in force.
+  void runToEnd();
+  void cancelRun();
+  void rerun();
 
   bool hasSource() const { return source_ != nullptr; }
   bool isLive() const { return description_.live; }
@@ -74,6 +86,12 @@ class StationController : public QObject {
   core::Stamp cursor() const { return cursor_; }
   const core::StateHistory& history() const { return *history_; }
   const core::PipelineWorker* worker() const { return worker_.get(); }
+  // The pictures drawn with the shown state (its own, or read back from the log); null when
+  // not drawn (yet).
+  std::shared_ptr<const core::ForwardFrame> drawnForward() const { return drawn_forward_; }
+  std::shared_ptr<const core::DownwardFrame> drawnDownward() const { return drawn_downward_; }
+  // Replay: the run's progress shows on the timeline (a pre-run or a seek past what was run).
+  bool runShown() const { return run_shown_; }
   ResponsivenessProbe* probe() const { return probe_; }
   QString sourceSummary() const;
 
@@ -92,7 +110,10 @@ class StationController : public QObject {
   void start(std::unique_ptr<core::EventSource> source, const core::Pose2& start);
   void stop();
   void tick();
+  void tickReplay(const core::SourceStatus& status);
   void draw(const core::StationStatePtr& state);
+  void drawPictures(const core::StationState& state);
+  void anchorPlayback();
 
   core::ParameterRegistry& registry_;
   core::Logger& logger_;
@@ -103,6 +124,7 @@ class StationController : public QObject {
   std::unique_ptr<core::EventSource> source_;
   std::unique_ptr<core::StateHistory> history_;
   std::unique_ptr<core::PipelineWorker> worker_;
+  std::unique_ptr<core::PictureRecall> recall_;  // mission logs only
   core::SourceDescription description_;
   core::CameraModel forward_camera_;
 
@@ -117,6 +139,19 @@ class StationController : public QObject {
   std::size_t problems_reported_ = 0;
   std::map<std::string, std::string> refusals_reported_;
   bool error_reported_ = false;
+
+  // Replay's playback through the history: the cursor is anchor_stamp_ + rate_ x the wall
+  // time since anchor_wall_.
+  double rate_ = 1.0;
+  std::chrono::steady_clock::time_point anchor_wall_{};
+  core::Stamp anchor_stamp_;
+  std::optional<std::pair<core::Stamp, core::Stamp>> loop_;
+  bool run_shown_ = false;
+  bool waiting_for_run_ = false;  // playing, at the end of what was run
+  bool step_waiting_ = false;     // a step past what was run: the worker steps
+  core::PictureRequest recall_wanted_;
+  std::optional<core::RecalledPictures> recalled_;
+  bool recalled_new_ = false;
 };
 
 }  // namespace tankside::gui

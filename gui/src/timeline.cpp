@@ -8,6 +8,7 @@
 #include <QLabel>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QVBoxLayout>
 
@@ -121,11 +122,44 @@ Timeline::Timeline(QWidget* parent) : QWidget(parent) {
   }
   buttons->addWidget(time_);
   buttons->addWidget(status_, 1);
+  run_progress_ = new QProgressBar(this);
+  run_progress_->setObjectName("timeline_run_progress");
+  run_progress_->setRange(0, 1000);
+  run_progress_->setTextVisible(true);
+  run_cancel_ = new QPushButton(tr("Cancel"), this);
+  run_cancel_->setObjectName("timeline_run_cancel");
+  run_cancel_->setToolTip(tr("Stop the pipeline's run here; what was run stays in the history"));
+  run_on_ = new QPushButton(tr("Run to end"), this);
+  run_on_->setObjectName("timeline_run_on");
+  run_on_->setToolTip(tr("Run the pipeline over the rest of the log, so that every seek is immediate"));
+  rerun_ = new QPushButton(tr("Re-run"), this);
+  rerun_->setObjectName("timeline_rerun");
+  rerun_->setToolTip(tr("Run the pipeline over the whole log again with the parameters in force"));
+  // The row keeps its height while the bar comes and goes, so the dock does not jump.
+  for (QWidget* w : std::initializer_list<QWidget*>{run_progress_, run_cancel_}) {
+    QSizePolicy policy = w->sizePolicy();
+    policy.setRetainSizeWhenHidden(true);
+    w->setSizePolicy(policy);
+  }
+  auto* run_row = new QHBoxLayout();
+  run_row->setContentsMargins(0, 0, 0, 0);
+  run_row->addWidget(run_progress_, 1);
+  run_row->addWidget(run_cancel_);
+  run_row->addStretch(0);
+  run_row->addWidget(run_on_);
+  run_row->addWidget(rerun_);
+
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 2, 4, 2);
   layout->setSpacing(2);
   layout->addWidget(bar_);
   layout->addLayout(buttons);
+  layout->addLayout(run_row);
+  connect(run_cancel_, &QPushButton::clicked, this, &Timeline::cancelRunRequested);
+  connect(run_on_, &QPushButton::clicked, this, &Timeline::runToEndRequested);
+  connect(rerun_, &QPushButton::clicked, this, &Timeline::rerunRequested);
+  setRunProgress(std::nullopt, {});
+  setRunControls(false, false);
 
   connect(play_, &QPushButton::clicked, this, &Timeline::playToggled);
   connect(step_, &QPushButton::clicked, this, &Timeline::stepRequested);
@@ -200,6 +234,22 @@ void Timeline::setLoop(std::optional<std::pair<core::Stamp, core::Stamp>> loop) 
 }
 
 void Timeline::setStatusText(const QString& text) { status_->setText(text); }
+
+void Timeline::setRunProgress(std::optional<double> fraction, const QString& text) {
+  run_progress_->setVisible(fraction.has_value());
+  run_cancel_->setVisible(fraction.has_value());
+  if (!fraction) return;
+  run_progress_->setValue(static_cast<int>(std::lround(std::clamp(*fraction, 0.0, 1.0) * 1000.0)));
+  run_progress_->setFormat(text + QStringLiteral(" (%p%)"));
+}
+
+void Timeline::setRunControls(bool replay, bool can_run_on) {
+  rerun_->setVisible(replay);
+  run_on_->setVisible(replay && can_run_on);
+}
+
+bool Timeline::runProgressVisible() const { return !run_progress_->isHidden(); }
+double Timeline::runProgressFraction() const { return run_progress_->value() / 1000.0; }
 
 core::Stamp Timeline::cursor() const { return bar_->cursor; }
 std::optional<core::Stamp> Timeline::spanFirst() const { return bar_->first; }

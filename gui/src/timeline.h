@@ -1,8 +1,9 @@
 #pragma once
 // One timeline for replay and live: play/pause, step one frame, the rate (0.1x to 10x), a
 // loop range, and a bar to seek on by dragging, with the stretch already processed, the
-// loop and the bookmarks drawn on it. It only shows and asks: the station controller owns
-// the time.
+// loop and the bookmarks drawn on it; for a replay, the progress of the pipeline's run over
+// the log with its Cancel button, and Run to end / Re-run. It only shows and asks: the
+// station controller owns the time.
 
 #include <optional>
 #include <utility>
@@ -15,6 +16,7 @@
 
 class QComboBox;
 class QLabel;
+class QProgressBar;
 class QPushButton;
 
 namespace tankside::gui {
@@ -43,6 +45,13 @@ class Timeline : public QWidget {
   void setBookmarks(std::vector<TimelineBookmark> bookmarks);
   void setLoop(std::optional<std::pair<core::Stamp, core::Stamp>> loop);
   void setStatusText(const QString& text);
+  // The run of the pipeline over the log: a fraction in [0, 1] shows the bar and Cancel,
+  // nullopt hides them.
+  void setRunProgress(std::optional<double> fraction, const QString& text);
+  // Re-run shown (a replay); Run to end offered (a replay not yet run to its end, no run on).
+  void setRunControls(bool replay, bool can_run_on);
+  bool runProgressVisible() const;
+  double runProgressFraction() const;
 
   core::Stamp cursor() const;
   std::optional<core::Stamp> spanFirst() const;
@@ -60,6 +69,9 @@ class Timeline : public QWidget {
   void seekRequested(core::Stamp t);   // on release: go there
   void loopChanged(std::optional<std::pair<core::Stamp, core::Stamp>> loop);
   void liveRequested();
+  void runToEndRequested();
+  void cancelRunRequested();
+  void rerunRequested();
 
  private:
   TimelineBar* bar_ = nullptr;
@@ -72,6 +84,10 @@ class Timeline : public QWidget {
   QComboBox* rate_ = nullptr;
   QLabel* time_ = nullptr;
   QLabel* status_ = nullptr;
+  QProgressBar* run_progress_ = nullptr;
+  QPushButton* run_cancel_ = nullptr;
+  QPushButton* run_on_ = nullptr;
+  QPushButton* rerun_ = nullptr;
   std::optional<core::Stamp> loop_in_time_;
 };
 

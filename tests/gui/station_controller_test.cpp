@@ -6,6 +6,7 @@
 #include <thread>
 
 #include <QElapsedTimer>
+#include <QPushButton>
 #include <QTemporaryDir>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -44,21 +45,38 @@ class StationTest : public ::testing::Test {
   core::Logger logger_;
 };
 
-TEST_F(StationTest, OpensALogPlaysAndSeeksBackDrawingTheStateAtTheCursor) {
+TEST_F(StationTest, OpensALogRunsItWholeAndSeeksBackWithoutReRunning) {
   const std::string log = core::test::simulatedMissionLog("station-seek", 8.0, 5);
   MainWindow window(registry_, logger_, settingsPath());
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
   ASSERT_TRUE(window.openLog(QString::fromStdString(log))) << window.messageText().toStdString();
   StationController& station = *window.controller();
+  Timeline& timeline = *window.timeline();
   EXPECT_TRUE(window.recentFiles().contains(QFileInfo(QString::fromStdString(log)).absoluteFilePath()));
   EXPECT_FALSE(station.isLive());
-  station.setRate(4.0);
-  ASSERT_TRUE(waitFor([&] { return station.cursor().seconds() > 5.0; }, 60000)) << station.cursor().seconds();
+  // The pre-run: the pipeline over the whole log, its progress on the timeline until done.
+  bool saw_progress = false;
+  double most = 0.0;
+  ASSERT_TRUE(waitFor([&] {
+    if (timeline.runProgressVisible()) {
+      saw_progress = true;
+      most = std::max(most, timeline.runProgressFraction());
+    }
+    return !station.worker()->runProgress().running && station.sourceSummary().contains("at the end");
+  }, 120000)) << station.sourceSummary().toStdString();
+  station.tickNow();
+  EXPECT_TRUE(saw_progress);
+  EXPECT_GT(most, 0.0);
+  EXPECT_FALSE(timeline.runProgressVisible());
+  ASSERT_TRUE(station.history().lastStamp().has_value());
+  EXPECT_GT(station.history().lastStamp()->seconds(), 7.9);
+
   station.setPaused(true);
+  const core::PipelineCounters before = station.worker()->counters();
   const core::Stamp target = core::Stamp::fromSeconds(2.0);
   station.seek(target);
-  ASSERT_TRUE(waitFor([&] { return !station.worker()->catchingUp(); }, 30000));
+  EXPECT_FALSE(station.worker()->catchingUp());  // a lookup: nothing is re-run
   station.tickNow();
   const core::StationStatePtr shown = station.shownState();
   ASSERT_TRUE(shown);
@@ -71,24 +89,88 @@ TEST_F(StationTest, OpensALogPlaysAndSeeksBackDrawingTheStateAtTheCursor) {
   EXPECT_EQ(drawn->translation(), shown->snapshot->world_from_body.translation());
   EXPECT_EQ(drawn->theta(), shown->snapshot->world_from_body.theta());
   EXPECT_GT(window.mapView()->estimateTrackLength(), 2u);
-  EXPECT_LT(window.mapView()->estimateTrackLength(), 60u);  // 2 s of track, not the 5 s played
-  // The re-run brought the pictures back; the overlay is computed from the picture shown.
-  ASSERT_TRUE(shown->forward);
+  EXPECT_LT(window.mapView()->estimateTrackLength(), 60u);  // 2 s of track, not the 8 s run
+  // The history let this state's pictures go (older than its window): they are read back from
+  // the log at the state's stamps and drawn with the overlay computed from that very picture.
+  EXPECT_FALSE(shown->forward);
+  ASSERT_TRUE(shown->forward_stamp.has_value());
+  ASSERT_TRUE(shown->downward_stamp.has_value());
+  ASSERT_TRUE(waitFor([&] {
+    return station.drawnForward() && station.drawnForward()->header.capture == *shown->forward_stamp &&
+           station.drawnDownward() && station.drawnDownward()->header.capture == *shown->downward_stamp;
+  }, 10000));
+  EXPECT_EQ(station.shownState(), shown);
+  EXPECT_EQ(station.drawnForward()->header.capture, *shown->forward_stamp);
+  EXPECT_EQ(station.drawnDownward()->header.capture, *shown->downward_stamp);
   ASSERT_TRUE(window.forwardCamera()->hasFrame());
-  EXPECT_EQ(window.forwardCamera()->frameStamp(), shown->forward->header.capture);
+  EXPECT_EQ(window.forwardCamera()->frameStamp(), *shown->forward_stamp);
   ASSERT_TRUE(window.forwardCamera()->overlayStamp().has_value());
   EXPECT_EQ(*window.forwardCamera()->overlayStamp(), window.forwardCamera()->frameStamp());
+  EXPECT_EQ(shown->laser_stamp, *shown->forward_stamp);
   EXPECT_GE(window.forwardCamera()->overlayCount(), 20u);
+  EXPECT_EQ(window.downwardCamera()->frameStamp(), *shown->downward_stamp);
   // Paused: the picture is the state at the cursor, not a stale live one.
   EXPECT_FALSE(window.forwardCamera()->isStale());
   window.grab().save(QStringLiteral(TANKSIDE_BINARY_DIR "/gui_test_replay.png"));
 
-  // Scrubbing shows what the history kept without re-running.
+  // Scrubbing and playing go through the history too: still nothing re-run.
   station.scrub(core::Stamp::fromSeconds(1.0));
   station.tickNow();
   EXPECT_LE(station.shownState()->stamp.seconds(), 1.0);
   EXPECT_EQ(window.mapView()->drawnEstimate()->translation(),
             station.shownState()->snapshot->world_from_body.translation());
+  station.setRate(4.0);
+  station.setPaused(false);
+  ASSERT_TRUE(waitFor([&] { return station.cursor().seconds() > 3.0; }, 20000)) << station.cursor().seconds();
+  EXPECT_EQ(station.worker()->counters().events, before.events);
+  EXPECT_EQ(station.worker()->counters().seeks, before.seeks);
+}
+
+TEST_F(StationTest, ACancelledPreRunKeepsWhatItRanAndASeekPastItCarriesItOn) {
+  const std::string log = core::test::simulatedMissionLog("station-cancel", 8.0, 9);
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.openLog(QString::fromStdString(log))) << window.messageText().toStdString();
+  StationController& station = *window.controller();
+  station.setPaused(true);
+  ASSERT_TRUE(waitFor([&] {
+    return window.timeline()->runProgressVisible() && station.history().lastStamp() &&
+           station.history().lastStamp()->seconds() > 1.0;
+  }, 60000));
+  auto* cancel = window.timeline()->findChild<QPushButton*>("timeline_run_cancel");
+  ASSERT_NE(cancel, nullptr);
+  ASSERT_TRUE(cancel->isVisible());
+  QTest::mouseClick(cancel, Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return !station.worker()->runProgress().running; }, 10000));
+  const std::size_t kept = station.history().size();
+  const core::Stamp ran_to = station.history().lastStamp().value();
+  EXPECT_LT(ran_to.seconds(), 7.0);
+  const core::StationStatePtr early = station.history().at(core::Stamp::fromSeconds(0.2));
+  QTest::qWait(300);
+  EXPECT_EQ(station.history().size(), kept);  // stopped, and nothing lost
+  EXPECT_EQ(station.history().lastStamp(), ran_to);
+  EXPECT_FALSE(window.timeline()->runProgressVisible());
+  auto* run_on = window.timeline()->findChild<QPushButton*>("timeline_run_on");
+  ASSERT_NE(run_on, nullptr);
+  EXPECT_TRUE(run_on->isVisible());
+
+  station.seek(core::Stamp::fromSeconds(0.2));
+  station.tickNow();
+  EXPECT_EQ(station.shownState(), early);
+  EXPECT_EQ(window.mapView()->drawnEstimate()->translation(), early->snapshot->world_from_body.translation());
+
+  // Past what was run: the run carries on to there (not from the start), then holds.
+  station.seek(core::Stamp::fromSeconds(7.5));
+  EXPECT_TRUE(station.worker()->runProgress().running || station.worker()->catchingUp());
+  ASSERT_TRUE(waitFor([&] { return !station.worker()->runProgress().running; }, 60000));
+  station.tickNow();
+  EXPECT_GT(station.history().lastStamp()->seconds(), 7.4);
+  EXPECT_LT(station.history().lastStamp()->seconds(), 7.5);
+  // The same snapshot as before the run went on (its pictures were let go long before).
+  EXPECT_EQ(station.history().at(core::Stamp::fromSeconds(0.2))->snapshot, early->snapshot);
+  EXPECT_EQ(station.worker()->counters().restarts, 0u);
+  EXPECT_EQ(station.shownState(), station.history().at(core::Stamp::fromSeconds(7.5)));
 }
 
 TEST_F(StationTest, TheReplayGivesTheTrajectoryOfTheCliBitForBit) {
