@@ -43,3 +43,9 @@ set_tests_properties(link_soak_short PROPERTIES LABELS net TIMEOUT 120 RUN_SERIA
 # The station's state history: memory per minute of log, seek and scrub times (see its header).
 tankside_add_benchmark(bench_state_history SOURCES state_history_bench.cpp LIBS tankside::core)
 target_compile_definitions(bench_state_history PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The station's seek and redraw through the real window (needs a display: xvfb-run).
+if(TANKSIDE_BUILD_GUI)
+  tankside_add_benchmark(bench_station_seek SOURCES station_seek_bench.cpp LIBS tankside::gui ${VTK_LIBRARIES})
+  target_compile_definitions(bench_station_seek PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  vtk_module_autoinit(TARGETS bench_station_seek MODULES ${VTK_LIBRARIES})
+endif()
