@@ -11,6 +11,8 @@ add_library(tankside_net
   src/line_reader.cpp
   src/link_parameters.cpp
   src/nmea_heading.cpp
+  src/pilot_input.cpp
+  src/pilot_parameters.cpp
   src/stream_health.cpp
   src/vehicle_control.cpp
   src/vehicle_link.cpp

@@ -133,7 +133,7 @@ target_include_directories(cli_hostile_input_test PRIVATE support)
 
 tankside_add_test(net_test
   SOURCES net/endpoint_test.cpp net/wire_message_test.cpp net/link_state_test.cpp net/nmea_heading_test.cpp
-          net/curve_keys_test.cpp net/line_reader_test.cpp
+          net/curve_keys_test.cpp net/line_reader_test.cpp net/pilot_input_test.cpp
   LIBS tankside::net LABELS net)
 target_include_directories(net_test PRIVATE support)
 
