@@ -81,6 +81,7 @@ struct VehicleLink::Impl {
     bool internal;
   };
   std::map<std::uint64_t, Pending> pending;
+  std::int64_t last_set_point_ack_ns = 0;  // station clock; 0: none
 
   std::atomic<bool> stop{false};
   std::thread io_thread;
@@ -124,13 +125,13 @@ struct VehicleLink::Impl {
     return it->second;
   }
 
-  std::uint64_t enqueue(link::Request request, bool internal = false) {
+  std::uint64_t enqueue(link::Request request, bool internal = false, bool set_point = false) {
     std::uint64_t id = 0;
     {
       std::lock_guard lock(out_mutex);
       id = next_request_id++;
       request.set_request_id(id);
-      outgoing.push_back({std::move(request), false, internal});
+      outgoing.push_back({std::move(request), set_point, internal});
     }
     wake();
     return id;
@@ -191,6 +192,13 @@ struct VehicleLink::Impl {
         set_point = it->second.set_point;
         internal = it->second.internal;
         pending.erase(it);
+      }
+      if (set_point) {
+        ++(ack.accepted ? health.set_points_accepted : health.set_points_refused);
+        last_set_point_ack_ns = arrival_ns;
+        health.last_set_point_round_trip_ms = static_cast<double>(ack.round_trip_ns) * 1e-6;
+        health.last_set_point_accepted = ack.accepted;
+        if (!ack.accepted) health.last_set_point_refusal = ack.reason;
       }
       health.pilot_station = reply.pilot_station();
       health.pilot_role_held = reply.pilot_station() == station;
@@ -542,6 +550,9 @@ LinkHealth VehicleLink::health() const {
   std::lock_guard lock(impl_->state_mutex);
   LinkHealth h = impl_->health;
   if (impl_->health.heartbeats > 0) h.heartbeat_age_s = static_cast<double>(now - impl_->last_heartbeat_ns) * 1e-9;
+  if (impl_->last_set_point_ack_ns != 0) {
+    h.last_set_point_ack_age_s = static_cast<double>(now - impl_->last_set_point_ack_ns) * 1e-9;
+  }
   h.event_queue_overflows = impl_->events.overflows();
   h.ack_queue_overflows = impl_->acks.overflows();
   for (const auto& [topic, stream] : impl_->streams) {
@@ -597,6 +608,18 @@ void VehicleLink::setPilotSetPoint(const SetPoint& set_point) {
     impl_->set_point_ns = nowNs();
   }
   impl_->wake();
+}
+
+void VehicleLink::sendPilotSetPoint(const SetPoint& set_point) {
+  const std::int64_t now = nowNs();
+  link::Request r;
+  auto* p = r.mutable_pilot();
+  p->mutable_timestamp()->set_seconds(now / 1'000'000'000);
+  p->mutable_timestamp()->set_nanos(static_cast<std::int32_t>(now % 1'000'000'000));
+  p->set_surge(set_point.surge);
+  p->set_sway(set_point.sway);
+  p->set_yaw_rate(set_point.yaw_rate);
+  impl_->enqueue(std::move(r), false, true);
 }
 
 void VehicleLink::clearPilotSetPoint() {

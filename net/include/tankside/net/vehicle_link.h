@@ -78,6 +78,12 @@ struct LinkHealth {
   std::uint64_t requests_sent = 0;
   std::uint64_t requests_unsent = 0;  // the vehicle was not connected
   std::uint64_t set_points_sent = 0;
+  std::uint64_t set_points_accepted = 0;  // acknowledged by the vehicle as in force
+  std::uint64_t set_points_refused = 0;
+  double last_set_point_ack_age_s = -1.0;     // since the last acknowledgement; -1: none
+  double last_set_point_round_trip_ms = 0.0;  // of that acknowledgement
+  bool last_set_point_accepted = false;
+  std::string last_set_point_refusal;         // the vehicle's reason, when it refused one
   std::string last_problem;
   std::vector<StreamStats> streams;
 };
@@ -125,6 +131,10 @@ class VehicleLink {
   // The pilot's current set-point; sent at 20 Hz while fresh (see above).
   void setPilotSetPoint(const SetPoint& set_point);
   void clearPilotSetPoint();
+  // One set-point, sent at once; for an application that paces its set-points itself (the
+  // station's pilot input) instead of setPilotSetPoint(). Its acknowledgement is counted in
+  // health() (set_points_accepted, ...); a refused one also arrives in popAck().
+  void sendPilotSetPoint(const SetPoint& set_point);
 
   const std::string& stationName() const;
   static std::int64_t nowNs();
