@@ -13,6 +13,8 @@
 #include "tankside/core/log/mcap_reader.h"
 #include "tankside/core/log/mission_topics.h"
 #include "tankside/net/link_protocol.h"
+#include "tankside/net/link_recorder.h"
+#include "tankside/operator.pb.h"
 #include "tankside/net/vehicle_link.h"
 #include "tankside/net/vehicle_link_source.h"
 #include "test_output.h"
@@ -466,6 +468,123 @@ TEST(LinkProcesses, RecordWritesALogThatReadsWholeWithBothCameras) {
   EXPECT_GT(counts[kTelemetryTopic], 10u);
   EXPECT_GT(counts[core::log::kLinkStatisticsTopic], 0u);
   EXPECT_EQ(counts[core::log::kHeadingTopic], summary["topics"][core::log::kHeadingTopic].get<std::uint64_t>());
+}
+
+
+TEST(LinkProcesses, PacedSetPointsAreAcknowledgedCountedAndRefusedWithoutTheRole) {
+  const fs::path dir = dirFor("paced");
+  const int port = tankside::testing::freePortPair();
+  auto vehicle = simVehicle(port, dir, "vehicle");
+  VehicleLink link(stationAt(port, "paced"));
+  link.start();
+  ASSERT_TRUE(eventually([&] { return link.health().connected; }, 20s)) << vehicle->err();
+  // Without the role: refused, counted, the reason kept and handed out.
+  link.sendPilotSetPoint({0.3, 0.0, 0.0});
+  ASSERT_TRUE(eventually([&] { return link.health().set_points_refused == 1; }, 10s));
+  LinkHealth h = link.health();
+  EXPECT_EQ(h.set_points_accepted, 0u);
+  EXPECT_FALSE(h.last_set_point_accepted);
+  EXPECT_NE(h.last_set_point_refusal.find("does not hold the pilot role"), std::string::npos)
+      << h.last_set_point_refusal;
+  EXPECT_GE(h.last_set_point_ack_age_s, 0.0);
+  bool refusal_handed_out = false;
+  ASSERT_TRUE(eventually(
+      [&] {
+        while (auto a = link.popAck()) refusal_handed_out |= a->kind == "pilot" && !a->accepted;
+        return refusal_handed_out;
+      },
+      5s));
+  const std::optional<Ack> take = ackOf(link, link.takePilotRole());
+  ASSERT_TRUE(take && take->accepted);
+  // Paced by the caller: each set-point sent once, acknowledged as accepted.
+  std::uint64_t sent = 0;
+  ASSERT_TRUE(eventually(
+      [&] {
+        link.sendPilotSetPoint({0.3, -0.2, 0.1});
+        ++sent;
+        std::this_thread::sleep_for(40ms);
+        const auto t = link.telemetry();
+        return t && t->control() == "pilot" && t->surge() == 0.3 && t->sway() == -0.2 && t->yaw_rate() == 0.1;
+      },
+      10s));
+  ASSERT_TRUE(eventually([&] { return link.health().set_points_accepted == sent; }, 5s));
+  h = link.health();
+  EXPECT_EQ(h.set_points_sent, sent + 1);  // and the refused one
+  EXPECT_EQ(h.set_points_accepted, sent);
+  EXPECT_EQ(h.set_points_refused, 1u);
+  EXPECT_TRUE(h.last_set_point_accepted);
+  EXPECT_GT(h.last_set_point_round_trip_ms, 0.0);
+  EXPECT_LT(h.last_set_point_ack_age_s, 5.0);
+  // The caller stops sending: the vehicle's failsafe stops it.
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto t = link.telemetry();
+        return t && t->control() == "failsafe" && t->surge() == 0.0;
+      },
+      10s));
+}
+
+TEST(LinkProcesses, TheStationRecorderStoresTheLinkAndItsBookmarks) {
+  const fs::path dir = dirFor("station_recorder");
+  const int port = tankside::testing::freePortPair();
+  auto vehicle = simVehicle(port, dir, "vehicle");
+  LinkRecorder recorder;
+  VehicleLinkOptions options = stationAt(port, "recording-station");
+  options.decode_frames = false;
+  options.deliver_events = false;
+  VehicleLink link(options);
+  link.setRawTap([&](const WireMessage& m, std::int64_t arrival_ns) { recorder.tap(m, arrival_ns); });
+  link.start();
+  ASSERT_TRUE(eventually([&] { return link.description() && link.calibration(true) && link.calibration(false); }, 20s))
+      << vehicle->err();
+  EXPECT_FALSE(recorder.bookmark(core::Stamp::fromSeconds(1.0), "early", ""));  // nothing recorded yet
+  const fs::path path = dir / "station.mcap";
+  recorder.start(path.string(), link);
+  EXPECT_TRUE(recorder.recording());
+  EXPECT_THROW(recorder.start((dir / "second.mcap").string(), link), std::runtime_error);
+  std::this_thread::sleep_for(1s);
+  const core::Stamp marked = core::Stamp::fromNanoseconds(VehicleLink::nowNs());
+  EXPECT_TRUE(recorder.bookmark(marked, "bookmark 1", "the corner"));
+  std::this_thread::sleep_for(1500ms);
+  const RecordingStatus during = recorder.status();
+  EXPECT_TRUE(during.recording);
+  EXPECT_GT(during.bytes, 0u);
+  EXPECT_GT(during.free_bytes, 0u);
+  EXPECT_GE(during.duration_s, 2.4);
+  const RecordingStatus done = recorder.stop();
+  EXPECT_FALSE(done.recording);
+  EXPECT_EQ(done.queue_overflows, 0u);
+  EXPECT_EQ(done.refused, 0u);
+  EXPECT_EQ(done.bookmarks, 1u);
+  ASSERT_EQ(done.files.size(), 1u);
+  EXPECT_EQ(done.bytes, fs::file_size(path));
+  EXPECT_FALSE(recorder.bookmark(marked, "late", ""));
+
+  const core::log::McapReader reader = core::log::McapReader::open(path.string());
+  EXPECT_TRUE(reader.hasSummary());
+  EXPECT_TRUE(reader.problems().empty());
+  std::map<std::string, std::uint64_t> counts;
+  std::vector<tankside::Bookmark> bookmarks;
+  std::uint64_t bookmark_log_ns = 0;
+  reader.readMessages({}, [&](const core::log::McapMessageView& m) {
+    ++counts[m.channel->topic];
+    if (m.channel->topic == core::log::kBookmarkTopic) {
+      tankside::Bookmark b;
+      EXPECT_TRUE(b.ParseFromArray(m.data, static_cast<int>(m.size)));
+      bookmarks.push_back(b);
+      bookmark_log_ns = m.header.log_time_ns;
+    }
+    return true;
+  });
+  // 30 Hz cameras over 2.5 s, 20 Hz headings; no heartbeat (link-only) on the log.
+  EXPECT_GE(counts[core::log::kForwardImageTopic], 50u);
+  EXPECT_GE(counts[core::log::kDownwardImageTopic], 50u);
+  EXPECT_GE(counts[core::log::kHeadingTopic], 35u);
+  EXPECT_EQ(counts[kHeartbeatTopic], 0u);
+  ASSERT_EQ(bookmarks.size(), 1u);
+  EXPECT_EQ(bookmarks[0].label(), "bookmark 1");
+  EXPECT_EQ(bookmarks[0].note(), "the corner");
+  EXPECT_EQ(bookmark_log_ns, static_cast<std::uint64_t>(marked.nanoseconds()));
 }
 
 }  // namespace

@@ -1,0 +1,178 @@
+#include "tankside/net/link_recorder.h"
+
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+
+#include <google/protobuf/descriptor.h>
+
+#include "tankside/core/logging/logger.h"
+#include "tankside/net/link_protocol.h"
+#include "tankside/net/vehicle_link.h"
+
+namespace tankside::net {
+
+namespace fs = std::filesystem;
+
+LinkRecorder::LinkRecorder(std::size_t queue_capacity) : capacity_(queue_capacity == 0 ? 1 : queue_capacity) {}
+
+LinkRecorder::~LinkRecorder() {
+  if (writer_.joinable()) stop();
+}
+
+void LinkRecorder::tap(const WireMessage& message, std::int64_t arrival_ns) {
+  if (!recording_ || message.topic == kHeartbeatTopic) return;
+  {
+    std::lock_guard lock(mutex_);
+    if (!recording_) return;
+    if (queue_.size() >= capacity_) {
+      ++counts_.queue_overflows;
+      return;
+    }
+    Item item;
+    item.message = message;
+    item.arrival_ns = arrival_ns;
+    queue_.push_back(std::move(item));
+  }
+  wake_.notify_one();
+}
+
+void LinkRecorder::start(const std::string& path, const VehicleLink& link, core::log::MissionRecorderOptions options) {
+  if (writer_.joinable()) throw std::runtime_error("a recording runs already (" + path_ + ")");
+  core::log::MissionMetadata metadata;
+  const LinkHealth h = link.health();
+  metadata.vehicle["endpoint"] = h.endpoint;
+  metadata.vehicle["recorded_by"] = link.stationName();
+  if (const auto d = link.description()) {
+    metadata.vehicle["name"] = d->name();
+    metadata.vehicle["kind"] = d->kind();
+    metadata.vehicle["command_timeout_s"] = std::to_string(d->command_timeout_s());
+    for (const auto& [k, v] : d->properties()) metadata.vehicle[k] = v;
+  } else {
+    metadata.vehicle["name"] = h.vehicle_name.empty() ? std::string("unknown vehicle") : h.vehicle_name;
+  }
+  for (const bool forward : {true, false}) {
+    if (const auto c = link.calibration(forward)) metadata.calibrations.push_back(*c);
+  }
+  // Throws when the file cannot be created: nothing has changed then.
+  auto recorder = std::make_unique<core::log::MissionRecorder>(path, std::move(metadata), std::move(options));
+  {
+    std::lock_guard lock(mutex_);
+    queue_.clear();
+    counts_ = {};
+    counts_.recording = true;
+    counts_.files = recorder->files();
+    stop_thread_ = false;
+  }
+  recorder_ = std::move(recorder);
+  path_ = path;
+  started_ns_ = VehicleLink::nowNs();
+  recording_ = true;
+  writer_ = std::thread([this] { run(); });
+  core::processLogger().info("record", "recording " + h.endpoint + " to " + path);
+}
+
+bool LinkRecorder::bookmark(core::Stamp time, const std::string& label, const std::string& note) {
+  {
+    std::lock_guard lock(mutex_);
+    if (!recording_) return false;
+    Item item;
+    item.is_bookmark = true;
+    item.bookmark_time = time;
+    item.label = label;
+    item.note = note;
+    queue_.push_back(std::move(item));  // never refused for a full queue: the pilot asked for it
+  }
+  wake_.notify_one();
+  return true;
+}
+
+void LinkRecorder::run() {
+  while (true) {
+    std::deque<Item> batch;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return stop_thread_ || !queue_.empty(); });
+      batch.swap(queue_);
+      if (batch.empty() && stop_thread_) break;
+    }
+    std::uint64_t written = 0, refused = 0, bookmarks = 0;
+    std::string why;
+    for (Item& item : batch) {
+      core::log::RecordResult r;
+      if (item.is_bookmark) {
+        r = recorder_->recordBookmark(item.bookmark_time, item.label, item.note);
+        if (r.written) ++bookmarks;
+      } else {
+        const google::protobuf::Descriptor* descriptor =
+            google::protobuf::DescriptorPool::generated_pool()->FindMessageTypeByName(item.message.schema);
+        if (descriptor == nullptr) {
+          r.why = "unknown schema '" + item.message.schema + "'";  // the link checked it: cannot happen
+        } else {
+          r = recorder_->recordSerialized(item.message.topic, *descriptor, item.message.payload,
+                                          core::Stamp::fromNanoseconds(item.message.capture_ns),
+                                          core::Stamp::fromNanoseconds(item.arrival_ns), item.message.sequence);
+        }
+      }
+      if (r.written) {
+        ++written;
+      } else {
+        ++refused;
+        why = r.why;
+      }
+    }
+    std::lock_guard lock(mutex_);
+    counts_.messages += written;
+    counts_.refused += refused;
+    counts_.bookmarks += bookmarks;
+    counts_.files = recorder_->files();
+    if (recorder_->stopped()) counts_.stop_reason = recorder_->stopReason();
+    if (!why.empty() && counts_.stop_reason.empty()) counts_.stop_reason = why;
+  }
+}
+
+RecordingStatus LinkRecorder::stop() {
+  if (!writer_.joinable()) return status();
+  recording_ = false;
+  {
+    std::lock_guard lock(mutex_);
+    stop_thread_ = true;
+  }
+  wake_.notify_one();
+  writer_.join();
+  recorder_->close();
+  {
+    std::lock_guard lock(mutex_);
+    counts_.recording = false;
+    counts_.files = recorder_->files();
+    counts_.duration_s = static_cast<double>(VehicleLink::nowNs() - started_ns_) * 1e-9;
+  }
+  recorder_.reset();
+  const RecordingStatus final_status = status();
+  core::processLogger().info("record", "recording closed: " + path_ + " (" + std::to_string(final_status.messages) +
+                                           " messages, " + std::to_string(final_status.bookmarks) + " bookmarks)");
+  return final_status;
+}
+
+RecordingStatus LinkRecorder::status() const {
+  RecordingStatus s;
+  {
+    std::lock_guard lock(mutex_);
+    s = counts_;
+  }
+  s.recording = recording_;
+  if (s.recording) s.duration_s = static_cast<double>(VehicleLink::nowNs() - started_ns_) * 1e-9;
+  std::error_code ec;
+  for (const std::string& f : s.files) {
+    const auto size = fs::file_size(f, ec);
+    if (!ec) s.bytes += size;
+  }
+  if (!s.files.empty()) {
+    fs::path dir = fs::absolute(fs::path(s.files.back()), ec).parent_path();
+    const fs::space_info space = fs::space(dir, ec);
+    if (!ec) s.free_bytes = space.available;
+  }
+  return s;
+}
+
+}  // namespace tankside::net
