@@ -74,6 +74,7 @@ QString StationController::openSimulation(const core::Scenario& scenario, const 
   } catch (const std::exception& e) {
     return QStringLiteral("the pipeline cannot run with these parameters: %1").arg(QString::fromStdString(e.what()));
   }
+  dropLink();
   logger_.info("station", "simulated trial '" + scenario.name + "' started (no vehicle given)");
   return {};
 }
@@ -93,6 +94,7 @@ QString StationController::openLog(const QString& path) {
   } catch (const std::exception& e) {
     return QStringLiteral("the pipeline cannot run with these parameters: %1").arg(QString::fromStdString(e.what()));
   }
+  dropLink();
   logger_.info("station", "playing " + path.toStdString());
   if (!index_problems.empty()) {
     QString text = QStringLiteral("%1: %2 problem(s) in the file, playing what could be read; first: %3")
@@ -106,27 +108,75 @@ QString StationController::openLog(const QString& path) {
 }
 
 QString StationController::openVehicle(const QString& endpoint) {
-  std::unique_ptr<net::VehicleLinkSource> link;
+  std::unique_ptr<net::VehicleLink> link;
+  std::unique_ptr<net::VehicleLinkSource> source;
   try {
     net::VehicleLinkOptions options;
     options.vehicle = net::parseEndpoint(endpoint.toStdString(), "127.0.0.1");
-    link = std::make_unique<net::VehicleLinkSource>(options);
+    link = std::make_unique<net::VehicleLink>(options);
+    if (link_tap_) link->setRawTap(link_tap_);
+    link->start();
+    source = std::make_unique<net::VehicleLinkSource>(*link);
   } catch (const std::exception& e) {
     return QStringLiteral("cannot connect to %1: %2; the station carries on with what it was showing")
         .arg(endpoint, QString::fromStdString(e.what()));
   }
-  const core::Pose2 start = link->describe().initial_pose.value_or(core::Pose2());
-  try {
-    this->start(std::move(link), start);
-  } catch (const std::exception& e) {
-    return QStringLiteral("the pipeline cannot run with these parameters: %1").arg(QString::fromStdString(e.what()));
-  }
-  logger_.info("station", "watching the vehicle at " + endpoint.toStdString());
+  closeSource();
+  link_ = std::move(link);
+  pending_link_ = std::move(source);
+  described_at_ns_ = 0;
+  const QString waiting = tr("waiting for the vehicle at %1").arg(endpoint);
+  if (views_.map != nullptr) views_.map->setTank({});
+  if (views_.forward != nullptr) views_.forward->clearFrame(waiting);
+  if (views_.downward != nullptr) views_.downward->clearFrame(waiting);
+  logger_.info("station", "connecting to the vehicle at " + endpoint.toStdString());
+  emit vehicleLinkChanged();
+  emit sourceChanged(endpoint);
+  emit summaryChanged(waiting);
   return {};
+}
+
+void StationController::startPendingLink() {
+  // The description comes first; its calibrations follow within moments. A vehicle that
+  // sends no forward calibration within a second gets the default camera, said in the log.
+  constexpr std::int64_t kCalibrationWaitNs = 1'000'000'000;
+  if (!link_->description()) {
+    emit summaryChanged(tr("waiting for the vehicle at %1").arg(QString::fromStdString(link_->health().endpoint)));
+    return;
+  }
+  const std::int64_t now = net::VehicleLink::nowNs();
+  if (described_at_ns_ == 0) described_at_ns_ = now;
+  if (!link_->calibration(true) && now - described_at_ns_ < kCalibrationWaitNs) return;
+  std::unique_ptr<net::VehicleLinkSource> source = std::move(pending_link_);
+  const core::SourceDescription d = source->describe();
+  if (!d.forward_camera) {
+    logger_.warning("link", d.name + " sent no usable forward camera calibration: the rangefinder uses the default camera");
+  }
+  if (d.outline_m.empty()) {
+    logger_.warning("link", d.name + " describes no tank outline: the map shows none (the tank is unknown)");
+  }
+  link_restarts_drawn_ = link_->vehicleRestarts();
+  try {
+    start(std::move(source), d.initial_pose.value_or(core::Pose2()));
+  } catch (const std::exception& e) {
+    const std::string why = std::string("the pipeline cannot run with these parameters: ") + e.what();
+    logger_.error("station", why);
+    emit problem(QString::fromStdString(why));
+    return;
+  }
+  logger_.info("station", "watching " + d.name);
+}
+
+void StationController::dropLink() {
+  const bool had = link_ != nullptr;
+  pending_link_.reset();  // reads the link: goes first
+  link_.reset();
+  if (had) emit vehicleLinkChanged();
 }
 
 void StationController::closeSource() {
   stop();
+  dropLink();
   history_ = std::make_unique<core::StateHistory>();
   description_ = {};
   shown_.reset();
@@ -239,6 +289,11 @@ QString StationController::sourceSummary() const {
   if (description_.kind == "simulation") {
     return tr("simulated trial '%1', t = %2 s, %3 frames dropped").arg(name, t).arg(status.dropped_frames);
   }
+  if (description_.kind == "vehicle_link") {
+    QString text = tr("vehicle %1, t = %2 s, %3 frames dropped").arg(name, t).arg(status.dropped_frames);
+    if (!status.error.empty()) text += ", " + QString::fromStdString(status.error);
+    return text;
+  }
   QString text = tr("%1, t = %2 s, %3x").arg(name, t).arg(status.rate);
   if (paused_) text += tr(", paused");
   if (status.lagging) text += tr(", lagging: the pipeline is slower than the rate asked for");
@@ -247,7 +302,14 @@ QString StationController::sourceSummary() const {
 }
 
 void StationController::tick() {
+  if (pending_link_) startPendingLink();
   if (!worker_) return;
+  if (link_ && link_->vehicleRestarts() != link_restarts_drawn_) {
+    // A vehicle that restarted may describe another tank.
+    link_restarts_drawn_ = link_->vehicleRestarts();
+    description_.outline_m = source_->describe().outline_m;
+    if (views_.map != nullptr) views_.map->setTank(description_.outline_m);
+  }
   const std::string error = worker_->error();
   if (!error.empty() && !error_reported_) {
     error_reported_ = true;
@@ -255,12 +317,14 @@ void StationController::tick() {
     emit problem(QString::fromStdString(error));
   }
   const core::SourceStatus status = source_->status();
-  if (!status.error.empty() && !error_reported_) {
+  // A live link's state (waiting, lost) and its malformed messages are shown by the link's
+  // own banner and health panel, which clear when the link recovers.
+  if (!status.error.empty() && !error_reported_ && !link_) {
     error_reported_ = true;
     logger_.error("source", status.error);
     emit problem(QString::fromStdString(status.error));
   }
-  for (; problems_reported_ < status.problems.size(); ++problems_reported_) {
+  for (; !link_ && problems_reported_ < status.problems.size(); ++problems_reported_) {
     const std::string& p = status.problems[problems_reported_];
     logger_.warning("log", description_.name + ": " + p);
     emit problem(QString::fromStdString(description_.name + ": " + p + " (skipped; the rest plays on)"));

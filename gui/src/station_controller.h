@@ -25,6 +25,11 @@
 #include "tankside/core/pipeline/station_state.h"
 #include "tankside/core/sim/scenario.h"
 #include "tankside/core/sim/sim_options.h"
+#include "tankside/net/vehicle_link.h"
+
+namespace tankside::net {
+class VehicleLinkSource;
+}
 
 namespace tankside::gui {
 
@@ -54,7 +59,15 @@ class StationController : public QObject {
   QString openLog(const QString& path);
   // A live vehicle (tankside-cli vehicle ...) at `endpoint` (host:port): the link connects
   // in the background and reconnects by itself, so a vehicle started later is picked up.
+  // The pipeline starts once the vehicle has described itself (its forward camera's
+  // calibration, where it starts, the tank's outline), so the views draw the vehicle's own.
   QString openVehicle(const QString& endpoint);
+  // The live vehicle's link while one is open (waiting for it or watching it), else null.
+  net::VehicleLink* vehicleLink() const { return link_.get(); }
+  bool waitingForVehicle() const { return pending_link_ != nullptr; }
+  // Every message a vehicle link accepts goes to `tap` too (the station's recorder); for the
+  // links opened after the call.
+  void setLinkTap(net::VehicleLink::RawTap tap) { link_tap_ = std::move(tap); }
   void closeSource();
 
   void togglePlay();
@@ -87,12 +100,15 @@ class StationController : public QObject {
   void sourceChanged(const QString& title);
   void problem(const QString& text);  // a message for the window (bad log, refused setting)
   void summaryChanged(const QString& text);
+  void vehicleLinkChanged();  // a link opened or closed (vehicleLink())
 
  private:
   void start(std::unique_ptr<core::EventSource> source, const core::Pose2& start);
   void stop();
   void tick();
   void draw(const core::StationStatePtr& state);
+  void startPendingLink();
+  void dropLink();
 
   core::ParameterRegistry& registry_;
   core::Logger& logger_;
@@ -100,6 +116,13 @@ class StationController : public QObject {
   ResponsivenessProbe* probe_ = nullptr;
   QTimer tick_timer_;
 
+  // The live vehicle's link, declared before source_ so that it outlives the source that
+  // reads it; the source waits in pending_link_ until the vehicle has described itself.
+  std::unique_ptr<net::VehicleLink> link_;
+  std::unique_ptr<net::VehicleLinkSource> pending_link_;
+  std::int64_t described_at_ns_ = 0;
+  std::uint64_t link_restarts_drawn_ = 0;
+  net::VehicleLink::RawTap link_tap_;
   std::unique_ptr<core::EventSource> source_;
   std::unique_ptr<core::StateHistory> history_;
   std::unique_ptr<core::PipelineWorker> worker_;
