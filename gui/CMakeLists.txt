@@ -6,10 +6,18 @@ add_library(tankside_gui STATIC
   src/camera_view.cpp
   src/camera_view.h
   src/display_check.cpp
+  src/gamepad_input.cpp
+  src/gamepad_input.h
   src/gui_thread_relay.h
   src/image_conversion.cpp
   src/laser_overlay.cpp
   src/laser_overlay.h
+  src/link_banner.cpp
+  src/link_banner.h
+  src/link_health_panel.cpp
+  src/link_health_panel.h
+  src/live_vehicle_views.cpp
+  src/live_vehicle_views.h
   src/log_panel.cpp
   src/log_panel.h
   src/main_window.cpp
@@ -18,6 +26,12 @@ add_library(tankside_gui STATIC
   src/map_view.h
   src/parameter_panel.cpp
   src/parameter_panel.h
+  src/pilot_controller.cpp
+  src/pilot_controller.h
+  src/pilot_dock.cpp
+  src/pilot_dock.h
+  src/record_control.cpp
+  src/record_control.h
   src/responsiveness_probe.cpp
   src/responsiveness_probe.h
   src/station_controller.cpp
@@ -32,6 +46,16 @@ target_link_libraries(tankside_gui
   PUBLIC tankside::core tankside::net Qt5::Widgets
   PRIVATE tankside_warnings ${VTK_LIBRARIES} xcb)
 vtk_module_autoinit(TARGETS tankside_gui MODULES ${VTK_LIBRARIES})
+# Gamepad piloting needs Qt Gamepad (Debian: libqt5gamepad5-dev); without it the station
+# pilots from the keyboard only and says so.
+find_package(Qt5Gamepad 5.15 QUIET)
+if(Qt5Gamepad_FOUND)
+  target_link_libraries(tankside_gui PRIVATE Qt5::Gamepad)
+  target_compile_definitions(tankside_gui PRIVATE TANKSIDE_HAVE_QT_GAMEPAD=1)
+else()
+  message(STATUS "Qt Gamepad not found: the station is built without gamepad piloting")
+  target_compile_definitions(tankside_gui PRIVATE TANKSIDE_HAVE_QT_GAMEPAD=0)
+endif()
 
 add_executable(tankside src/main.cpp)
 target_link_libraries(tankside PRIVATE tankside_gui tankside_warnings ${VTK_LIBRARIES})

@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  qtbase5-dev libqt5opengl5-dev
+  qtbase5-dev libqt5opengl5-dev libqt5gamepad5-dev
   libvtk9-dev libvtk9-qt-dev
   libopencv-dev libeigen3-dev
   libzmq3-dev cppzmq-dev

@@ -19,6 +19,7 @@
 
 #include "camera_view.h"
 #include "gui_thread_relay.h"
+#include "live_vehicle_views.h"
 #include "log_panel.h"
 #include "map_view.h"
 #include "parameter_panel.h"
@@ -38,7 +39,7 @@ constexpr const char* kRecentKey = "main_window/recent_files";
 constexpr int kMaxRecent = 8;
 // Bumped whenever the set of docks changes, so an old saved state is not applied to a new
 // layout.
-constexpr int kLayoutVersion = 2;
+constexpr int kLayoutVersion = 3;
 
 bool isPlayableLog(const QString& path) {
   return path.endsWith(".mcap", Qt::CaseInsensitive) || path.endsWith(".rblog", Qt::CaseInsensitive);
@@ -81,6 +82,7 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
                                       StationViews{forward_camera_, downward_camera_, map_, timeline_}, this);
   connect(controller_, &StationController::problem, this, &MainWindow::showMessage);
   connect(controller_, &StationController::summaryChanged, this, [this](const QString& s) { source_label_->setText(s); });
+  live_ = new LiveVehicleViews(*this, *controller_, registry_, logger_, centre_layout);
   createMenus();
   createStatusBar();
   applyDisplayParameters();

@@ -29,6 +29,7 @@ namespace tankside::gui {
 
 class CameraView;
 class GuiThreadRelay;
+class LiveVehicleViews;
 class LogPanel;
 class MapView;
 class ParameterPanel;
@@ -52,6 +53,7 @@ class MainWindow : public QMainWindow {
   CameraView* downwardCamera() const { return downward_camera_; }
   Timeline* timeline() const { return timeline_; }
   StationController* controller() const { return controller_; }
+  LiveVehicleViews* liveViews() const { return live_; }
   QString messageText() const;
   QStringList recentFiles() const;
 
@@ -101,6 +103,7 @@ class MainWindow : public QMainWindow {
   CameraView* downward_camera_ = nullptr;
   Timeline* timeline_ = nullptr;
   StationController* controller_ = nullptr;
+  LiveVehicleViews* live_ = nullptr;
   QMenu* view_menu_ = nullptr;
   QMenu* recent_menu_ = nullptr;
   QLabel* source_label_ = nullptr;

@@ -1,5 +1,7 @@
 #include "station_parameters.h"
 
+#include "tankside/net/pilot_parameters.h"
+
 namespace tankside::gui {
 
 void defineStationParameters(core::ParameterRegistry& registry) {
@@ -13,6 +15,7 @@ void defineStationParameters(core::ParameterRegistry& registry) {
                                       500.0, "half-width of the grid around the origin"));
   registry.define(ParameterSpec::flag("display.show_legend", defaults.show_legend,
                                       "show the map's scale bar and axis labels"));
+  net::definePilotParameters(registry);  // pilot.*: the station's pilot input
 }
 
 MapDisplayOptions mapDisplayOptionsFrom(const core::ParameterRegistry& registry) {
