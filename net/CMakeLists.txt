@@ -10,7 +10,10 @@ add_library(tankside_net
   src/endpoint.cpp
   src/line_reader.cpp
   src/link_parameters.cpp
+  src/link_recorder.cpp
   src/nmea_heading.cpp
+  src/pilot_input.cpp
+  src/pilot_parameters.cpp
   src/stream_health.cpp
   src/vehicle_control.cpp
   src/vehicle_link.cpp
