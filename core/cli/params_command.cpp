@@ -68,6 +68,7 @@ int runParamsCommand(const std::vector<std::string>& args, std::ostream& out, st
     item["unit"] = spec.unit;
     item["minimum"] = spec.minimum ? nlohmann::json(*spec.minimum) : nlohmann::json(nullptr);
     item["maximum"] = spec.maximum ? nlohmann::json(*spec.maximum) : nlohmann::json(nullptr);
+    if (spec.sentinel) item["also_accepted"] = *spec.sentinel;
     item["choices"] = spec.choices;
     item["description"] = spec.description;
     list.push_back(std::move(item));

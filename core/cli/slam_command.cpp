@@ -21,6 +21,7 @@
 #include "tankside/core/pipeline/mission_log_source.h"
 #include "tankside/core/pipeline/pipeline_worker.h"
 #include "tankside/core/slam/fast_slam.h"
+#include "slam_run.h"
 #include "trajectory_output.h"
 
 namespace tankside::cli {
@@ -57,36 +58,13 @@ void writeMap(const std::string& path, const core::Snapshot& snapshot,
 
 }  // namespace
 
-int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::vector<OptionSpec> options = parameterOptions();
-  options.push_back({"--filter", true, false});
-  options.push_back({"--known-ids", false, false});
-  options.push_back({"--init-from-truth", false, false});
-  options.push_back({"--seed", true, false});
-  options.push_back({"--trajectory", true, false});
-  options.push_back({"--map", true, false});
-  CommandLine command_line("slam", options);
-  command_line.parse(args);
-  if (command_line.helpRequested()) {
-    out << kUsage;
-    return kExitOk;
-  }
-  command_line.requirePositionals(1, 1, "one INPUT file");
-  const std::string input = command_line.positionals().front();
-  if (!command_line.has("--filter")) throw UsageError("slam: --filter ekf|fastslam|deadreckon is required");
-  static_cast<void>(wholeNumberOption(command_line, "slam", "--seed", 0, 0, std::numeric_limits<long>::max()));
-
-  core::ParameterRegistry registry;
-  core::defineCoreParameters(registry);
-  applyParameterArguments(command_line, registry);
-  registry.setFromText("slam.filter", *command_line.value("--filter"));
-  if (const auto seed = command_line.value("--seed")) registry.setFromText("fastslam.seed", *seed);
+SlamRun runSlamOnLog(const std::string& input, const core::ParameterRegistry& registry, const SlamRunRequest& request) {
+  SlamRun outcome;
+  nlohmann::json& result = outcome.result;
   const core::SlamRunOptions run_options = core::slamRunOptionsFrom(registry);
-
-  // Outputs are checked before the run: a clash with an input must not cost the whole run.
-  const std::vector<std::filesystem::path> inputs = inputFiles(command_line);
-  for (const char* option : {"--trajectory", "--map"}) {
-    if (const auto path = command_line.value(option)) core::refuseOverwritingInputs(*path, inputs, option + 2);
+  const std::vector<std::filesystem::path>& inputs = request.inputs;
+  for (const auto& [option, path] : {std::pair{"trajectory", request.trajectory}, std::pair{"map", request.map}}) {
+    if (path) core::refuseOverwritingInputs(*path, inputs, option);
   }
   core::MissionLogSourceOptions unpaced;
   unpaced.paced = false;
@@ -94,7 +72,7 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   const core::SourceDescription description = source->describe();
   nlohmann::json notes = nlohmann::json::array();
   core::Pose2 start;
-  if (command_line.has("--init-from-truth")) {
+  if (request.init_from_truth) {
     if (description.initial_pose) {
       start = *description.initial_pose;
     } else {
@@ -103,7 +81,7 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   }
   core::SensorPipelineOptions pipeline_options = core::sensorPipelineOptionsFrom(registry);
   pipeline_options.slam = run_options;
-  pipeline_options.known_ids = command_line.has("--known-ids");
+  pipeline_options.known_ids = request.known_ids;
   if (description.forward_camera) {
     pipeline_options.perception.forward_camera = *description.forward_camera;
   } else if (source->isMissionLog()) {
@@ -114,12 +92,12 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   headless.publish = false;
   core::PipelineWorker worker(*source, pipeline_options, start, headless);
   const auto wall_start = std::chrono::steady_clock::now();
-  std::uint64_t events = 0;
-  worker.runToEnd([&](const core::SensorEvent&, const core::SensorPipeline&) { ++events; });
+  worker.runToEnd([&](const core::SensorEvent&, const core::SensorPipeline&) { ++outcome.events; });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const core::SensorPipeline& pipeline = worker.pipeline();
   const core::SlamRunner& runner = pipeline.runner();
-  const std::vector<std::string> problems = source->status().problems;
+  outcome.problems = source->status().problems;
+  const std::vector<std::string>& problems = outcome.problems;
   if (!problems.empty()) {
     notes.push_back(std::to_string(problems.size()) +
                     " problems in the log, listed in \"problems\"; what they touched was skipped");
@@ -136,10 +114,9 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   core::Snapshot snapshot;
   runner.filter().fillSnapshot(snapshot);
 
-  if (const auto path = command_line.value("--trajectory")) writeTrajectory(*path, runner.trajectory(), inputs);
-  if (const auto path = command_line.value("--map")) writeMap(*path, snapshot, inputs);
+  if (request.trajectory) writeTrajectory(*request.trajectory, runner.trajectory(), inputs);
+  if (request.map) writeMap(*request.map, snapshot, inputs);
 
-  nlohmann::json result;
   result["filter"] = run_options.filter;
   result["steps"] = runner.trajectory().size();
   result["landmarks"] = snapshot.landmarks.size();
@@ -195,13 +172,47 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   if (counts.sightings_beyond_landmark_limit > 0) {
     notes.push_back(std::to_string(counts.sightings_beyond_landmark_limit) +
                     " sightings left out: the map reached its limit of " +
-                    std::to_string(core::kMaxMapLandmarks) + " landmarks");
+                    std::to_string(runner.landmarkLimit()) + " landmarks");
   }
   result["notes"] = notes;
-  out << result.dump() << "\n";
-  for (const auto& n : notes) err << "tankside-cli slam: " << core::excerpt(n.get<std::string>(), 300) << "\n";
-  printProblems("slam", input, problems, err);
-  if (events == 0 && !problems.empty()) {
+  return outcome;
+}
+
+int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::vector<OptionSpec> options = parameterOptions();
+  options.push_back({"--filter", true, false});
+  options.push_back({"--known-ids", false, false});
+  options.push_back({"--init-from-truth", false, false});
+  options.push_back({"--seed", true, false});
+  options.push_back({"--trajectory", true, false});
+  options.push_back({"--map", true, false});
+  CommandLine command_line("slam", options);
+  command_line.parse(args);
+  if (command_line.helpRequested()) {
+    out << kUsage;
+    return kExitOk;
+  }
+  command_line.requirePositionals(1, 1, "one INPUT file");
+  const std::string input = command_line.positionals().front();
+  if (!command_line.has("--filter")) throw UsageError("slam: --filter ekf|fastslam|deadreckon is required");
+  static_cast<void>(wholeNumberOption(command_line, "slam", "--seed", 0, 0, std::numeric_limits<long>::max()));
+
+  core::ParameterRegistry registry;
+  core::defineCoreParameters(registry);
+  applyParameterArguments(command_line, registry);
+  registry.setFromText("slam.filter", *command_line.value("--filter"));
+  if (const auto seed = command_line.value("--seed")) registry.setFromText("fastslam.seed", *seed);
+  SlamRunRequest request;
+  request.inputs = inputFiles(command_line);
+  request.known_ids = command_line.has("--known-ids");
+  request.init_from_truth = command_line.has("--init-from-truth");
+  request.trajectory = command_line.value("--trajectory");
+  request.map = command_line.value("--map");
+  const SlamRun run = runSlamOnLog(input, registry, request);
+  out << run.result.dump() << "\n";
+  for (const auto& n : run.result.at("notes")) err << "tankside-cli slam: " << core::excerpt(n.get<std::string>(), 300) << "\n";
+  printProblems("slam", input, run.problems, err);
+  if (run.events == 0 && !run.problems.empty()) {
     err << "tankside-cli slam: " << input << ": no event of the log could be read\n";
     return kExitBadInput;
   }

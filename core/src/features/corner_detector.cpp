@@ -7,6 +7,7 @@
 
 #include <Eigen/LU>
 
+#include "tankside/core/features/feature_parameters.h"
 #include "tankside/core/model/angle.h"
 
 namespace tankside::core {
@@ -28,17 +29,7 @@ double nearestEndDistance(const ExtractedLine& line, const Eigen::Vector2d& p) {
 
 }  // namespace
 
-void CornerDetectorOptions::check() const {
-  if (!std::isfinite(min_corner_angle_rad) || min_corner_angle_rad <= 0.0 ||
-      min_corner_angle_rad > kPi / 2) {
-    throw std::invalid_argument("corner detector option min_corner_angle_rad = " +
-                                std::to_string(min_corner_angle_rad) + ": must be in (0, pi/2]");
-  }
-  if (!std::isfinite(corner_max_endpoint_distance_m) || corner_max_endpoint_distance_m <= 0.0) {
-    throw std::invalid_argument("corner detector option corner_max_endpoint_distance_m = " +
-                                std::to_string(corner_max_endpoint_distance_m) + ": must be > 0");
-  }
-}
+void CornerDetectorOptions::check() const { checkCornerRanges(*this); }
 
 std::optional<Eigen::Vector2d> intersectLines(const LineFit& first, const LineFit& second,
                                               Eigen::Matrix2d* d_first, Eigen::Matrix2d* d_second) {

@@ -9,6 +9,8 @@
 #include <string>
 #include <utility>
 
+#include "tankside/core/features/feature_parameters.h"
+
 namespace tankside::core {
 
 namespace {
@@ -312,32 +314,9 @@ const char* lineSearchStopName(LineSearchStop stop) {
 }
 
 void LineExtractorOptions::check() const {
-  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  requireOption(positive(neighbourhood_m), "neighbourhood_m", neighbourhood_m, "must be > 0");
-  requireOption(positive(inlier_distance_m), "inlier_distance_m", inlier_distance_m,
-                "must be > 0");
+  checkLineRanges(*this);
   requireOption(inlier_distance_m < neighbourhood_m, "inlier_distance_m", inlier_distance_m,
                 "must be smaller than neighbourhood_m");
-  requireOption(min_inliers >= 3, "min_inliers", min_inliers, "must be >= 3");
-  requireOption(std::isfinite(min_neighbourhood_inlier_fraction) &&
-                    min_neighbourhood_inlier_fraction >= 0.0 &&
-                    min_neighbourhood_inlier_fraction <= 1.0,
-                "min_neighbourhood_inlier_fraction", min_neighbourhood_inlier_fraction,
-                "must be in [0, 1]");
-  requireOption(neighbourhood_readings >= 0, "neighbourhood_readings", neighbourhood_readings,
-                "must be >= 0");
-  requireOption(positive(max_gap_m), "max_gap_m", max_gap_m, "must be > 0");
-  requireOption(max_skipped_readings >= 0, "max_skipped_readings", max_skipped_readings,
-                "must be >= 0");
-  requireOption(std::isfinite(min_line_length_m) && min_line_length_m >= 0.0, "min_line_length_m",
-                min_line_length_m, "must be >= 0");
-  requireOption(candidates_per_line >= 1, "candidates_per_line", candidates_per_line,
-                "must be >= 1");
-  requireOption(max_failed_draws >= 1, "max_failed_draws", max_failed_draws, "must be >= 1");
-  requireOption(positive(default_range_sigma_m), "default_range_sigma_m", default_range_sigma_m,
-                "must be > 0");
-  requireOption(std::isfinite(bearing_sigma_rad) && bearing_sigma_rad >= 0.0, "bearing_sigma_rad",
-                bearing_sigma_rad, "must be >= 0");
 }
 
 LineExtractor::LineExtractor(LineExtractorOptions options) : options_(options) { options_.check(); }

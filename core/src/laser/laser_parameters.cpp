@@ -113,6 +113,20 @@ void defineLaserParameters(ParameterRegistry& registry) {
   }
 }
 
+const ParameterRegistry& laserParameterCatalogue() { return parameterCatalogue<defineLaserParameters>(); }
+
+void checkLaserRanges(const LaserRangefinderOptions& options) {
+  const ParameterRegistry& specs = laserParameterCatalogue();
+  for (const LaserTunable& t : kTunables) {
+    if (t.integer) {
+      requireParameterValue(specs, t.name, options.*(t.int_field));
+    } else {
+      requireParameterValue(specs, t.name, options.*(t.real_field));
+    }
+  }
+  for (const MountingTunable& t : kMounting) requireParameterValue(specs, t.name, options.mounting.*(t.field));
+}
+
 LaserRangefinderOptions laserOptionsFrom(const ParameterRegistry& registry) {
   LaserRangefinderOptions options;
   options.method = registry.text("laser.method") == "paper" ? LaserMethod::kPaper : LaserMethod::kRefined;

@@ -231,4 +231,24 @@ void ParameterRegistry::notify(const std::vector<std::pair<std::string, Paramete
   }
 }
 
+namespace {
+
+void requireAccepted(const ParameterRegistry& specs, std::string_view name, const ParameterValue& value) {
+  if (auto reason = specs.check(name, value)) throw std::invalid_argument(*reason);
+}
+
+}  // namespace
+
+void requireParameterValue(const ParameterRegistry& specs, std::string_view name, double value) {
+  requireAccepted(specs, name, value);
+}
+
+void requireParameterValue(const ParameterRegistry& specs, std::string_view name, std::int64_t value) {
+  requireAccepted(specs, name, value);
+}
+
+void requireParameterValue(const ParameterRegistry& specs, std::string_view name, const std::string& value) {
+  requireAccepted(specs, name, value);
+}
+
 }  // namespace tankside::core

@@ -94,6 +94,19 @@ ParameterSpec ParameterSpec::choice(std::string name, std::string default_value,
   return s;
 }
 
+ParameterSpec ParameterSpec::withSentinel(double value) && {
+  sentinel = value;
+  return std::move(*this);
+}
+
+std::string ParameterSpec::rangeText() const {
+  if (!minimum && !maximum) return {};
+  std::string out = (minimum ? describeNumber(*minimum) : std::string()) + " .. " +
+                    (maximum ? describeNumber(*maximum) : std::string());
+  if (sentinel) out += ", or " + describeNumber(*sentinel);
+  return out;
+}
+
 std::string ParameterSpec::group() const {
   const auto dot = name.rfind('.');
   return dot == std::string::npos ? std::string() : name.substr(0, dot);
@@ -159,14 +172,16 @@ std::optional<std::string> validateParameterValue(const ParameterSpec& spec,
         return n + (spec.type == ParameterType::kInteger ? ": expected a whole number"
                                                           : ": expected a number");
       }
+      if (spec.sentinel && v == *spec.sentinel) return std::nullopt;
       const std::string unit = spec.unit.empty() ? "" : " " + spec.unit;
+      const std::string besides = spec.sentinel ? " (or exactly " + describeNumber(*spec.sentinel) + ")" : "";
       if (spec.minimum && v < *spec.minimum) {
         return n + ": " + describeNumber(v) + unit + " is below the minimum " +
-               describeNumber(*spec.minimum) + unit;
+               describeNumber(*spec.minimum) + unit + besides;
       }
       if (spec.maximum && v > *spec.maximum) {
         return n + ": " + describeNumber(v) + unit + " is above the maximum " +
-               describeNumber(*spec.maximum) + unit;
+               describeNumber(*spec.maximum) + unit + besides;
       }
       return std::nullopt;
     }

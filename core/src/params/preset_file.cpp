@@ -99,6 +99,7 @@ std::string describeRange(const ParameterSpec& spec) {
     if (!spec.unit.empty()) out << ", ";
     out << (spec.minimum ? formatParameterValue(*spec.minimum) : "")
         << ".." << (spec.maximum ? formatParameterValue(*spec.maximum) : "");
+    if (spec.sentinel) out << " or " << formatParameterValue(*spec.sentinel);
   }
   if (!spec.choices.empty()) {
     for (std::size_t i = 0; i < spec.choices.size(); ++i) out << (i ? "|" : "") << spec.choices[i];

@@ -47,6 +47,10 @@ void defineScanMatchParameters(ParameterRegistry& r) {
                                "odometry's are left to the odometry (mean and uncertainty); 0: never"));
 }
 
+const ParameterRegistry& scanMatchParameterCatalogue() {
+  return parameterCatalogue<defineScanMatchParameters>();
+}
+
 ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& r) {
   ScanMatcherOptions o;
   o.max_iterations = static_cast<int>(r.integer("scanmatch.max_iterations"));

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "tankside/core/model/angle.h"
+#include "tankside/core/scanmatch/scan_match_parameters.h"
 
 namespace tankside::core {
 
@@ -18,14 +19,6 @@ namespace {
 // Fewest points worth matching: below it a scan says nothing reliable about three unknowns.
 constexpr std::size_t kMinPoints = 10;
 
-void require(bool ok, const char* name, double value, const char* rule) {
-  if (!ok) {
-    throw std::invalid_argument(std::string("scan matcher option ") + name + " = " +
-                                std::to_string(value) + ": " + rule);
-  }
-}
-
-bool positive(double v) { return std::isfinite(v) && v > 0.0; }
 
 struct Pairing {
   int reference = -1;
@@ -140,31 +133,29 @@ Eigen::Vector3d degeneracyAwareStep(const Eigen::Matrix3d& H, const Eigen::Vecto
 }  // namespace
 
 void ScanMatcherOptions::check() const {
-  require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
-  require(positive(initial_pair_distance_m), "initial_pair_distance_m", initial_pair_distance_m,
-          "must be > 0");
-  require(positive(final_pair_distance_m) && final_pair_distance_m <= initial_pair_distance_m,
-          "final_pair_distance_m", final_pair_distance_m,
-          "must be > 0 and at most initial_pair_distance_m");
-  require(shrink_iterations >= 0, "shrink_iterations", shrink_iterations, "must be >= 0");
-  require(std::isfinite(heading_search_rad) && heading_search_rad >= 0.0 && heading_search_rad <= kPi,
-          "heading_search_rad", heading_search_rad, "must be in [0, pi]");
-  require(positive(heading_search_step_rad), "heading_search_step_rad", heading_search_step_rad,
-          "must be > 0");
-  require(normal_neighbours >= 1, "normal_neighbours", normal_neighbours, "must be >= 1");
-  require(positive(normal_max_distance_m), "normal_max_distance_m", normal_max_distance_m, "must be > 0");
-  require(positive(normal_max_residual_m), "normal_max_residual_m", normal_max_residual_m, "must be > 0");
-  require(positive(point_sigma_m), "point_sigma_m", point_sigma_m, "must be > 0");
-  require(positive(robust_scale_m), "robust_scale_m", robust_scale_m, "must be > 0");
-  require(std::isfinite(max_independent_points) && max_independent_points >= 1.0,
-          "max_independent_points", max_independent_points, "must be >= 1");
-  require(std::isfinite(min_paired_fraction) && min_paired_fraction >= 0.0 && min_paired_fraction <= 1.0,
-          "min_paired_fraction", min_paired_fraction, "must be in [0, 1]");
-  require(min_pairs >= 3, "min_pairs", min_pairs, "must be >= 3");
-  require(positive(max_odometry_mahalanobis2), "max_odometry_mahalanobis2", max_odometry_mahalanobis2,
-          "must be > 0");
-  require(std::isfinite(degenerate_information_ratio) && degenerate_information_ratio >= 0.0,
-          "degenerate_information_ratio", degenerate_information_ratio, "must be >= 0");
+  // Each value alone against its `scanmatch.*` spec (scan_match_parameters.cpp), then the combination.
+  const ParameterRegistry& specs = scanMatchParameterCatalogue();
+  requireParameterValue(specs, "scanmatch.max_iterations", max_iterations);
+  requireParameterValue(specs, "scanmatch.shrink_iterations", shrink_iterations);
+  requireParameterValue(specs, "scanmatch.normal_neighbours", normal_neighbours);
+  requireParameterValue(specs, "scanmatch.min_pairs", min_pairs);
+  requireParameterValue(specs, "scanmatch.initial_pair_distance_m", initial_pair_distance_m);
+  requireParameterValue(specs, "scanmatch.final_pair_distance_m", final_pair_distance_m);
+  requireParameterValue(specs, "scanmatch.heading_search_rad", heading_search_rad);
+  requireParameterValue(specs, "scanmatch.heading_search_step_rad", heading_search_step_rad);
+  requireParameterValue(specs, "scanmatch.normal_max_distance_m", normal_max_distance_m);
+  requireParameterValue(specs, "scanmatch.normal_max_residual_m", normal_max_residual_m);
+  requireParameterValue(specs, "scanmatch.point_sigma_m", point_sigma_m);
+  requireParameterValue(specs, "scanmatch.robust_scale_m", robust_scale_m);
+  requireParameterValue(specs, "scanmatch.max_independent_points", max_independent_points);
+  requireParameterValue(specs, "scanmatch.min_paired_fraction", min_paired_fraction);
+  requireParameterValue(specs, "scanmatch.max_odometry_mahalanobis2", max_odometry_mahalanobis2);
+  requireParameterValue(specs, "scanmatch.degenerate_information_ratio", degenerate_information_ratio);
+  if (!(final_pair_distance_m <= initial_pair_distance_m)) {
+    throw std::invalid_argument("scanmatch.final_pair_distance_m " + std::to_string(final_pair_distance_m) +
+                                " m must be at most scanmatch.initial_pair_distance_m " +
+                                std::to_string(initial_pair_distance_m) + " m");
+  }
 }
 
 const char* scanMatchStatusName(ScanMatchStatus status) {

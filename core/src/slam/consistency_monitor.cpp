@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "tankside/core/slam/data_association.h"
+#include "tankside/core/slam/slam_parameters.h"
 
 namespace tankside::core {
 
@@ -18,12 +19,9 @@ const char* consistencyStateName(ConsistencyState state) {
 }
 
 void ConsistencyMonitorOptions::check() const {
-  if (window_dof < 2 || window_dof > 100000) {
-    throw std::invalid_argument("consistency window_dof = " + std::to_string(window_dof) + " must be in [2, 100000]");
-  }
-  if (!(probability > 0.5 && probability < 1.0)) {
-    throw std::invalid_argument("consistency probability = " + std::to_string(probability) + " must be in (0.5, 1)");
-  }
+  const ParameterRegistry& specs = slamParameterCatalogue();
+  requireParameterValue(specs, "slam.consistency_window_dof", window_dof);
+  requireParameterValue(specs, "slam.consistency_probability", probability);
 }
 
 ConsistencyMonitor::ConsistencyMonitor(const ConsistencyMonitorOptions& options) : options_(options) {

@@ -7,6 +7,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "tankside/core/slam/slam_parameters.h"
+
 namespace tankside::core {
 
 namespace {
@@ -279,25 +281,16 @@ const char* associationMethodName(AssociationMethod method) {
   return "unknown";
 }
 
-void AssociationOptions::check() const {
-  const auto probability = [](double p, const char* name) {
-    if (!(p > 0.0 && p < 1.0)) {
-      throw std::invalid_argument(std::string("association ") + name + " = " + std::to_string(p) +
-                                  " must be in (0, 1)");
-    }
-  };
-  if (!(gate_m > 0.0) || !std::isfinite(gate_m)) {
-    throw std::invalid_argument("association gate_m = " + std::to_string(gate_m) + " must be > 0");
-  }
-  probability(gate_probability, "gate_probability");
-  probability(new_landmark_probability, "new_landmark_probability");
-  probability(known_id_gate_probability, "known_id_gate_probability");
-  if (max_search_nodes < 1) {
-    throw std::invalid_argument("association max_search_nodes = " + std::to_string(max_search_nodes) +
-                                " must be >= 1");
-  }
+void AssociationOptions::check(std::string_view filter) const {
+  const ParameterRegistry& specs = slamParameterCatalogue();
+  const std::string prefix = std::string(filter) + ".";
+  requireParameterValue(specs, prefix + "gate_m", gate_m);
+  requireParameterValue(specs, prefix + "gate_probability", gate_probability);
+  requireParameterValue(specs, prefix + "new_landmark_probability", new_landmark_probability);
+  requireParameterValue(specs, prefix + "known_id_gate_probability", known_id_gate_probability);
+  requireParameterValue(specs, prefix + "max_search_nodes", max_search_nodes);
   if (new_landmark_probability < gate_probability) {
-    throw std::invalid_argument("association new_landmark_probability must be >= gate_probability");
+    throw std::invalid_argument(prefix + "new_landmark_probability must be at least " + prefix + "gate_probability");
   }
 }
 

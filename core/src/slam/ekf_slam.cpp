@@ -26,8 +26,8 @@ void requirePositive(const Eigen::Matrix2d& covariance) {
 }  // namespace
 
 void EkfSlamOptions::check() const {
-  association.check();
-  lifecycle.check();
+  association.check("ekf");
+  lifecycle.check("ekf");
   consistency.check();
 }
 

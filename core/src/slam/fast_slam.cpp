@@ -14,6 +14,7 @@
 #include "tankside/core/slam/particle_random.h"
 #include "tankside/core/slam/range_bearing_model.h"
 #include "tankside/core/slam/resampling.h"
+#include "tankside/core/slam/slam_parameters.h"
 
 namespace tankside::core {
 
@@ -43,29 +44,15 @@ void requirePositive(const Observation& o) {
 }  // namespace
 
 void FastSlamOptions::check() const {
-  if (particles < 1 || particles > 1000000) {
-    throw std::invalid_argument("fastslam particles = " + std::to_string(particles) + " must be in [1, 1000000]");
-  }
-  if (!(resample_threshold >= 0.0 && resample_threshold <= 1.0)) {
-    throw std::invalid_argument("fastslam resample_threshold = " + std::to_string(resample_threshold) +
-                                " must be in [0, 1]");
-  }
-  if (threads < 1 || threads > 256) {
-    throw std::invalid_argument("fastslam threads = " + std::to_string(threads) + " must be in [1, 256]");
-  }
-  if (!(velocity_lag_sigma_s >= 0.0 && velocity_lag_sigma_s <= 10.0)) {
-    throw std::invalid_argument("fastslam velocity_lag_sigma_s = " + std::to_string(velocity_lag_sigma_s) +
-                                " must be in [0, 10]");
-  }
-  if (!(new_landmark_nis > 0.0) || !std::isfinite(new_landmark_nis)) {
-    throw std::invalid_argument("fastslam new_landmark_nis = " + std::to_string(new_landmark_nis) + " must be > 0");
-  }
-  if (motion_noise_dof != 0 && (motion_noise_dof < 3 || motion_noise_dof > 1000)) {
-    throw std::invalid_argument("fastslam motion_noise_dof = " + std::to_string(motion_noise_dof) +
-                                " must be 0 (Gaussian) or in [3, 1000]");
-  }
-  association.check();
-  lifecycle.check();
+  const ParameterRegistry& specs = slamParameterCatalogue();
+  requireParameterValue(specs, "fastslam.particles", particles);
+  requireParameterValue(specs, "fastslam.resample_threshold", resample_threshold);
+  requireParameterValue(specs, "fastslam.threads", threads);
+  requireParameterValue(specs, "fastslam.new_landmark_nis", new_landmark_nis);
+  requireParameterValue(specs, "fastslam.velocity_lag_sigma_s", velocity_lag_sigma_s);
+  requireParameterValue(specs, "fastslam.motion_noise_dof", motion_noise_dof);
+  association.check("fastslam");
+  lifecycle.check("fastslam");
   consistency.check();
 }
 

@@ -20,9 +20,10 @@ void defineFastSlamParameters(ParameterRegistry& r) {
   r.define(ParameterSpec::real("fastslam.velocity_lag_sigma_s", d.velocity_lag_sigma_s, "s", 0.0, 10.0,
                                "spread of the particles' actuator lags (one sigma, around 0): the filter "
                                "estimates how late odom_vw velocity changes take effect; 0 estimates none"));
-  r.define(ParameterSpec::integer("fastslam.motion_noise_dof", d.motion_noise_dof, "", 0, 1000,
+  r.define(ParameterSpec::integer("fastslam.motion_noise_dof", d.motion_noise_dof, "", 3, 1000,
                                   "odometry noise drawn as a Student-t of the motion model's covariance with "
-                                  "this many degrees of freedom (>= 3; 0: Gaussian)"));
+                                  "this many degrees of freedom (3 or more: fewer has no variance); 0: Gaussian")
+               .withSentinel(0));
   defineAssociationParameters(r, "fastslam");
   r.define(ParameterSpec::integer("fastslam.confirm_sightings", d.lifecycle.confirm_sightings, "", 1, 100,
                                   "sightings that make a new landmark permanent"));

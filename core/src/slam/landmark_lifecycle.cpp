@@ -2,21 +2,18 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "tankside/core/slam/slam_parameters.h"
 
 namespace tankside::core {
 
-void LandmarkLifecycleOptions::check() const {
-  if (confirm_sightings < 1) {
-    throw std::invalid_argument("landmark confirm_sightings = " + std::to_string(confirm_sightings) +
-                                " must be >= 1");
-  }
-  if (max_landmarks < 1) {
-    throw std::invalid_argument("landmark max_landmarks = " + std::to_string(max_landmarks) + " must be >= 1");
-  }
-  if (!(tentative_timeout_s > 0.0) || !std::isfinite(tentative_timeout_s)) {
-    throw std::invalid_argument("landmark tentative_timeout_s = " + std::to_string(tentative_timeout_s) +
-                                " must be > 0");
-  }
+void LandmarkLifecycleOptions::check(std::string_view filter) const {
+  const ParameterRegistry& specs = slamParameterCatalogue();
+  const std::string prefix = std::string(filter) + ".";
+  requireParameterValue(specs, prefix + "confirm_sightings", confirm_sightings);
+  requireParameterValue(specs, prefix + "tentative_timeout_s", tentative_timeout_s);
+  requireParameterValue(specs, prefix + "max_landmarks", max_landmarks);
 }
 
 bool recordSighting(LandmarkRecord& record, Stamp stamp, const LandmarkLifecycleOptions& options) {

@@ -4,16 +4,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "tankside/core/slam/slam_parameters.h"
+
 namespace tankside::core {
 
 namespace {
-
-void requireNonNegative(double v, const char* name) {
-  if (!std::isfinite(v) || v < 0.0) {
-    throw std::invalid_argument(std::string("odometry noise ") + name + " = " + std::to_string(v) +
-                                " must be finite and >= 0");
-  }
-}
 
 // Covariance of an increment from the motion it describes.
 Eigen::Matrix3d incrementCovariance(double translation_m, double rotation_rad, double dt_s,
@@ -41,13 +36,14 @@ Eigen::Matrix2d scaleCovariance(const Eigen::Vector2d& delta_m, const OdometryNo
 }  // namespace
 
 void OdometryNoise::check() const {
-  requireNonNegative(translation_per_sqrt_m, "translation_per_sqrt_m");
-  requireNonNegative(translation_per_sqrt_rad, "translation_per_sqrt_rad");
-  requireNonNegative(rotation_per_sqrt_rad, "rotation_per_sqrt_rad");
-  requireNonNegative(rotation_per_sqrt_m, "rotation_per_sqrt_m");
-  requireNonNegative(translation_per_sqrt_s, "translation_per_sqrt_s");
-  requireNonNegative(rotation_per_sqrt_s, "rotation_per_sqrt_s");
-  requireNonNegative(vo_scale_per_sqrt_m, "vo_scale_per_sqrt_m");
+  const ParameterRegistry& specs = slamParameterCatalogue();
+  requireParameterValue(specs, "motion.translation_per_sqrt_m", translation_per_sqrt_m);
+  requireParameterValue(specs, "motion.translation_per_sqrt_rad", translation_per_sqrt_rad);
+  requireParameterValue(specs, "motion.rotation_per_sqrt_rad", rotation_per_sqrt_rad);
+  requireParameterValue(specs, "motion.rotation_per_sqrt_m", rotation_per_sqrt_m);
+  requireParameterValue(specs, "motion.translation_per_sqrt_s", translation_per_sqrt_s);
+  requireParameterValue(specs, "motion.rotation_per_sqrt_s", rotation_per_sqrt_s);
+  requireParameterValue(specs, "motion.vo_scale_per_sqrt_m", vo_scale_per_sqrt_m);
 }
 
 PoseIncrement incrementFromDelta(const Pose2& delta, double dt_s, const OdometryNoise& noise) {

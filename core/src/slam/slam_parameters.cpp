@@ -9,45 +9,25 @@
 namespace tankside::core {
 
 void SlamRunOptions::check() const {
-  if (filter != "ekf" && filter != "fastslam" && filter != "deadreckon") {
-    throw std::invalid_argument("filter '" + filter + "' is not one of ekf, fastslam, deadreckon");
+  const ParameterRegistry& specs = slamParameterCatalogue();
+  requireParameterValue(specs, "slam.filter", filter);
+  for (const auto& [name, value] : {std::pair{"slam.compass_sigma_rad", compass_sigma_rad},
+                                    std::pair{"slam.compass_window_s", compass_window_s},
+                                    std::pair{"slam.compass_shared_sigma_rad", compass_shared_sigma_rad},
+                                    std::pair{"slam.compass_shared_time_s", compass_shared_time_s},
+                                    std::pair{"slam.compass_gate_probability", compass_gate_probability},
+                                    std::pair{"slam.range_sigma_m", range_sigma_m},
+                                    std::pair{"slam.range_sigma_per_m", range_sigma_per_m},
+                                    std::pair{"slam.bearing_sigma_rad", bearing_sigma_rad},
+                                    std::pair{"slam.scan_update_interval_s", scan_update_interval_s},
+                                    std::pair{"slam.corner_position_sigma_m", corner_position_sigma_m},
+                                    std::pair{"slam.initial_position_sigma_m", initial_position_sigma_m},
+                                    std::pair{"slam.initial_heading_sigma_rad", initial_heading_sigma_rad},
+                                    std::pair{"motion.velocity_delay_s", velocity_delay_s},
+                                    std::pair{"motion.velocity_timing_sigma_s", velocity_timing_sigma_s}}) {
+    requireParameterValue(specs, name, value);
   }
-  for (const auto& [value, name] : {std::pair{compass_sigma_rad, "compass_sigma_rad"},
-                                    std::pair{range_sigma_m, "range_sigma_m"},
-                                    std::pair{bearing_sigma_rad, "bearing_sigma_rad"},
-                                    std::pair{initial_position_sigma_m, "initial_position_sigma_m"},
-                                    std::pair{initial_heading_sigma_rad, "initial_heading_sigma_rad"}}) {
-    if (!(value > 0.0) || !std::isfinite(value)) {
-      throw std::invalid_argument(std::string("slam ") + name + " = " + std::to_string(value) + " must be > 0");
-    }
-  }
-  if (!(compass_gate_probability >= 0.5 && compass_gate_probability < 1.0)) {
-    throw std::invalid_argument("slam compass_gate_probability = " + std::to_string(compass_gate_probability) +
-                                " must be in [0.5, 1)");
-  }
-  if (!(compass_shared_sigma_rad >= 0.0 && compass_shared_sigma_rad <= 1.0)) {
-    throw std::invalid_argument("slam compass_shared_sigma_rad must be in [0, 1]");
-  }
-  if (!(compass_shared_time_s >= 0.0 && compass_shared_time_s <= 3600.0)) {
-    throw std::invalid_argument("slam compass_shared_time_s must be in [0, 3600]");
-  }
-  if (!(compass_window_s >= 0.0 && compass_window_s <= 60.0)) {
-    throw std::invalid_argument("slam compass_window_s = " + std::to_string(compass_window_s) + " must be in [0, 60]");
-  }
-  if (!(range_sigma_per_m >= 0.0)) throw std::invalid_argument("slam range_sigma_per_m must be >= 0");
-  if (!(velocity_delay_s >= 0.0 && velocity_delay_s <= 10.0)) {
-    throw std::invalid_argument("slam velocity_delay_s = " + std::to_string(velocity_delay_s) + " must be in [0, 10]");
-  }
-  if (!(velocity_timing_sigma_s >= 0.0 && velocity_timing_sigma_s <= 10.0)) {
-    throw std::invalid_argument("slam velocity_timing_sigma_s = " + std::to_string(velocity_timing_sigma_s) +
-                                " must be in [0, 10]");
-  }
-  if (!(corner_position_sigma_m >= 0.0)) throw std::invalid_argument("slam corner_position_sigma_m must be >= 0");
-  if (!(scan_update_interval_s >= 0.0)) throw std::invalid_argument("slam scan_update_interval_s must be >= 0");
-  if (max_observations_per_set < 1) {
-    throw std::invalid_argument("slam max_observations_per_set = " + std::to_string(max_observations_per_set) +
-                                " must be >= 1");
-  }
+  requireParameterValue(specs, "slam.max_observations_per_set", max_observations_per_set);
 
   odometry.check();
   ekf.check();
@@ -86,9 +66,11 @@ AssociationOptions associationOptionsFrom(const ParameterRegistry& r, const std:
   o.new_landmark_probability = r.real(prefix + ".new_landmark_probability");
   o.known_id_gate_probability = r.real(prefix + ".known_id_gate_probability");
   o.max_search_nodes = static_cast<long>(r.integer(prefix + ".max_search_nodes"));
-  o.check();
+  o.check(prefix);
   return o;
 }
+
+const ParameterRegistry& slamParameterCatalogue() { return parameterCatalogue<defineSlamParameters>(); }
 
 void defineSlamParameters(ParameterRegistry& r) {
   const SlamRunOptions d;
@@ -179,8 +161,9 @@ void defineSlamParameters(ParameterRegistry& r) {
                                   "sightings that make a new landmark permanent"));
   r.define(ParameterSpec::real("ekf.tentative_timeout_s", l.tentative_timeout_s, "s", 0.1, 3600.0,
                                "a tentative landmark not seen again for this long is dropped"));
-  r.define(ParameterSpec::integer("ekf.max_landmarks", l.max_landmarks, "", 1, 100000,
-                                  "landmarks the map holds at most; sightings that would add more are refused"));
+  r.define(ParameterSpec::integer("ekf.max_landmarks", l.max_landmarks, "", 1, 5000,
+                                  "landmarks the map holds at most; sightings that would add more are refused "
+                                  "(the covariance grows with its square: 5000 is 800 MB)"));
   defineFastSlamParameters(r);
   defineScanMatchParameters(r);
 }

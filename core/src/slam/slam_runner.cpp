@@ -158,6 +158,10 @@ SlamRunner& SlamRunner::operator=(const SlamRunner& other) {
   return *this;
 }
 
+int SlamRunner::landmarkLimit() const {
+  return options_.filter == "fastslam" ? options_.fastslam.lifecycle.max_landmarks : options_.ekf.lifecycle.max_landmarks;
+}
+
 void SlamRunner::correct(const std::vector<Observation>& given, Stamp stamp) {
   std::vector<Observation> observations;
   if (known_ids_) {
@@ -165,14 +169,14 @@ void SlamRunner::correct(const std::vector<Observation>& given, Stamp stamp) {
     observations.reserve(given.size());
     for (const Observation& o : given) {
       if (!o.known_id || known_ids_seen_.count(*o.known_id) > 0 ||
-          static_cast<int>(known_ids_seen_.size()) < kMaxMapLandmarks) {
+          static_cast<int>(known_ids_seen_.size()) < landmarkLimit()) {
         if (o.known_id) known_ids_seen_.insert(*o.known_id);
         observations.push_back(o);
       } else {
         ++counts_.sightings_beyond_landmark_limit;
       }
     }
-  } else if (filter_->landmarkCount() >= kMaxMapLandmarks) {
+  } else if (filter_->landmarkCount() >= landmarkLimit()) {
     // Any unmatched sighting would add one more: the set waits out.
     ++counts_.sightings_beyond_landmark_limit;
     return;

@@ -4,17 +4,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "tankside/core/vo/vo_parameters.h"
+
 namespace tankside::core {
 
 namespace {
-
-void requireRange(double value, double low, double high, const char* name) {
-  if (!(value >= low && value <= high)) {
-    throw std::invalid_argument(std::string("vo.") + name + " " + std::to_string(value) +
-                                " is outside [" + std::to_string(low) + ", " +
-                                std::to_string(high) + "]");
-  }
-}
 
 // "+v" -> (0, 1), "-u" -> (-1, 0).
 bool parseImageAxis(const std::string& text, Eigen::RowVector2d& row) {
@@ -52,22 +46,24 @@ CameraAxes CameraAxes::parse(const std::string& text) {
 }
 
 void VoOptions::check() const {
-  requireRange(scale_m_per_px, 1e-7, 1.0, "scale_m_per_px");
-  requireRange(resample_factor, 1, 16, "resample_factor");
-  requireRange(template_fraction, 0.1, 0.9, "template_fraction");
-  requireRange(min_texture_dn, 0.0, 255.0, "min_texture_dn");
-  requireRange(min_score, -1.0, 1.0, "min_score");
-  requireRange(min_score_when_predicted, -1.0, 1.0, "min_score_when_predicted");
-  requireRange(prediction_gate_px, 0.0, 1000.0, "prediction_gate_px");
-  requireRange(max_peak_ratio, 0.0, 1.0, "max_peak_ratio");
-  requireRange(lobe_radius_px, 1, 64, "lobe_radius_px");
-  requireRange(max_candidates, 1, 16, "max_candidates");
-  requireRange(candidate_fraction, 0.0, 1.0, "candidate_fraction");
-  requireRange(refine_stride_px, 1, 16, "refine_stride_px");
-  requireRange(max_refine_iterations, 1, 100, "max_refine_iterations");
-  requireRange(min_shift_sigma_px, 0.0, 100.0, "min_shift_sigma_px");
-  requireRange(min_rotation_sigma_rad, 0.0, 1.0, "min_rotation_sigma_rad");
-  requireRange(max_reference_age, 1, 1000, "max_reference_age");
+  // Each value alone against its `vo.*` spec (vo_parameters.cpp), then the combination.
+  const ParameterRegistry& specs = voParameterCatalogue();
+  requireParameterValue(specs, "vo.scale_m_per_px", scale_m_per_px);
+  requireParameterValue(specs, "vo.resample_factor", resample_factor);
+  requireParameterValue(specs, "vo.template_fraction", template_fraction);
+  requireParameterValue(specs, "vo.min_texture_dn", min_texture_dn);
+  requireParameterValue(specs, "vo.min_score", min_score);
+  requireParameterValue(specs, "vo.min_score_when_predicted", min_score_when_predicted);
+  requireParameterValue(specs, "vo.prediction_gate_px", prediction_gate_px);
+  requireParameterValue(specs, "vo.max_peak_ratio", max_peak_ratio);
+  requireParameterValue(specs, "vo.lobe_radius_px", lobe_radius_px);
+  requireParameterValue(specs, "vo.max_candidates", max_candidates);
+  requireParameterValue(specs, "vo.candidate_fraction", candidate_fraction);
+  requireParameterValue(specs, "vo.refine_stride_px", refine_stride_px);
+  requireParameterValue(specs, "vo.max_refine_iterations", max_refine_iterations);
+  requireParameterValue(specs, "vo.min_shift_sigma_px", min_shift_sigma_px);
+  requireParameterValue(specs, "vo.min_rotation_sigma_rad", min_rotation_sigma_rad);
+  requireParameterValue(specs, "vo.max_reference_age", max_reference_age);
   const Eigen::Matrix2d m = axes.body_from_image;
   if (std::abs(std::abs(m.determinant()) - 1.0) > 1e-9) {
     throw std::invalid_argument("vo.camera_axes: the axes matrix is not a signed permutation");

@@ -63,6 +63,8 @@ void defineVoParameters(ParameterRegistry& r) {
                              "refined: failed frames in a row matched against the last good one"));
 }
 
+const ParameterRegistry& voParameterCatalogue() { return parameterCatalogue<defineVoParameters>(); }
+
 VoOptions voOptionsFrom(const ParameterRegistry& r) {
   VoOptions o;
   o.method = r.text("vo.method") == "paper" ? VoMethod::kPaper : VoMethod::kRefined;

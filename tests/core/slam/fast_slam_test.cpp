@@ -570,7 +570,7 @@ TEST(FastSlam, OptionsComeFromTheRegistryAndAreChecked) {
     bad.check();
     FAIL() << "particles = 0 accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("particles = 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fastslam.particles: 0 is below the minimum 1"), std::string::npos) << e.what();
   }
   bad = FastSlamOptions{};
   bad.resample_threshold = 1.5;

@@ -18,6 +18,11 @@
 namespace tankside::core {
 
 void defineFeatureParameters(ParameterRegistry& registry);
+// Each value alone against its `features.*` spec (the same range for both profiles): what
+// LineExtractorOptions::check() and CornerDetectorOptions::check() enforce before their
+// combinations. Throw std::invalid_argument naming the parameter.
+void checkLineRanges(const LineExtractorOptions& lines);
+void checkCornerRanges(const CornerDetectorOptions& corners);
 
 // The options of the profile named by `features.profile`. Throws std::invalid_argument when
 // the values, each valid alone, do not fit together (an inlier distance above the

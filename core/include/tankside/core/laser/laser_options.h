@@ -57,8 +57,14 @@ struct LaserRangefinderOptions {
 
   LaserMounting mounting;
 
-  // Throws std::invalid_argument naming the first bad value.
+  // Throws std::invalid_argument naming the first bad value: a value alone against its
+  // `laser.*` spec in the registry's definitions (laser_parameters.cpp, the one place a range is
+  // written), then the combinations.
   void check() const;
 };
+
+// Each value of `options` against its `laser.*` spec (laser_parameters.cpp); throws
+// std::invalid_argument naming the parameter.
+void checkLaserRanges(const LaserRangefinderOptions& options);
 
 }  // namespace tankside::core

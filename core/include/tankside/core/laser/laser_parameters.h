@@ -8,6 +8,8 @@
 namespace tankside::core {
 
 void defineLaserParameters(ParameterRegistry& registry);
+// The `laser.*` specs alone, defined once: LaserRangefinderOptions::check() reads its ranges here.
+const ParameterRegistry& laserParameterCatalogue();
 
 // Throws std::invalid_argument when the values, each valid alone, do not fit together
 // (min_depth_m not below max_depth_m).

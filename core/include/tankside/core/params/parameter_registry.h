@@ -85,4 +85,29 @@ class ParameterRegistry {
   mutable std::mutex listeners_mutex_;
 };
 
+// Throws std::invalid_argument with validateParameterValue()'s reason (which names the
+// parameter) when `specs` refuses `value` for `name`: how the options' check() refuse a value
+// out of range through the very spec that the registry uses, so each range is written once.
+void requireParameterValue(const ParameterRegistry& specs, std::string_view name, double value);
+void requireParameterValue(const ParameterRegistry& specs, std::string_view name, std::int64_t value);
+void requireParameterValue(const ParameterRegistry& specs, std::string_view name, const std::string& value);
+inline void requireParameterValue(const ParameterRegistry& specs, std::string_view name, int value) {
+  requireParameterValue(specs, name, static_cast<std::int64_t>(value));
+}
+inline void requireParameterValue(const ParameterRegistry& specs, std::string_view name, long long value) {
+  requireParameterValue(specs, name, static_cast<std::int64_t>(value));
+}
+
+// A registry holding the parameters that `define` adds, built on the first call and kept:
+// a module's catalogue, from which its options' check() read the ranges.
+template <void (*define)(ParameterRegistry&)>
+const ParameterRegistry& parameterCatalogue() {
+  static const std::unique_ptr<ParameterRegistry> catalogue = [] {
+    auto registry = std::make_unique<ParameterRegistry>();
+    define(*registry);
+    return registry;
+  }();
+  return *catalogue;
+}
+
 }  // namespace tankside::core

@@ -31,6 +31,9 @@ struct ParameterSpec {
   std::string unit;                // "m", "px", "rad", "Hz"; empty when dimensionless
   std::optional<double> minimum;   // inclusive, numeric types only
   std::optional<double> maximum;   // inclusive, numeric types only
+  // Numeric types only: one value accepted besides [minimum, maximum], meaning "off" or "the
+  // other model" (fastslam.motion_noise_dof: 0 is Gaussian, 3..1000 Student-t).
+  std::optional<double> sentinel;
   std::vector<std::string> choices;  // kChoice only
   std::string description;         // one line, shown as the panel's tooltip
 
@@ -44,6 +47,12 @@ struct ParameterSpec {
   static ParameterSpec text(std::string name, std::string default_value, std::string description);
   static ParameterSpec choice(std::string name, std::string default_value,
                               std::vector<std::string> choices, std::string description);
+
+  // The spec with `value` as its sentinel (see above).
+  ParameterSpec withSentinel(double value) &&;
+
+  // "1 .. 100000", "0.01 .. ", "3 .. 1000, or 0"; empty without a bound.
+  std::string rangeText() const;
 
   // The group a parameter belongs to: the part of its name before the last '.'.
   std::string group() const;

@@ -8,6 +8,8 @@
 namespace tankside::core {
 
 void defineScanMatchParameters(ParameterRegistry& registry);
+// The `scanmatch.*` specs alone, defined once: ScanMatcherOptions::check() reads its ranges here.
+const ParameterRegistry& scanMatchParameterCatalogue();
 // Throws std::invalid_argument when the values, each valid alone, do not fit together.
 ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& registry);
 

@@ -19,6 +19,7 @@
 //  - known ids: the source's ids, still gated (a misread barcode is an outlier to reject).
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,7 +42,9 @@ struct AssociationOptions {
   // joint: nodes of the search tree visited at most per observation set (see above).
   long max_search_nodes = 2000;
 
-  void check() const;
+  // Each value against its `<filter>.*` spec (filter "ekf" or "fastslam", slam_parameters.cpp),
+  // then the combination; throws std::invalid_argument naming the parameter.
+  void check(std::string_view filter) const;
 };
 
 // Chi-square quantile for `dof` degrees of freedom at `probability`: exact for 1 and for even

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include <string_view>
+
 #include "tankside/core/model/stamp.h"
 
 namespace tankside::core {
@@ -15,7 +17,8 @@ struct LandmarkLifecycleOptions {
   // Landmarks a map holds at most: a sighting that would add one more is refused (each one
   // costs O(n^2) memory and O(n^2) per update in the EKF).
   int max_landmarks = 2000;
-  void check() const;
+  // Each value against its `<filter>.*` spec (filter "ekf" or "fastslam").
+  void check(std::string_view filter) const;
 };
 
 struct LandmarkRecord {

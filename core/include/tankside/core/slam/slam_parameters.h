@@ -77,6 +77,9 @@ struct SlamRunOptions {
 };
 
 void defineSlamParameters(ParameterRegistry& registry);
+// The `slam.*`, `motion.*`, `ekf.*`, `fastslam.*` and `scanmatch.*` specs alone, defined once:
+// the options' check() of the filters read their ranges here.
+const ParameterRegistry& slamParameterCatalogue();
 // Throws ParameterError / std::invalid_argument naming a refused value.
 SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& registry);
 

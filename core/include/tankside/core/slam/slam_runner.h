@@ -38,7 +38,7 @@ struct SlamRunCounts {
   // first reasons kept in SlamRunner::skipReasons().
   std::size_t readings_skipped = 0;
   // Observation sets (or sightings of new known ids) left out because the map had reached
-  // kMaxMapLandmarks.
+  // SlamRunner::landmarkLimit().
   std::size_t sightings_beyond_landmark_limit = 0;
   // Bounds on the work of one step: observations beyond slam.max_observations_per_set,
   // sets whose joint association ran out of its node budget, and new landmarks refused
@@ -47,10 +47,6 @@ struct SlamRunCounts {
   std::size_t association_budget_exhausted = 0;
   std::size_t landmarks_refused_at_limit = 0;
 };
-
-// The map never grows past this many landmarks (an EKF's covariance is quadratic in it):
-// a log with tens of thousands of distinct ids is cut off here, counted, not run out of memory.
-inline constexpr int kMaxMapLandmarks = 1000;
 
 class SlamRunner {
  public:
@@ -65,6 +61,10 @@ class SlamRunner {
   void process(const SensorEvent& event);
 
   const SlamFilter& filter() const { return *filter_; }
+  // The map never grows past this many landmarks: the filter's own `ekf.max_landmarks` or
+  // `fastslam.max_landmarks` (an EKF's covariance is quadratic in it), so a log with tens of
+  // thousands of distinct ids is cut off, counted, not run out of memory.
+  int landmarkLimit() const;
   const std::vector<TrajectoryRow>& trajectory() const { return trajectory_; }
   const std::vector<TruthSample>& truth() const { return truth_; }
   const SlamRunCounts& counts() const { return counts_; }

@@ -8,6 +8,8 @@
 namespace tankside::core {
 
 void defineVoParameters(ParameterRegistry& registry);
+// The `vo.*` specs alone, defined once: VoOptions::check() reads its ranges here.
+const ParameterRegistry& voParameterCatalogue();
 
 // Throws std::invalid_argument when the combination fails VoOptions::check().
 VoOptions voOptionsFrom(const ParameterRegistry& registry);
