@@ -46,7 +46,7 @@ tankside_add_test(core_scanmatch_test
 
 tankside_add_test(core_mcap_test
   SOURCES core/log/mcap_round_trip_test.cpp core/log/mcap_damage_test.cpp
-          core/log/mission_log_test.cpp core/log/mcap_hostile_input_test.cpp
+          core/log/mission_log_test.cpp core/log/mcap_hostile_input_test.cpp core/log/parameter_change_log_test.cpp
   LIBS tankside::core LABELS core)
 
 tankside_add_test(core_slam_test
@@ -70,7 +70,7 @@ tankside_add_test(core_laser_cli_test
 target_include_directories(core_laser_cli_test PRIVATE support)
 
 tankside_add_test(core_pipeline_test
-  SOURCES core/pipeline/sensor_pipeline_test.cpp core/pipeline/pipeline_worker_test.cpp
+  SOURCES core/pipeline/sensor_pipeline_test.cpp core/pipeline/pipeline_worker_test.cpp core/pipeline/core_parameters_test.cpp
           core/pipeline/mission_log_source_test.cpp core/pipeline/state_history_test.cpp
   LIBS tankside::core LABELS core)
 

@@ -9,6 +9,28 @@
 
 namespace tankside::core {
 
+std::map<std::string, std::string> refusedParameters(const ParameterRegistry& registry,
+                                                     const std::map<std::string, std::string>& refusals) {
+  std::map<std::string, std::string> out;
+  const auto is_name_char = [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.'; };
+  for (const auto& [module, reason] : refusals) {
+    for (const std::string& name : registry.names()) {
+      for (std::size_t at = reason.find(name); at != std::string::npos; at = reason.find(name, at + 1)) {
+        const std::size_t end = at + name.size();
+        const bool starts = at == 0 || !is_name_char(reason[at - 1]);
+        // A name followed by '.' and a letter is a longer name ("a.b" in "a.b.c"); a final '.' ends a sentence.
+        const bool ends = end == reason.size() || !is_name_char(reason[end]) ||
+                          (reason[end] == '.' && (end + 1 == reason.size() || !is_name_char(reason[end + 1])));
+        if (starts && ends) {
+          out.emplace(name, reason);
+          break;
+        }
+      }
+    }
+  }
+  return out;
+}
+
 PipelineWorker::PipelineWorker(EventSource& source, const SensorPipelineOptions& options, const Pose2& start,
                                PipelineWorkerOptions worker, const ParameterRegistry* registry,
                                StateHistory* history)
@@ -214,8 +236,10 @@ void PipelineWorker::doSeek(Stamp to) {
 }
 
 void PipelineWorker::refreshLiveOptions() {
-  revision_ = registry_->revision();
+  // One copy of every value, taken under the registry's lock, and the revision of exactly that
+  // copy: a preset loaded meanwhile is either all in it or all in the next one.
   const std::unique_ptr<ParameterRegistry> values = registry_->snapshot();
+  revision_ = values->revision();
   std::map<std::string, std::string> refused;
   PerceptionOptions perception = options_.perception;
   try {
@@ -240,8 +264,10 @@ void PipelineWorker::refreshLiveOptions() {
   } catch (const std::exception& e) {
     refused["slam"] = std::string(e.what()) + "; the filter keeps its previous settings at the next restart";
   }
+  std::map<std::string, std::string> by_parameter = refusedParameters(*values, refused);
   const std::lock_guard lock(mutex_);
   refusals_ = std::move(refused);
+  refused_parameters_ = std::move(by_parameter);
 }
 
 void PipelineWorker::processEvent(SensorEvent event, const EventObserver& on_event) {
@@ -333,6 +359,7 @@ void PipelineWorker::publish() {
     counters_.queue_overflows = source.queue_overflows;
     state->catching_up = catching_up_;
     state->refusals = refusals_;
+    state->refused_parameters = refused_parameters_;
     if (worker_.queue_capacity > 0) {
       if (queue_.size() >= worker_.queue_capacity) {
         queue_.pop_front();

@@ -110,11 +110,18 @@ TEST(PipelineWorker, ARefusedFilterSettingLeavesLiveLaserEditsWorking) {
   PipelineWorker worker(source, sensorPipelineOptionsFrom(registry), scenario.start, {}, &registry);
   worker.start();
   ASSERT_TRUE(waitFor(worker, [](const StationState& s) { return s.snapshot->diagnostics.valid_segments > 15; }));
-  registry.set("fastslam.motion_noise_dof", std::int64_t{2});  // the registry takes it, the filter does not
+  // Each value alone is in range, the pair is not: the filter refuses it.
+  registry.set("fastslam.gate_probability", 0.99999);
   const StationStatePtr refused = waitFor(worker, [](const StationState& s) { return s.refusals.count("slam") > 0; });
   ASSERT_TRUE(refused);
-  EXPECT_NE(refused->refusals.at("slam").find("motion_noise_dof"), std::string::npos) << refused->refusals.at("slam");
+  EXPECT_NE(refused->refusals.at("slam").find("fastslam.gate_probability"), std::string::npos)
+      << refused->refusals.at("slam");
   EXPECT_EQ(refused->refusals.count("laser"), 0u);
+  // The fields the refusal names, each with the module's reason.
+  EXPECT_EQ(refused->refused_parameters.count("fastslam.gate_probability"), 1u);
+  EXPECT_EQ(refused->refused_parameters.count("fastslam.new_landmark_probability"), 1u);
+  EXPECT_EQ(refused->refused_parameters.count("ekf.gate_probability"), 0u);
+  EXPECT_EQ(refused->refused_parameters.size(), 2u);
   // Nothing beyond 0.5 m (the nearest wall is over 0.5 m away): no reading is valid from now on.
   registry.set("laser.max_depth_m", 0.5);
   ASSERT_TRUE(waitFor(worker, [](const StationState& s) {

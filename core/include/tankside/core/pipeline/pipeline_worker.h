@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -42,6 +43,11 @@
 namespace tankside::core {
 
 class StateHistory;
+
+// The parameters of `registry` that the per-module `refusals` (module -> reason) name, each
+// with its module's reason: the fields a view marks as refused.
+std::map<std::string, std::string> refusedParameters(const ParameterRegistry& registry,
+                                                     const std::map<std::string, std::string>& refusals);
 
 struct PipelineWorkerOptions {
   bool publish = true;                   // build StationStates (the station)
@@ -135,6 +141,7 @@ class PipelineWorker {
   std::deque<StationStatePtr> queue_;                   // guarded by mutex_
   PipelineCounters counters_;                           // guarded by mutex_
   std::map<std::string, std::string> refusals_;         // guarded by mutex_
+  std::map<std::string, std::string> refused_parameters_;  // guarded by mutex_
   std::string error_;                                   // guarded by mutex_
 };
 

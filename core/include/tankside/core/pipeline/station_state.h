@@ -46,6 +46,9 @@ struct StationState {
   // Per module ("laser", "vo", "slam"): the last refused change, the previous values stay in
   // force for that module only.
   std::map<std::string, std::string> refusals;
+  // The parameters those refusals name (dotted name -> the module's reason): where the panel
+  // shows them.
+  std::map<std::string, std::string> refused_parameters;
   // Published while re-running from a checkpoint towards a seek's target (not live).
   bool catching_up = false;
   // When the worker published it (steady clock), for the station's age-of-state probe.
