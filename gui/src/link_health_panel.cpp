@@ -80,11 +80,12 @@ void LinkHealthPanel::refresh() {
     for (const auto& [kind, n] : h.malformed_by_kind) kinds << QStringLiteral("%1 %2").arg(n).arg(QString::fromStdString(kind));
     malformed += " (" + kinds.join(", ") + ")";
   }
+  const QString heartbeat_age = h.heartbeat_age_s < 0.0 ? QStringLiteral("-") : number(h.heartbeat_age_s, 2);
   QString text = tr("%1 at %2<br>%3<br>heartbeats %4 (age %5 s), losses %6, reconnections %7, vehicle restarts %8<br>"
                     "%9, frames dropped %10, queue overflows %11 events / %12 acks, requests unsent %13")
                      .arg(state, QString::fromStdString(h.endpoint), clock)
                      .arg(h.heartbeats)
-                     .arg(h.heartbeat_age_s, 0, 'f', 2)
+                     .arg(heartbeat_age)
                      .arg(h.link_losses)
                      .arg(h.reconnections)
                      .arg(h.vehicle_restarts)

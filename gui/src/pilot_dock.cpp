@@ -43,20 +43,20 @@ PilotDock::PilotDock(PilotController& pilot, StationController& station, QWidget
   answer_ = wrapped(this, "pilot_answer");
   enable_ = wrapped(this, "pilot_enable");
   command_ = wrapped(this, "pilot_command");
-  command_->setStyleSheet("font-family: monospace; font-size: 13pt;");
+  command_->setStyleSheet("font-family: monospace; font-size: 11pt;");
   ack_ = wrapped(this, "pilot_ack");
   vehicle_ = wrapped(this, "pilot_vehicle");
+  for (QLabel* l : {command_, ack_, vehicle_}) l->setWordWrap(false);  // their lines are laid out here
   gamepad_ = wrapped(this, "pilot_gamepad");
   stop_ = new QPushButton(tr("STOP (Esc)"), this);
   stop_->setObjectName("pilot_stop");
-  stop_->setStyleSheet("background: #a01818; color: white; font-weight: bold; padding: 8px;");
+  stop_->setStyleSheet("background: #a01818; color: white; font-weight: bold; padding: 4px;");
+  stop_->setMinimumHeight(32);
   stop_->setFocusPolicy(Qt::NoFocus);
   take_->setFocusPolicy(Qt::NoFocus);
   release_->setFocusPolicy(Qt::NoFocus);
-  auto* keys = new QLabel(tr("Hold Space (gamepad: R1 or L1) to drive: W/S or Up/Down surge, A/D sway, "
-                             "Q/E or Left/Right yaw; Esc (gamepad: B) stops."),
+  auto* keys = new QLabel(tr("Drive: hold Space (pad: R1 or L1)\nW/S surge, A/D sway, Q/E yaw; Esc (pad: B) stops"),
                           this);
-  keys->setWordWrap(true);
   keys->setStyleSheet("color: #909090;");
   layout->addWidget(role_);
   layout->addLayout(buttons);
@@ -98,15 +98,15 @@ void PilotDock::refresh() {
   const net::LinkHealth h = link->health();
   const QString me = QString::fromStdString(link->stationName());
   if (!h.connected) {
-    role_->setText(tr("Pilot role: unknown (the link is down); this station is '%1'").arg(me));
+    role_->setText(tr("Pilot role: unknown (the link is down)"));
   } else if (h.pilot_role_held) {
     role_->setText(tr("<b style='color:#3fbf5f'>Pilot role: held by this station ('%1')</b>").arg(me));
   } else if (!h.pilot_station.empty()) {
-    role_->setText(tr("Pilot role: held by '%1' (this station is '%2')")
-                       .arg(QString::fromStdString(h.pilot_station), me));
+    role_->setText(tr("Pilot role: held by '%1'").arg(QString::fromStdString(h.pilot_station)));
   } else {
-    role_->setText(tr("Pilot role: free; the vehicle follows its own control (this station is '%1')").arg(me));
+    role_->setText(tr("Pilot role: free (the vehicle's own control)"));
   }
+  role_->setToolTip(tr("This station is '%1'").arg(me));
   take_->setEnabled(h.connected && !h.pilot_role_held);
   release_->setEnabled(h.pilot_role_held);
 
@@ -133,17 +133,18 @@ void PilotDock::refresh() {
   if (h.last_set_point_ack_age_s < 0.0) {
     ack_->setText(tr("Acknowledged: no set-point answered yet"));
   } else if (h.last_set_point_accepted) {
-    ack_->setText(tr("Acknowledged %1 s ago (round trip %2 ms); %3 accepted, %4 refused")
+    ack_->setText(tr("Acknowledged %1 s ago (round trip %2 ms)\n%3 accepted, %4 refused")
                       .arg(h.last_set_point_ack_age_s, 0, 'f', 2)
                       .arg(h.last_set_point_round_trip_ms, 0, 'f', 1)
                       .arg(h.set_points_accepted)
                       .arg(h.set_points_refused));
   } else {
-    ack_->setText(tr("REFUSED %1 s ago: %2").arg(h.last_set_point_ack_age_s, 0, 'f', 2)
+    ack_->setText(tr("REFUSED %1 s ago:\n%2").arg(h.last_set_point_ack_age_s, 0, 'f', 2)
                       .arg(QString::fromStdString(h.last_set_point_refusal)));
   }
   if (const auto t = link->telemetry()) {
-    vehicle_->setText(tr("Vehicle reports: %1, thrust %2, command age %3 s")
+    vehicle_->setText((h.connected ? tr("Vehicle reports: %1, command age %3 s\nthrust %2")
+                                   : tr("Vehicle reported before the link was lost: %1, command age %3 s\nthrust %2"))
                           .arg(QString::fromStdString(t->control()),
                                setPointText(t->surge(), t->sway(), t->yaw_rate()))
                           .arg(t->command_age_s(), 0, 'f', 2));

@@ -290,7 +290,11 @@ QString StationController::sourceSummary() const {
     return tr("simulated trial '%1', t = %2 s, %3 frames dropped").arg(name, t).arg(status.dropped_frames);
   }
   if (description_.kind == "vehicle_link") {
-    QString text = tr("vehicle %1, t = %2 s, %3 frames dropped").arg(name, t).arg(status.dropped_frames);
+    // The vehicle stamps with its wall clock: the time since the first state is what reads.
+    const core::Stamp first = history_->firstStamp().value_or(cursor_);
+    QString text = tr("vehicle %1, %2 s watched, %3 frames dropped")
+                       .arg(name, QString::number(static_cast<double>(cursor_ - first) * 1e-9, 'f', 1))
+                       .arg(status.dropped_frames);
     if (!status.error.empty()) text += ", " + QString::fromStdString(status.error);
     return text;
   }
