@@ -14,7 +14,7 @@ target_include_directories(gui_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(gui_test PRIVATE TANKSIDE_BINARY_DIR="${PROJECT_BINARY_DIR}"
                                            TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vtk_module_autoinit(TARGETS gui_test MODULES ${VTK_LIBRARIES})
-add_dependencies(gui_test tankside-cli)  # the live-vehicle tests start it as the vehicle
+add_dependencies(gui_test tankside-cli tankside)  # the live-vehicle tests start them as processes
 gtest_discover_tests(gui_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui RUN_SERIAL TRUE)
 # Discovery runs the binary with --gtest_list_tests, which must not need a display.
 

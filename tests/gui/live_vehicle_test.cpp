@@ -199,6 +199,31 @@ TEST_F(LiveVehicleTest, ConnectDrawsTheVehicleRecordsAndShowsLinkLossAndRecovery
   window.grab().save(QString::fromStdString((dir / "station_live.png").string()));
 }
 
+// The station binary itself, as a user starts it: `tankside --connect HOST:PORT`, with the
+// vehicle already running; it watches it with the vehicle's own description.
+TEST_F(LiveVehicleTest, TheStationBinaryConnectsFromTheCommandLine) {
+  const fs::path dir = dirFor("binary");
+  const int port = tankside::testing::freePortPair();
+  auto vehicle = simVehicle(port, dir, "vehicle");
+  const fs::path shot = dir / "station.png";
+  ChildProcess station(std::string(TANKSIDE_BINARY_DIR) + "/gui/tankside",
+                       {"--connect", endpoint(port), "--settings", (dir / "layout.ini").string(), "--screenshot",
+                        shot.string(), "--screenshot-delay", "12000"},
+                       dir / "station");
+  const auto code = station.wait(std::chrono::seconds(90));
+  ASSERT_TRUE(code) << station.err();
+  EXPECT_EQ(*code, 0) << station.err();
+  const std::string log = station.err();
+  EXPECT_NE(log.find("connecting to the vehicle at " + endpoint(port)), std::string::npos) << log;
+  EXPECT_NE(log.find("connected to 'simulated paper-room'"), std::string::npos) << log;
+  EXPECT_NE(log.find("station: watching simulated paper-room"), std::string::npos) << log;
+  EXPECT_EQ(log.find("no usable forward camera calibration"), std::string::npos) << log;
+  EXPECT_EQ(log.find("describes no tank outline"), std::string::npos) << log;
+  const QImage image(QString::fromStdString(shot.string()));
+  ASSERT_FALSE(image.isNull());
+  EXPECT_GE(image.width(), 800);
+}
+
 // Telemetry and true poses as the vehicle publishes them, read by a second station.
 class VehicleWatcher {
  public:
