@@ -45,6 +45,7 @@ add_library(tankside_core
   src/features/feature_parameters.cpp
   src/features/line_extractor.cpp
   src/scanmatch/scan_matcher.cpp
+  src/scanmatch/odometry_calibration.cpp
   src/scanmatch/scan_match_parameters.cpp
   src/features/line_fit.cpp
   src/log/byte_source.cpp

@@ -2,13 +2,16 @@
 // poses the log's truth gives, the error of the matched motion and of the odometry between
 // them, against the truth's motion.
 //
-//   scan_match_accuracy LOG.rblog [--set scanmatch.NAME=VALUE]...
+//   scan_match_accuracy LOG.rblog [--set scanmatch.NAME=VALUE]... [--csv PATH]
 //
 // A measurement program, not a Google Benchmark and not a test. It prints how many matches
 // were used and refused (with their reasons), the median and 90th percentile of the heading
 // and position errors per increment, matched and odometry, the mean NEES of the matched
 // increments against the truth's (3 degrees of freedom; the truth of a real log is itself an
-// estimate, so this is an upper bound) and the time per match.
+// estimate, so this is an upper bound) and the time per match. --csv writes one row per match
+// (time, outcome, the heading increment of the odometry, of the match and of the truth, the
+// match's heading sigma, its squared Mahalanobis distance from the odometry, its weakest
+// whitened information and degenerate directions) for a closer look at where a log goes wrong.
 
 #include <algorithm>
 #include <chrono>
@@ -25,6 +28,7 @@
 #include "tankside/core/log/rblog_reader.h"
 #include "tankside/core/model/angle.h"
 #include "tankside/core/pipeline/core_parameters.h"
+#include "tankside/core/scanmatch/odometry_calibration.h"
 #include "tankside/core/scanmatch/scan_match_parameters.h"
 #include "tankside/core/slam/slam_parameters.h"
 
@@ -44,7 +48,7 @@ Quantiles quantilesOf(std::vector<double> v) {
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: scan_match_accuracy LOG.rblog [--set scanmatch.NAME=VALUE]...\n");
+  std::fprintf(stderr, "usage: scan_match_accuracy LOG.rblog [--set scanmatch.NAME=VALUE]... [--csv PATH]\n");
   return 2;
 }
 
@@ -57,10 +61,25 @@ int main(int argc, char** argv) {
   std::optional<ScanMatcher> matcher;
   OdometryNoise noise;
   std::vector<SensorEvent> events;
+  std::FILE* csv = nullptr;
   try {
     for (int a = 2; a < argc; ++a) {
-      if (std::string(argv[a]) != "--set" || a + 1 >= argc) return usage();
-      registry.applyAssignment(argv[++a]);
+      const std::string option = argv[a];
+      if (a + 1 >= argc) return usage();
+      if (option == "--set") {
+        registry.applyAssignment(argv[++a]);
+      } else if (option == "--csv" && csv == nullptr) {
+        csv = std::fopen(argv[++a], "w");
+        if (csv == nullptr) {
+          std::fprintf(stderr, "scan_match_accuracy: cannot write %s\n", argv[a]);
+          return 1;
+        }
+        std::fprintf(csv, "t_s,status,odometry_dtheta_rad,match_dtheta_rad,truth_dtheta_rad,"
+                          "odometry_dx_m,match_dx_m,truth_dx_m,match_sigma_theta_rad,odometry_sigma_theta_rad,"
+                          "mahalanobis2,weakest_ratio,degenerate\n");
+      } else {
+        return usage();
+      }
     }
     matcher.emplace(scanMatcherOptionsFrom(registry));
     noise = slamRunOptionsFrom(registry).odometry;
@@ -88,6 +107,7 @@ int main(int argc, char** argv) {
   Eigen::Vector3d drift_odometry = Eigen::Vector3d::Zero();
   double match_s = 0.0;
   int matches = 0;
+  OdometryCalibration calibration;
   for (const SensorEvent& e : events) {
     if (const auto* d = std::get_if<PoseDeltaOdometry>(&e)) {
       const double t = d->header.capture.seconds();
@@ -102,12 +122,27 @@ int main(int argc, char** argv) {
     PreparedScan current = matcher->prepare(s->scan);
     if (previous && odometry) {
       const auto start = std::chrono::steady_clock::now();
-      const ScanMatch match = matcher->match(*previous, current, *odometry);
+      // As the SLAM runner does: the prior is the odometry as good as the recent matches say.
+      const PoseIncrement prior =
+          matcher->options().calibrate_odometry ? calibration.calibrated(*odometry) : *odometry;
+      const ScanMatch match = matcher->match(*previous, current, prior);
+      if (matcher->options().calibrate_odometry) calibration.add(*odometry, prior, match);
       match_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       ++matches;
       ++outcomes[scanMatchStatusName(match.status)];
       const auto a = truth.find(*previous_t);
       const auto b = truth.find(t);
+      if (csv != nullptr) {
+        const bool known = a != truth.end() && b != truth.end();
+        const Pose2 true_motion = known ? a->second.between(b->second) : Pose2();
+        std::fprintf(csv, "%.3f,%s,%.6f,%.6f,%s,%.4f,%.4f,%s,%.6f,%.6f,%.3f,%.4f,%d\n", t,
+                     scanMatchStatusName(match.status), odometry->delta.theta(), match.increment.delta.theta(),
+                     known ? std::to_string(true_motion.theta()).c_str() : "",
+                     odometry->delta.x(), match.increment.delta.x(),
+                     known ? std::to_string(true_motion.x()).c_str() : "",
+                     std::sqrt(match.increment.covariance(2, 2)), std::sqrt(prior.covariance(2, 2)),
+                     match.odometry_mahalanobis2, match.weakest_information_ratio, match.degenerate_directions);
+      }
       if (match.matched() && a != truth.end() && b != truth.end()) {
         const Pose2 true_motion = a->second.between(b->second);
         const auto errorOf = [&](const Pose2& estimate) {
@@ -131,6 +166,7 @@ int main(int argc, char** argv) {
     previous = std::move(current);
     previous_t = t;
   }
+  if (csv != nullptr) std::fclose(csv);
   std::printf("%s: %d matches", argv[1], matches);
   for (const auto& [name, count] : outcomes) std::printf(", %s %d", name.c_str(), count);
   std::printf("\n");
@@ -148,6 +184,10 @@ int main(int argc, char** argv) {
   std::printf("summed signed error (heading deg, forward m, left m): matched %.2f, %.3f, %.3f; odometry %.2f, %.3f, %.3f\n",
               radiansToDegrees(drift_matched.z()), drift_matched.x(), drift_matched.y(),
               radiansToDegrees(drift_odometry.z()), drift_odometry.x(), drift_odometry.y());
+  if (matcher->options().calibrate_odometry) {
+    std::printf("odometry calibration at the end: heading scale %.3f, translation scale %.3f\n",
+                calibration.headingScale(), calibration.translationScale());
+  }
   std::printf("matched increments' mean NEES against the truth's: %.2f (%d increments); %.3f ms per match\n",
               nees_sum / nees_count, nees_count, 1000.0 * match_s / matches);
   return 0;

@@ -10,6 +10,7 @@
 #include "../core/features/synthetic_scan.h"
 #include "tankside/core/features/feature_extractor.h"
 #include "tankside/core/model/angle.h"
+#include "tankside/core/scanmatch/odometry_calibration.h"
 #include "tankside/core/scanmatch/scan_matcher.h"
 
 namespace {
@@ -29,7 +30,7 @@ testing::BeamLayout layoutOf(int beams) {
 const Pose2 kBefore(1.8, 1.4, 0.5);
 const Pose2 kMotion(0.45, 0.03, 0.12);
 
-void runMatch(benchmark::State& state, ScanMatcherOptions options) {
+void runMatch(benchmark::State& state, ScanMatcherOptions options, bool calibrated = false) {
   const int beams = static_cast<int>(state.range(0));
   std::mt19937_64 rng(1);
   const ScanMatcher matcher(options);
@@ -39,9 +40,18 @@ void runMatch(benchmark::State& state, ScanMatcherOptions options) {
   odometry.delta = Pose2(kMotion.x() + 0.1, kMotion.y() - 0.05, kMotion.theta() + 0.1);
   odometry.covariance = Eigen::Vector3d(0.15 * 0.15, 0.15 * 0.15, 0.12 * 0.12).asDiagonal();
   ScanMatch match;
+  OdometryCalibration calibration;
   for (auto _ : state) {
     const PreparedScan current = matcher.prepare(current_scan);  // each scan is prepared once
-    match = matcher.match(previous, current, odometry);
+    if (calibrated) {
+      // As the SLAM runner does it: the calibrated prior, then the match into the calibration
+      // (its window full after the first 60 iterations, so its refit runs at full size).
+      const PoseIncrement prior = calibration.calibrated(odometry);
+      match = matcher.match(previous, current, prior);
+      calibration.add(odometry, prior, match);
+    } else {
+      match = matcher.match(previous, current, odometry);
+    }
     benchmark::DoNotOptimize(match);
   }
   state.counters["matched"] = match.matched() ? 1.0 : 0.0;
@@ -52,6 +62,10 @@ void runMatch(benchmark::State& state, ScanMatcherOptions options) {
 
 void BM_ScanMatch(benchmark::State& state) { runMatch(state, ScanMatcherOptions{}); }
 BENCHMARK(BM_ScanMatch)->Arg(181)->Arg(361)->Unit(benchmark::kMillisecond);
+
+// The match with the odometry's calibration around it (scanmatch.calibrate_odometry).
+void BM_ScanMatchCalibrated(benchmark::State& state) { runMatch(state, ScanMatcherOptions{}, true); }
+BENCHMARK(BM_ScanMatchCalibrated)->Arg(181)->Arg(361)->Unit(benchmark::kMillisecond);
 
 void BM_ScanMatchWithoutHeadingSearch(benchmark::State& state) {
   ScanMatcherOptions options;

@@ -2,6 +2,18 @@
 
 namespace tankside::core {
 
+namespace {
+
+// Added for robustness on unseen logs (issue 16); kept apart from the ranges above.
+void defineScanMatchCalibrationParameters(ParameterRegistry& r, const ScanMatcherOptions& d) {
+  r.define(ParameterSpec::flag("scanmatch.calibrate_odometry", d.calibrate_odometry,
+                               "a match's odometry prior has its covariance scaled by how far the recent "
+                               "matches' scans alone were from the odometry (most likely scale, heading and "
+                               "translation apart); off: the motion model's covariance as it is"));
+}
+
+}  // namespace
+
 void defineScanMatchParameters(ParameterRegistry& r) {
   const ScanMatcherOptions d;
   r.define(ParameterSpec::integer("scanmatch.max_iterations", d.max_iterations, "", 1, 1000,
@@ -45,6 +57,7 @@ void defineScanMatchParameters(ParameterRegistry& r) {
                                1e6,
                                "directions where the scans' information is below this multiple of the "
                                "odometry's are left to the odometry (mean and uncertainty); 0: never"));
+  defineScanMatchCalibrationParameters(r, d);
 }
 
 ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& r) {
@@ -66,6 +79,7 @@ ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& r) {
   o.max_odometry_mahalanobis2 = r.real("scanmatch.max_odometry_mahalanobis2");
   o.normal_uncertainty = r.flag("scanmatch.normal_uncertainty");
   o.degenerate_information_ratio = r.real("scanmatch.degenerate_information_ratio");
+  o.calibrate_odometry = r.flag("scanmatch.calibrate_odometry");
   o.check();
   return o;
 }

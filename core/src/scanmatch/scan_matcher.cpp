@@ -370,6 +370,7 @@ ScanMatch ScanMatcher::match(const PreparedScan& previous, const PreparedScan& c
   }
 
   result.paired_points = paired;
+  result.data_information = data_hessian;
   result.rms_residual_m = paired > 0 ? std::sqrt(residual_sum2 / paired) : 0.0;
   if (paired < options_.min_pairs ||
       static_cast<double>(paired) < options_.min_paired_fraction * static_cast<double>(current.points_m.size())) {

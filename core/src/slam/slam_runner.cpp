@@ -128,6 +128,7 @@ SlamRunner::SlamRunner(const SlamRunner& other)
       rangefinder_features_(other.rangefinder_features_),
       dense_features_(other.dense_features_),
       scan_matcher_(other.scan_matcher_),
+      odometry_calibration_(other.odometry_calibration_),
       compass_gate_(other.compass_gate_),
       previous_dense_scan_(other.previous_dense_scan_),
       held_odometry_(other.held_odometry_),
@@ -326,11 +327,15 @@ void SlamRunner::matchDenseScan(const RangeScan& scan) {
   if (previous_dense_scan_) {
     // Without odometry since the last scan, the match alone within a broad prior.
     PoseIncrement prior;
+    PoseIncrement raw;
     if (held_odometry_) {
-      prior = *held_odometry_;
+      raw = *held_odometry_;
       // Odometry configured as exact (all motion noise 0) is believed to a micrometre, so that
       // the prior stays invertible.
-      prior.covariance.diagonal().array() += kOdometryVarianceFloor;
+      raw.covariance.diagonal().array() += kOdometryVarianceFloor;
+      // The odometry as good as the recent matches measured it: the prior of the match and,
+      // when the match is refused, the motion itself.
+      prior = options_.scan_matcher.calibrate_odometry ? odometry_calibration_.calibrated(raw) : raw;
     } else {
       prior.covariance = Eigen::Vector3d(kNoOdometrySigmaM * kNoOdometrySigmaM, kNoOdometrySigmaM * kNoOdometrySigmaM,
                                          kNoOdometrySigmaRad * kNoOdometrySigmaRad)
@@ -340,6 +345,7 @@ void SlamRunner::matchDenseScan(const RangeScan& scan) {
     {
       const Stopwatch watch(scan_matching_seconds_);
       match = scan_matcher_.match(*previous_dense_scan_, prepared, prior);
+      if (held_odometry_ && options_.scan_matcher.calibrate_odometry) odometry_calibration_.add(raw, prior, match);
     }
     // A refused match leaves the odometry as it was; with none, the robot stays put.
     if (match.matched() || held_odometry_) {

@@ -72,6 +72,12 @@ struct ScanMatcherOptions {
   // by under 10 %. (At 1, "less than the odometry", frequent scans a centimetre apart leave
   // real information to an odometry that is 3 % long.) 0 turns it off.
   double degenerate_information_ratio = 0.1;
+  // The odometry's covariance scaled by what the recent matches measured of it
+  // (odometry_calibration.h) before it is a match's prior; off (the default): the model's as
+  // it is. Off because, measured on the CARMEN logs, the tighter prior and gate it gives
+  // refuse good matches on Intel and ACES (EKF ATE 0.51 -> 9.5 m, 3.15 -> 8.2 m) and do not
+  // remove the corridor's heading bias, which is in the scans themselves.
+  bool calibrate_odometry = false;
 
   // Throws std::invalid_argument naming the first bad value.
   void check() const;
@@ -121,6 +127,8 @@ struct ScanMatch {
   // directions fell below degenerate_information_ratio and were left to the odometry.
   double weakest_information_ratio = 0.0;
   int degenerate_directions = 0;
+  // The scans' own information about (x, y, theta) at the match, without the prior's.
+  Eigen::Matrix3d data_information = Eigen::Matrix3d::Zero();
   bool matched() const { return status == ScanMatchStatus::kMatched; }
 };
 

@@ -14,6 +14,7 @@
 #include "tankside/core/features/feature_extractor.h"
 #include "tankside/core/model/sensor_event.h"
 #include "tankside/core/model/trajectory.h"
+#include "tankside/core/scanmatch/odometry_calibration.h"
 #include "tankside/core/scanmatch/scan_matcher.h"
 #include "tankside/core/slam/compass_gate.h"
 #include "tankside/core/slam/slam_filter.h"
@@ -109,6 +110,7 @@ class SlamRunner {
   FeatureExtractor rangefinder_features_;
   FeatureExtractor dense_features_;
   ScanMatcher scan_matcher_;
+  OdometryCalibration odometry_calibration_;
   CompassGate compass_gate_;
   std::optional<PreparedScan> previous_dense_scan_;
   std::optional<PoseIncrement> held_odometry_;  // since previous_dense_scan_

@@ -1,0 +1,77 @@
+#pragma once
+// How good the odometry really is, measured against the scan matches: the odometry's noise
+// model is a guess made for every robot at once (a CARMEN robot in a long corridor turns a
+// tenth of a degree where the model allows three), and a prior several times too loose lets
+// every small bias of the scans through, while one too tight refuses good matches.
+//
+// Each accepted match gives, besides its estimate, what the scans alone said: the data-only
+// motion x_d = x + H^-1 L (x - x_odom) (H the scans' information, L the prior's, x the match)
+// with covariance H^-1. Over the last `window` matches, the scale k^2 of the odometry's
+// covariance that makes the disagreements x_d - x_odom most likely, each distributed as
+// N(0, k^2 C_odom + H^-1) (a Student-t of 4 degrees of freedom, so that a bad match does not
+// decide it), is found separately for the heading and for the translation. Because x_d does
+// not depend on the prior, a tighter prior does not make the disagreements smaller and the
+// scale does not run away; a match with directions left to the odometry (pinned to it, not
+// fused) is not counted for the same reason. Until min_samples matches are in, the scale is 1
+// (the model).
+
+#include <deque>
+
+#include <Eigen/Core>
+
+#include "tankside/core/model/pose_increment.h"
+
+namespace tankside::core {
+
+struct ScanMatch;
+
+struct OdometryCalibrationOptions {
+  int window = 60;
+  int min_samples = 15;
+  // The scale's range (of k, not k^2): an odometry at most this much better or worse than
+  // its model.
+  double min_scale = 0.05;
+  double max_scale = 10.0;
+
+  // Throws std::invalid_argument naming the first bad value.
+  void check() const;
+};
+
+class OdometryCalibration {
+ public:
+  OdometryCalibration() = default;
+  explicit OdometryCalibration(OdometryCalibrationOptions options);
+
+  // `odometry` with its covariance scaled by the measured factors (heading, translation).
+  PoseIncrement calibrated(const PoseIncrement& odometry) const;
+  // One accepted match, with the raw odometry (the model's covariance) between the same two
+  // scans and the prior the match was given. A match without usable data information (singular
+  // in heading or in translation) adds nothing for that part.
+  void add(const PoseIncrement& raw_odometry, const PoseIncrement& prior, const ScanMatch& match);
+
+  double headingScale() const { return heading_scale_; }
+  double translationScale() const { return translation_scale_; }
+  int headingSamples() const { return static_cast<int>(heading_.size()); }
+  int translationSamples() const { return static_cast<int>(translation_.size()); }
+
+ private:
+  struct HeadingSample {
+    double difference_rad = 0.0;
+    double odometry_variance_rad2 = 0.0;
+    double data_variance_rad2 = 0.0;
+  };
+  struct TranslationSample {
+    Eigen::Vector2d difference_m = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d odometry_covariance_m2 = Eigen::Matrix2d::Zero();
+    Eigen::Matrix2d data_covariance_m2 = Eigen::Matrix2d::Zero();
+  };
+  void refit();
+
+  OdometryCalibrationOptions options_;
+  std::deque<HeadingSample> heading_;
+  std::deque<TranslationSample> translation_;
+  double heading_scale_ = 1.0;
+  double translation_scale_ = 1.0;
+};
+
+}  // namespace tankside::core

@@ -1,0 +1,161 @@
+#include "tankside/core/scanmatch/odometry_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include "tankside/core/model/angle.h"
+#include "tankside/core/scanmatch/scan_matcher.h"
+
+namespace tankside::core {
+
+namespace {
+
+// Degrees of freedom of the Student-t that each disagreement is scored with.
+constexpr double kStudentDof = 4.0;
+// Directions with less than this share of the data's strongest information count as unknown.
+constexpr double kInformationFloor = 1e-9;
+
+// The scale (of k^2) in [lo, hi] with the largest log-likelihood: a log grid, then a golden
+// section around its best point.
+template <typename LogLikelihood>
+double bestScale2(double lo, double hi, const LogLikelihood& logLikelihood) {
+  const double a = std::log(lo);
+  const double b = std::log(hi);
+  constexpr int kGrid = 48;
+  int best = 0;
+  double best_value = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= kGrid; ++i) {
+    const double value = logLikelihood(std::exp(a + (b - a) * i / kGrid));
+    if (value > best_value) {
+      best_value = value;
+      best = i;
+    }
+  }
+  double left = a + (b - a) * std::max(0, best - 1) / kGrid;
+  double right = a + (b - a) * std::min(kGrid, best + 1) / kGrid;
+  const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = right - ratio * (right - left);
+  double x2 = left + ratio * (right - left);
+  double f1 = logLikelihood(std::exp(x1));
+  double f2 = logLikelihood(std::exp(x2));
+  for (int i = 0; i < 24; ++i) {
+    if (f1 > f2) {
+      right = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = right - ratio * (right - left);
+      f1 = logLikelihood(std::exp(x1));
+    } else {
+      left = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = left + ratio * (right - left);
+      f2 = logLikelihood(std::exp(x2));
+    }
+  }
+  return std::exp(0.5 * (left + right));
+}
+
+}  // namespace
+
+void OdometryCalibrationOptions::check() const {
+  if (window < 1) throw std::invalid_argument("odometry calibration window = " + std::to_string(window) + ": must be >= 1");
+  if (min_samples < 1 || min_samples > window) {
+    throw std::invalid_argument("odometry calibration min_samples = " + std::to_string(min_samples) +
+                                ": must be in [1, window]");
+  }
+  if (!(std::isfinite(min_scale) && min_scale > 0.0 && min_scale <= 1.0)) {
+    throw std::invalid_argument("odometry calibration min_scale = " + std::to_string(min_scale) + ": must be in (0, 1]");
+  }
+  if (!(std::isfinite(max_scale) && max_scale >= 1.0)) {
+    throw std::invalid_argument("odometry calibration max_scale = " + std::to_string(max_scale) + ": must be >= 1");
+  }
+}
+
+OdometryCalibration::OdometryCalibration(OdometryCalibrationOptions options) : options_(options) { options_.check(); }
+
+PoseIncrement OdometryCalibration::calibrated(const PoseIncrement& odometry) const {
+  PoseIncrement out = odometry;
+  const Eigen::Vector3d scale(translation_scale_, translation_scale_, heading_scale_);
+  out.covariance = scale.asDiagonal() * odometry.covariance * scale.asDiagonal();
+  return out;
+}
+
+void OdometryCalibration::add(const PoseIncrement& raw_odometry, const PoseIncrement& prior, const ScanMatch& match) {
+  // A match with directions left to the odometry is pinned to it there, not a Gaussian
+  // fusion of the two: its data-only motion cannot be recovered, and counting it would make a
+  // tighter prior look confirmed by matches that only copied it.
+  if (!match.matched() || match.degenerate_directions > 0) return;
+  const Eigen::Matrix3d& H = match.data_information;
+  if (!H.allFinite()) return;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(0.5 * (H + H.transpose()));
+  const double strongest = eigen.eigenvalues().maxCoeff();
+  if (!(strongest > 0.0)) return;
+  const Eigen::Vector3d h = eigen.eigenvalues().cwiseMax(kInformationFloor * strongest);
+  const Eigen::Matrix3d data_covariance =
+      eigen.eigenvectors() * h.cwiseInverse().asDiagonal() * eigen.eigenvectors().transpose();
+  const Eigen::FullPivLU<Eigen::Matrix3d> prior_lu(prior.covariance);
+  if (!prior_lu.isInvertible()) return;
+  const Eigen::Matrix3d prior_information = prior_lu.inverse();
+  Eigen::Vector3d from_prior = match.increment.delta.vector() - prior.delta.vector();
+  from_prior.z() = wrapAngle(from_prior.z());
+  // What the scans alone say: (H + L) x = H x_d + L x_prior.
+  Eigen::Vector3d data_only = match.increment.delta.vector() + data_covariance * (prior_information * from_prior);
+  Eigen::Vector3d difference = data_only - raw_odometry.delta.vector();
+  difference.z() = wrapAngle(difference.z());
+  if (!difference.allFinite()) return;
+
+  const double heading_data = data_covariance(2, 2);
+  const double heading_odometry = raw_odometry.covariance(2, 2);
+  // A sample counts where the scans tell at least as much as the odometry's model does.
+  if (heading_odometry > 0.0 && heading_data <= heading_odometry) {
+    heading_.push_back({difference.z(), heading_odometry, heading_data});
+    if (static_cast<int>(heading_.size()) > options_.window) heading_.pop_front();
+  }
+  const Eigen::Matrix2d translation_data = data_covariance.topLeftCorner<2, 2>();
+  const Eigen::Matrix2d translation_odometry = raw_odometry.covariance.topLeftCorner<2, 2>();
+  if (translation_odometry.determinant() > 0.0 && translation_data.trace() <= translation_odometry.trace()) {
+    translation_.push_back({difference.head<2>(), translation_odometry, translation_data});
+    if (static_cast<int>(translation_.size()) > options_.window) translation_.pop_front();
+  }
+  refit();
+}
+
+void OdometryCalibration::refit() {
+  const double lo = options_.min_scale * options_.min_scale;
+  const double hi = options_.max_scale * options_.max_scale;
+  if (static_cast<int>(heading_.size()) >= options_.min_samples) {
+    const auto logLikelihood = [this](double k2) {
+      double sum = 0.0;
+      for (const HeadingSample& s : heading_) {
+        const double v = k2 * s.odometry_variance_rad2 + s.data_variance_rad2;
+        sum += -0.5 * std::log(v) -
+               0.5 * (kStudentDof + 1.0) * std::log1p(s.difference_rad * s.difference_rad / (kStudentDof * v));
+      }
+      return sum;
+    };
+    heading_scale_ = std::sqrt(bestScale2(lo, hi, logLikelihood));
+  }
+  if (static_cast<int>(translation_.size()) >= options_.min_samples) {
+    const auto logLikelihood = [this](double k2) {
+      double sum = 0.0;
+      for (const TranslationSample& s : translation_) {
+        const Eigen::Matrix2d S = k2 * s.odometry_covariance_m2 + s.data_covariance_m2;
+        const double det = S.determinant();
+        if (!(det > 0.0)) continue;
+        const double d2 = s.difference_m.dot(S.inverse() * s.difference_m);
+        sum += -0.5 * std::log(det) - 0.5 * (kStudentDof + 2.0) * std::log1p(d2 / kStudentDof);
+      }
+      return sum;
+    };
+    translation_scale_ = std::sqrt(bestScale2(lo, hi, logLikelihood));
+  }
+}
+
+}  // namespace tankside::core
