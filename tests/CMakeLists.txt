@@ -41,7 +41,7 @@ tankside_add_test(core_features_test
   LIBS tankside::core LABELS core)
 
 tankside_add_test(core_scanmatch_test
-  SOURCES core/scanmatch/scan_matcher_test.cpp
+  SOURCES core/scanmatch/scan_matcher_test.cpp core/scanmatch/odometry_calibration_test.cpp
   LIBS tankside::core LABELS core)
 
 tankside_add_test(core_mcap_test
@@ -117,6 +117,10 @@ tankside_add_test(core_vo_test
   SOURCES core/vo/cubic_spline_image_test.cpp core/vo/laplacian_filter_test.cpp core/vo/shift_estimator_test.cpp
           core/vo/visual_odometry_stage_test.cpp core/vo/vo_parameters_test.cpp
   LIBS tankside::core tankside_vo_pairs opencv_imgproc LABELS core)
+
+tankside_add_test(core_vo_pair_set_test
+  SOURCES core/vo/synthetic_pair_set_test.cpp
+  LIBS tankside::core tankside_vo_pairs opencv_imgproc opencv_imgcodecs LABELS core)
 
 tankside_add_test(vo_cli_test
   SOURCES cli/vo_cli_test.cpp

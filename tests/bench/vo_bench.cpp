@@ -49,10 +49,17 @@ void report(benchmark::State& state, Accuracy accuracy) {
       static_cast<double>(accuracy.valid) / static_cast<double>(pairs().size());
 }
 
-void visualOdometryPerFrame(benchmark::State& state, VoMethod method) {
+void visualOdometryPerFrame(benchmark::State& state, VoMethod method, bool fixed_threshold = false) {
   cv::setNumThreads(1);  // one core, as the target is stated
   VoOptions options;
   options.method = method;
+  if (fixed_threshold) {
+    // The refined method as it was before the frames' noise set its threshold and a slow
+    // alignment could go on: the baseline of the same run.
+    options.noise_score_margin = 0.0;
+    options.min_score_floor = options.min_score;
+    options.refine_continuations = 0;
+  }
   std::vector<tankside::core::PreparedFrame> previous;
   Accuracy accuracy;
   for (const auto& pair : pairs()) {
@@ -77,6 +84,9 @@ void visualOdometryPerFrame(benchmark::State& state, VoMethod method) {
 
 void BM_VoRefinedPerFrame(benchmark::State& state) {
   visualOdometryPerFrame(state, VoMethod::kRefined);
+}
+void BM_VoRefinedFixedThresholdPerFrame(benchmark::State& state) {
+  visualOdometryPerFrame(state, VoMethod::kRefined, true);
 }
 void BM_VoPaperPerFrame(benchmark::State& state) {
   visualOdometryPerFrame(state, VoMethod::kPaper);
@@ -113,6 +123,7 @@ void BM_PhaseCorrelatePerFrame(benchmark::State& state) {
 }
 
 BENCHMARK(BM_VoRefinedPerFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoRefinedFixedThresholdPerFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoPaperPerFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PhaseCorrelatePerFrame)->Unit(benchmark::kMillisecond);
 

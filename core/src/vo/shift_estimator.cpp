@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tankside/core/vo/correlation_peak.h"
+#include "tankside/core/vo/laplacian_filter.h"
 #include "tankside/core/vo/warp_refinement.h"
 
 namespace tankside::core {
@@ -37,6 +38,41 @@ cv::Rect templateRect(const cv::Size& resampled, double fraction,
   const int left = std::clamp(static_cast<int>(std::lround(x)), 0, resampled.width - width);
   const int top = std::clamp(static_cast<int>(std::lround(y)), 0, resampled.height - height);
   return {left, top, width, height};
+}
+
+// Variance that white noise of unit variance keeps through the refined preparation (the
+// sigma-1 Gaussian, then Table 1), and through Table 1 alone (the smoothed grey image is
+// rounded to whole DN: 1/12 DN^2 of white noise of its own).
+double preparedNoiseGain() {
+  static const double gain = [] {
+    cv::Mat impulse = cv::Mat::zeros(31, 31, CV_32F);
+    impulse.at<float>(15, 15) = 1.0f;
+    cv::Mat smoothed;
+    cv::GaussianBlur(impulse, smoothed, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_CONSTANT);
+    cv::Mat filtered;
+    cv::filter2D(smoothed, filtered, CV_32F, tableOneKernel(), cv::Point(-1, -1), 0.0, cv::BORDER_CONSTANT);
+    return cv::sum(filtered.mul(filtered))[0];
+  }();
+  return gain;
+}
+constexpr double kTableOneNoiseGain = 48.0 * 48.0 + 48.0;
+
+// The correlation a right alignment of the two frames would have, from each one's measured
+// noise against its filtered variance over the compared regions.
+double noiseLimitedScore(const PreparedFrame& previous, const cv::Rect& previous_region, const PreparedFrame& current,
+                         const cv::Rect& current_region) {
+  const auto signalShare = [](const PreparedFrame& frame, const cv::Rect& region) {
+    const cv::Rect inside = region & cv::Rect(0, 0, frame.smoothed.cols, frame.smoothed.rows);
+    if (inside.area() < 16) return 0.0;
+    cv::Scalar mean;
+    cv::Scalar deviation;
+    cv::meanStdDev(frame.smoothed(inside), mean, deviation);
+    const double variance = deviation[0] * deviation[0];
+    if (!(variance > 0.0)) return 0.0;
+    const double noise = frame.noise_dn * frame.noise_dn * preparedNoiseGain() + kTableOneNoiseGain / 12.0;
+    return std::max(0.0, 1.0 - noise / variance);
+  };
+  return std::sqrt(signalShare(previous, previous_region) * signalShare(current, current_region));
 }
 
 ShiftEstimate invalid(ShiftEstimate estimate, std::string reason) {
@@ -128,6 +164,16 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     RigidWarp initial;
     WarpRefinement refinement;
   };
+  // The full pass from `start`, continued from where it stopped while it is still moving.
+  const auto polish = [&](const RigidWarp& start) {
+    WarpRefinement r = refineWarp(previous.smoothed, current.spline, region, start, refine);
+    for (int k = 0; k < options.refine_continuations && !r.converged && r.used_fraction > 0.0; ++k) {
+      const int done = r.iterations;
+      r = refineWarp(previous.smoothed, current.spline, region, r.warp, refine);
+      r.iterations += done;
+    }
+    return r;
+  };
   std::vector<Candidate> candidates;
   for (const CorrelationPeak& peak : peaks.peaks) {
     if (!candidates.empty() && !(peak.score > options.candidate_fraction * best.score)) break;
@@ -138,7 +184,7 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     const WarpRefinement sparse =
         refineWarp(previous.smoothed, current.spline, region, candidate.initial, sparse_pass);
     const RigidWarp start = sparse.converged ? sparse.warp : candidate.initial;
-    candidate.refinement = refineWarp(previous.smoothed, current.spline, region, start, refine);
+    candidate.refinement = polish(start);
     candidates.push_back(candidate);
   }
   if (prior) {
@@ -149,7 +195,7 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     const WarpRefinement sparse =
         refineWarp(previous.smoothed, current.spline, region, candidate.initial, sparse_pass);
     const RigidWarp start = sparse.converged ? sparse.warp : candidate.initial;
-    candidate.refinement = refineWarp(previous.smoothed, current.spline, region, start, refine);
+    candidate.refinement = polish(start);
     candidates.push_back(candidate);
   }
   const auto shiftOf = [&](const Candidate& c) {
@@ -214,11 +260,21 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   // blurred or noisy stretch of floor the true match stays the best one, only lower.
   const bool as_predicted =
       has_prediction && (shift - prediction_px).norm() <= prediction_gate_px;
-  const double min_score = as_predicted ? options.min_score_when_predicted : options.min_score;
+  // What the frames' own noise leaves of a right alignment's correlation: a noisy pair is
+  // judged against that, not against a clean pair's.
+  const cv::Rect current_region(static_cast<int>(std::lround(region.x + shift.x())),
+                                static_cast<int>(std::lround(region.y + shift.y())), region.width, region.height);
+  const double noise_limit =
+      options.noiseSetsThreshold() ? noiseLimitedScore(previous, region, current, current_region) : 1.0;
+  const double from_noise =
+      std::clamp(noise_limit - options.noise_score_margin, std::min(options.min_score_floor, options.min_score),
+                 options.min_score);
+  const double min_score = std::min(as_predicted ? options.min_score_when_predicted : options.min_score, from_noise);
   if (estimate.score < min_score) {
     return invalid(estimate, "weak match: correlation " + formatNumber(estimate.score) + " < " +
                                  formatNumber(min_score) + " after alignment" +
-                                 (as_predicted ? " (as predicted)" : ""));
+                                 (as_predicted ? " (as predicted)" : "") + ", the frames' noise allowing " +
+                                 formatNumber(noise_limit));
   }
   if (estimate.peak_ratio > options.max_peak_ratio) {
     return invalid(estimate, "ambiguous match: second peak " + formatNumber(estimate.peak_ratio) +

@@ -58,6 +58,9 @@ void VoOptions::check() const {
   requireRange(min_texture_dn, 0.0, 255.0, "min_texture_dn");
   requireRange(min_score, -1.0, 1.0, "min_score");
   requireRange(min_score_when_predicted, -1.0, 1.0, "min_score_when_predicted");
+  requireRange(noise_score_margin, 0.0, 1.0, "noise_score_margin");
+  requireRange(min_score_floor, -1.0, 1.0, "min_score_floor");
+  requireRange(refine_continuations, 0, 20, "refine_continuations");
   requireRange(prediction_gate_px, 0.0, 1000.0, "prediction_gate_px");
   requireRange(max_peak_ratio, 0.0, 1.0, "max_peak_ratio");
   requireRange(lobe_radius_px, 1, 64, "lobe_radius_px");

@@ -5,8 +5,26 @@
 
 namespace tankside::core {
 
+namespace {
+
+// Added for robustness on unseen floors (issue 16); kept apart from the ranges above.
+void defineVoRobustnessParameters(ParameterRegistry& r, const VoOptions& d) {
+  r.define(ParameterSpec::real("vo.noise_score_margin", d.noise_score_margin, "", 0.0, 1.0,
+                               "refined: the correlation accepted is the one the two frames' measured noise "
+                               "allows a right alignment, less this margin (between vo.min_score_floor and "
+                               "vo.min_score)"));
+  r.define(ParameterSpec::real("vo.min_score_floor", d.min_score_floor, "", -1.0, 1.0,
+                               "refined: the least correlation accepted however noisy the frames"));
+  r.define(ParameterSpec::integer("vo.refine_continuations", d.refine_continuations, "", 0, 20,
+                                  "refined: an alignment still moving after vo.max_refine_iterations goes on "
+                                  "this many more times"));
+}
+
+}  // namespace
+
 void defineVoParameters(ParameterRegistry& r) {
   const VoOptions d;
+  defineVoRobustnessParameters(r, d);
   r.define(
       ParameterSpec::choice("vo.method", voMethodName(d.method), {"paper", "refined"},
                             "paper: centre template, integer peak at the resampled resolution; "
@@ -84,6 +102,9 @@ VoOptions voOptionsFrom(const ParameterRegistry& r) {
   o.min_rotation_sigma_rad = r.real("vo.min_rotation_sigma_rad");
   o.predict_template = r.flag("vo.predict_template");
   o.max_reference_age = static_cast<int>(r.integer("vo.max_reference_age"));
+  o.noise_score_margin = r.real("vo.noise_score_margin");
+  o.min_score_floor = r.real("vo.min_score_floor");
+  o.refine_continuations = static_cast<int>(r.integer("vo.refine_continuations"));
   o.check();
   return o;
 }

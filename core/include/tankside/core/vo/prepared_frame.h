@@ -16,6 +16,11 @@ struct PreparedFrame {
   cv::Mat resampled;  // CV_32F, `filtered` averaged over resample_factor blocks
   cv::Mat smoothed;   // CV_32F, Table 1 of the smoothed image (refined method only)
   cv::Mat spline;     // CV_32F, cubic B-spline coefficients of `smoothed` (refined method only)
+  // The grey image's own noise (one sigma, DN), measured from the frame alone (refined method
+  // only): the mean absolute response of a 3x3 kernel that cancels locally planar intensity
+  // (Immerkaer's estimator), on every other pixel of every other row. Texture finer than the
+  // kernel counts as noise, so it errs towards more.
+  double noise_dn = 0.0;
   int resample_factor = 1;
 };
 

@@ -41,6 +41,13 @@ struct VoOptions {
   // Refined method only.
   double min_texture_dn = 0.5;  // least RMS / 49 of the resampled filtered template, DN
   double min_score = 0.88;      // least normalised cross-correlation after alignment
+  // ... unless the two frames' own measured noise explains a lower one: a right alignment of
+  // frames with noise variances N1, N2 (after the preparation's filters) and filtered
+  // variances V1, V2 correlates by about sqrt((1 - N1/V1)(1 - N2/V2)); the least correlation
+  // accepted is that less noise_score_margin, between min_score_floor and min_score. 0 margin
+  // and a floor at min_score: the fixed threshold.
+  double noise_score_margin = 0.1;
+  double min_score_floor = 0.5;
   double min_score_when_predicted = 0.6;  // ... for a shift within the gate of the prediction
   double prediction_gate_px = 3.0;        // how far a shift may be from the predicted one
   double max_peak_ratio = 0.8;            // greatest second-peak / peak outside the main lobe
@@ -49,6 +56,9 @@ struct VoOptions {
   double candidate_fraction = 0.6;        // ... those at least this share of the highest
   int refine_stride_px = 3;               // full-resolution template pixels used: every n-th
   int max_refine_iterations = 12;
+  // An alignment still moving after max_refine_iterations (large motion with a turn, where the
+  // first steps go slowly) goes on from where it stopped, at most this many more times.
+  int refine_continuations = 2;
   double min_shift_sigma_px = 0.03;  // floor of the reported shift sigma (model error)
   // Floor of the reported rotation sigma (model error). The alignment's own variance is
   // about half the true per-frame error, and the errors repeat in sign through a slow turn,
@@ -61,6 +71,8 @@ struct VoOptions {
 
   // Throws std::invalid_argument naming the first bad value.
   void check() const;
+  // Whether the frames' noise can move the threshold (else it is min_score, fixed).
+  bool noiseSetsThreshold() const { return noise_score_margin > 0.0 || min_score_floor < min_score; }
 };
 
 const char* voMethodName(VoMethod method);
