@@ -102,7 +102,16 @@ TEST(ShiftEstimator, AgreementWithThePredictedMotionLowersTheCorrelationNeeded) 
   const test::ShiftPair pair = test::simulatorFloorPairs(1, 31, {0.01, 0.2}).front();
   const cv::Mat previous = withNoise(pair.previous, 14.0, 1);
   const cv::Mat current = withNoise(pair.current, 14.0, 2);
-  const VoOptions options;
+  // The fixed threshold: the band between the two thresholds is what this test is about.
+  VoOptions options;
+  options.noise_score_margin = 0.0;
+  options.min_score_floor = options.min_score;
+  // With the frames' measured noise setting the threshold, the noisy pair may be answered on
+  // its own, and then right.
+  const ShiftEstimate noise_judged = match(previous, current, VoOptions{});
+  if (noise_judged.valid) {
+    EXPECT_LT(std::hypot(noise_judged.du_px - pair.du_px, noise_judged.dv_px - pair.dv_px), 0.1);
+  }
   const ShiftEstimate alone = match(previous, current, options);
   ASSERT_FALSE(alone.valid);
   // The band this test is about: below min_score, above min_score_when_predicted.
