@@ -222,9 +222,14 @@ TEST(SyntheticPairSet, TexturedPairsAreAnsweredAndRight) {
               before.answered, pairs.size(), before.wrong, before.largest_error_px);
   std::printf("textured: %d of %zu answered, %d wrong, largest error %.3f px%s\n", o.answered, pairs.size(), o.wrong,
               o.largest_error_px, listed(o.refusals).c_str());
+  // Measured: 11 of 27 before, 19 of 27 now, none wrong, the largest error 0.051 px. The
+  // refusals left: alignments that do not settle (noise 8 DN, the lamp) and blurred JPEG pairs
+  // whose correlation the measured noise does not explain.
   EXPECT_EQ(before.wrong, 0);
   EXPECT_EQ(o.wrong, 0);
-  EXPECT_GE(o.answered, 0);
+  EXPECT_GE(o.answered, 19);
+  EXPECT_GT(o.answered, before.answered + 5);
+  EXPECT_LE(o.largest_error_px, 0.1);
 }
 
 TEST(SyntheticPairSet, BrickPairsWithAPriorAreAnsweredAndRight) {
@@ -237,7 +242,10 @@ TEST(SyntheticPairSet, BrickPairsWithAPriorAreAnsweredAndRight) {
               with_prior.largest_error_px, listed(with_prior.refusals).c_str());
   EXPECT_EQ(alone.wrong, 0);
   EXPECT_EQ(with_prior.wrong, 0);
-  EXPECT_GE(with_prior.answered, 0);
+  // Measured: 10 of 12 with the prior (none alone); the two refused find no alignment within
+  // the gate after a turn of up to 2 degrees.
+  EXPECT_GE(with_prior.answered, 10);
+  EXPECT_LE(with_prior.largest_error_px, 0.1);
 }
 
 TEST(SyntheticPairSet, TexturelessPairsAreRefused) {
