@@ -16,8 +16,12 @@ namespace tankside::core {
 
 namespace {
 
-// Degrees of freedom of the Student-t that each disagreement is scored with.
-constexpr double kStudentDof = 4.0;
+// Each disagreement is scored with a Gaussian whose squared Mahalanobis distance is capped at
+// the 0.999 chi-square quantile (1 and 2 degrees of freedom): a bad match counts as one far
+// sample, not as a reason to widen the odometry. (A Student-t of 4 degrees of freedom, tried
+// first, gave scales 35-50 % off on Gaussian disagreements, either way depending on its scale.)
+constexpr double kCap1 = 10.83;
+constexpr double kCap2 = 13.82;
 // Directions with less than this share of the data's strongest information count as unknown.
 constexpr double kInformationFloor = 1e-9;
 
@@ -135,8 +139,7 @@ void OdometryCalibration::refit() {
       double sum = 0.0;
       for (const HeadingSample& s : heading_) {
         const double v = k2 * s.odometry_variance_rad2 + s.data_variance_rad2;
-        sum += -0.5 * std::log(v) -
-               0.5 * (kStudentDof + 1.0) * std::log1p(s.difference_rad * s.difference_rad / (kStudentDof * v));
+        sum += -0.5 * std::log(v) - 0.5 * std::min(kCap1, s.difference_rad * s.difference_rad / v);
       }
       return sum;
     };
@@ -150,7 +153,7 @@ void OdometryCalibration::refit() {
         const double det = S.determinant();
         if (!(det > 0.0)) continue;
         const double d2 = s.difference_m.dot(S.inverse() * s.difference_m);
-        sum += -0.5 * std::log(det) - 0.5 * (kStudentDof + 2.0) * std::log1p(d2 / kStudentDof);
+        sum += -0.5 * std::log(det) - 0.5 * std::min(kCap2, d2);
       }
       return sum;
     };

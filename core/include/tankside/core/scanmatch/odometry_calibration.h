@@ -8,8 +8,8 @@
 // motion x_d = x + H^-1 L (x - x_odom) (H the scans' information, L the prior's, x the match)
 // with covariance H^-1. Over the last `window` matches, the scale k^2 of the odometry's
 // covariance that makes the disagreements x_d - x_odom most likely, each distributed as
-// N(0, k^2 C_odom + H^-1) (a Student-t of 4 degrees of freedom, so that a bad match does not
-// decide it), is found separately for the heading and for the translation. Because x_d does
+// N(0, k^2 C_odom + H^-1) (each squared distance capped at its 0.999 quantile, so that a bad
+// match does not decide it), is found separately for the heading and for the translation. Because x_d does
 // not depend on the prior, a tighter prior does not make the disagreements smaller and the
 // scale does not run away; a match with directions left to the odometry (pinned to it, not
 // fused) is not counted for the same reason. Until min_samples matches are in, the scale is 1

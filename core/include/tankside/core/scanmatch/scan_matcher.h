@@ -74,9 +74,9 @@ struct ScanMatcherOptions {
   double degenerate_information_ratio = 0.1;
   // The odometry's covariance scaled by what the recent matches measured of it
   // (odometry_calibration.h) before it is a match's prior; off (the default): the model's as
-  // it is. Off because, measured on the CARMEN logs, the tighter prior and gate it gives
-  // refuse good matches on Intel and ACES (EKF ATE 0.51 -> 9.5 m, 3.15 -> 8.2 m) and do not
-  // remove the corridor's heading bias, which is in the scans themselves.
+  // it is. Off because, measured on the CARMEN logs with its first (Student-t) fit, the tighter
+  // prior and gate it gave refused good matches on Intel and ACES (EKF ATE 0.51 -> 9.5 m,
+  // 3.15 -> 8.2 m) and did not remove the corridor's heading bias, which is in the scans.
   bool calibrate_odometry = false;
 
   // Throws std::invalid_argument naming the first bad value.
