@@ -54,6 +54,9 @@ void VoOptions::check() const {
   requireParameterValue(specs, "vo.min_texture_dn", min_texture_dn);
   requireParameterValue(specs, "vo.min_score", min_score);
   requireParameterValue(specs, "vo.min_score_when_predicted", min_score_when_predicted);
+  requireParameterValue(specs, "vo.noise_score_margin", noise_score_margin);
+  requireParameterValue(specs, "vo.min_score_floor", min_score_floor);
+  requireParameterValue(specs, "vo.refine_continuations", refine_continuations);
   requireParameterValue(specs, "vo.prediction_gate_px", prediction_gate_px);
   requireParameterValue(specs, "vo.max_peak_ratio", max_peak_ratio);
   requireParameterValue(specs, "vo.lobe_radius_px", lobe_radius_px);
