@@ -141,6 +141,7 @@ TEST_F(StationTest, ACancelledPreRunKeepsWhatItRanAndASeekPastItCarriesItOn) {
   auto* cancel = window.timeline()->findChild<QPushButton*>("timeline_run_cancel");
   ASSERT_NE(cancel, nullptr);
   ASSERT_TRUE(cancel->isVisible());
+  window.grab().save(QStringLiteral(TANKSIDE_BINARY_DIR "/gui_test_prerun.png"));
   QTest::mouseClick(cancel, Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return !station.worker()->runProgress().running; }, 10000));
   const std::size_t kept = station.history().size();
@@ -154,6 +155,7 @@ TEST_F(StationTest, ACancelledPreRunKeepsWhatItRanAndASeekPastItCarriesItOn) {
   auto* run_on = window.timeline()->findChild<QPushButton*>("timeline_run_on");
   ASSERT_NE(run_on, nullptr);
   EXPECT_TRUE(run_on->isVisible());
+  window.grab().save(QStringLiteral(TANKSIDE_BINARY_DIR "/gui_test_cancelled.png"));
 
   station.seek(core::Stamp::fromSeconds(0.2));
   station.tickNow();

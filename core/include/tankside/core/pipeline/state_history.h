@@ -6,9 +6,11 @@
 // needs no checkpoint; a state whose pictures were let go keeps their capture stamps, and a
 // mission log gives them back (picture_recall.h).
 //
-// What a state costs (measured by bench_state_history): about 5 kB without its pictures (the
-// rangefinder's segments, the scan, the landmarks, the notes), plus the particle cloud with
-// FastSLAM; a forward picture 0.9 MB, a downward one 0.3 MB.
+// What a state costs (bench_state_history, a simulated minute): about 4 kB without its
+// pictures with EKF SLAM (the rangefinder's segments, the scan, the landmarks, the notes),
+// about 36 kB with FastSLAM's 1000 particles; each 640x480 picture 0.9 MB. At 30 states a
+// second that is 7.3 MB (EKF) or 65 MB (FastSLAM) per minute of log, besides the pictures of
+// the window (30 MB for 0.5 s of both cameras).
 //
 // Bounded: pictures are kept only for the newest picture_window_s of log time (older states
 // keep their overlay, estimate and counters, not the camera images); past max_bytes, older
