@@ -56,6 +56,16 @@ add_library(tankside_core
   src/pipeline/perception_stage.cpp
   src/pipeline/pipeline_worker.cpp
   src/pipeline/sensor_pipeline.cpp
+  src/review/bookmark_file.cpp
+  src/review/mission_report.cpp
+  src/review/plot_csv.cpp
+  src/review/review_recorder.cpp
+  src/review/review_run.cpp
+  src/review/review_series.cpp
+  src/review/svg_map.cpp
+  src/review/svg_plot.cpp
+  src/review/svg_text.cpp
+  src/review/trajectory_csv.cpp
   src/log/mission_reader.cpp
   src/log/mission_recorder.cpp
   src/log/proto_schema.cpp
@@ -105,7 +115,7 @@ target_include_directories(tankside_core PUBLIC
   ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(tankside_core
   PUBLIC Eigen3::Eigen opencv_core Threads::Threads tankside::proto
-  PRIVATE tankside_warnings yaml-cpp opencv_imgproc opencv_imgcodecs PkgConfig::ZSTD PkgConfig::LZ4)
+  PRIVATE tankside_warnings yaml-cpp nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs PkgConfig::ZSTD PkgConfig::LZ4)
 
 # tankside-cli: the headless command line; links neither Qt nor VTK.
 add_library(tankside_cli_app STATIC
@@ -117,6 +127,7 @@ add_library(tankside_cli_app STATIC
   cli/info_command.cpp
   cli/export_command.cpp
   cli/recover_command.cpp
+  cli/report_command.cpp
   cli/slam_command.cpp
   cli/slam_input.cpp
   cli/laser_command.cpp

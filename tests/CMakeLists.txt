@@ -145,3 +145,15 @@ endif()
 if(TANKSIDE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+tankside_add_test(core_review_test
+  SOURCES core/review/review_series_test.cpp core/review/review_output_test.cpp
+          core/review/bookmark_file_test.cpp core/review/mission_report_test.cpp
+          core/review/review_recorder_test.cpp
+  LIBS tankside::core LABELS core)
+target_include_directories(core_review_test PRIVATE support)
+
+tankside_add_test(cli_report_test
+  SOURCES cli/report_cli_test.cpp
+  LIBS tankside::core tankside_cli_app nlohmann_json::nlohmann_json LABELS cli)
+target_include_directories(cli_report_test PRIVATE support)

@@ -1,0 +1,65 @@
+#include "tankside/core/review/review_recorder.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace tankside::core {
+namespace {
+
+Snapshot state(double t_s, double x) {
+  Snapshot s;
+  s.stamp = Stamp::fromSeconds(t_s);
+  s.filter = "ekf";
+  s.world_from_body = Pose2(x, 0.0, 0.0);
+  s.pose_covariance = Eigen::Matrix3d::Identity() * 0.01;
+  s.truth = Pose2(x + 0.1, 0.0, 0.0);
+  s.dead_reckoning = Pose2(x - 0.2, 0.0, 0.0);
+  return s;
+}
+
+TEST(ReviewRecorder, StatesBecomeTracksTruthAndSamples) {
+  ReviewRecorder recorder;
+  LaserScan laser;
+  laser.segments.resize(2);
+  laser.segments[0].validity = SegmentValidity::kValid;
+  laser.segments[0].range_m = 1.25;
+  VoFrameResult vo;
+  vo.has_reference = true;
+  vo.header.capture = Stamp::fromSeconds(0.9);
+  vo.shift.score = 0.87;
+  vo.shift.valid = true;
+
+  recorder.record(state(1.0, 0.0), &laser, &vo);
+  recorder.record(state(1.0, 5.0));      // the same state again: nothing added
+  recorder.record(state(2.0, 1.0), nullptr, &vo);  // the same VO match again: no sample
+  recorder.record(state(3.0, 2.0));
+
+  const ReviewData& data = recorder.data();
+  ASSERT_EQ(data.tracks.size(), 2u);
+  ASSERT_NE(recorder.estimateTrack(), nullptr);
+  EXPECT_EQ(recorder.estimateTrack()->filter, "ekf");
+  ASSERT_EQ(recorder.estimateTrack()->rows.size(), 3u);
+  EXPECT_DOUBLE_EQ(recorder.estimateTrack()->rows[2].world_from_body.x(), 2.0);
+  EXPECT_DOUBLE_EQ(recorder.deadReckoningTrack()->rows[1].world_from_body.x(), 0.8);
+  ASSERT_EQ(data.truth.size(), 3u);
+  EXPECT_DOUBLE_EQ(data.truth[1].t_s, 2.0);
+  ASSERT_EQ(data.laser.size(), 1u);
+  EXPECT_DOUBLE_EQ(data.laser[0].range_m[0], 1.25);
+  EXPECT_TRUE(std::isnan(data.laser[0].range_m[1]));
+  ASSERT_EQ(data.vo.size(), 1u);
+  EXPECT_DOUBLE_EQ(data.vo[0].t_s, 0.9);
+
+  // The error plot from these states: 0.1 m for the estimate, 0.3 m for dead reckoning.
+  const Plot position = positionErrorPlot(data);
+  ASSERT_EQ(position.series.size(), 4u);
+  EXPECT_NEAR(position.series[0].value[1], 0.1, 1e-12);
+  EXPECT_NEAR(position.series[2].value[1], 0.3, 1e-12);
+
+  recorder.clear();
+  EXPECT_TRUE(recorder.data().tracks.empty());
+  EXPECT_EQ(recorder.estimateTrack(), nullptr);
+}
+
+}  // namespace
+}  // namespace tankside::core
