@@ -70,6 +70,10 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   const cv::Mat templ = previous.resampled(rect);
 
   ShiftEstimate estimate;
+  estimate.template_left_px = static_cast<double>(rect.x * factor);
+  estimate.template_top_px = static_cast<double>(rect.y * factor);
+  estimate.template_width_px = static_cast<double>(rect.width * factor);
+  estimate.template_height_px = static_cast<double>(rect.height * factor);
   cv::Scalar mean;
   cv::Scalar deviation;
   cv::meanStdDev(templ, mean, deviation);

@@ -27,6 +27,12 @@ struct ShiftEstimate {
   double peak_ratio = 0.0;  // second peak / peak outside the main lobe; near 1: ambiguous
   double sharpness = 0.0;   // peak minus its neighbours' mean, resampled pixels
   double texture_dn = 0.0;  // RMS of the resampled template / 49: how much there was to track
+  // Where the template was taken in the previous frame, in full-resolution pixels (top-left
+  // corner and size); the match puts it at (left + du, top + dv) in the current frame.
+  double template_left_px = 0.0;
+  double template_top_px = 0.0;
+  double template_width_px = 0.0;
+  double template_height_px = 0.0;
   bool valid = false;
   std::string reason;                                        // why not valid; empty when valid
   Eigen::Matrix2d covariance_px2 = Eigen::Matrix2d::Zero();  // of (du, dv)
