@@ -29,6 +29,7 @@ int runEvalCommand(const std::vector<std::string>& args, std::ostream& out, std:
 int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runVoCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runVoScaleCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runReportCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 // Every subcommand, in the order `tankside-cli --help` lists them.
