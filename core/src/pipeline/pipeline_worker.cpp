@@ -19,6 +19,7 @@ PipelineWorker::~PipelineWorker() { stop(); }
 SensorPipelineOptions PipelineWorker::optionsNow() const {
   SensorPipelineOptions options = sensorPipelineOptionsFrom(registry_);
   options.perception.forward_camera = forward_camera_;
+  options.dead_reckoning_beside = true;  // the station draws it beside the estimate
   return options;
 }
 
@@ -87,9 +88,11 @@ void PipelineWorker::publish(const SensorPipeline& pipeline) {
   if (pipeline.perception().lastLaserScan()) {
     laser = std::make_shared<const LaserScan>(*pipeline.perception().lastLaserScan());
   }
+  auto vo = std::make_shared<const VoFrameResult>(pipeline.perception().visualOdometry().lastResult());
   const std::lock_guard lock(mutex_);
   output_.snapshot = std::move(snapshot);
   output_.laser = std::move(laser);
+  output_.vo = std::move(vo);
 }
 
 void PipelineWorker::run() {

@@ -16,12 +16,21 @@ SensorPipelineOptions sensorPipelineOptionsFrom(const ParameterRegistry& registr
 }
 
 SensorPipeline::SensorPipeline(const SensorPipelineOptions& options, const Pose2& initial_pose)
-    : perception_(options.perception), runner_(options.slam, initial_pose, options.known_ids) {}
+    : perception_(options.perception), runner_(options.slam, initial_pose, options.known_ids) {
+  if (options.dead_reckoning_beside) {
+    SlamRunOptions dead_reckoning = options.slam;
+    dead_reckoning.filter = "deadreckon";
+    dead_reckoning_.emplace(dead_reckoning, initial_pose, options.known_ids);
+  }
+}
 
 void SensorPipeline::process(const SensorEvent& event) {
   last_stamp_ = headerOf(event).capture;
   ++steps_;
-  if (auto derived = perception_.process(event)) runner_.process(*derived);
+  if (auto derived = perception_.process(event)) {
+    runner_.process(*derived);
+    if (dead_reckoning_) dead_reckoning_->process(*derived);
+  }
 }
 
 SnapshotPtr SensorPipeline::snapshot() const {
@@ -32,6 +41,12 @@ SnapshotPtr SensorPipeline::snapshot() const {
   snapshot->filter = runner_.filter().name();
   snapshot->scan = perception_.lastScan();
   if (!runner_.truth().empty()) snapshot->truth = runner_.truth().back().world_from_body;
+  if (dead_reckoning_) {
+    Snapshot dead_reckoning;
+    dead_reckoning_->filter().fillSnapshot(dead_reckoning);
+    snapshot->dead_reckoning = dead_reckoning.world_from_body;
+    snapshot->dead_reckoning_covariance = dead_reckoning.pose_covariance;
+  }
   PipelineDiagnostics& d = snapshot->diagnostics;
   d.laser_ms = perception_.lastLaserMs();
   d.valid_segments = perception_.lastLaserScan() ? static_cast<int>(perception_.lastLaserScan()->validCount()) : 0;

@@ -73,6 +73,10 @@ struct Snapshot {
   std::vector<CornerFeature> corners;
   std::optional<Pose2> truth;  // for display only, when the source has it
   PipelineDiagnostics diagnostics;
+  // Dead reckoning (visual odometry + compass, no map) run beside the filter on the same
+  // events, for comparison; empty where it is not run.
+  std::optional<Pose2> dead_reckoning;
+  Eigen::Matrix3d dead_reckoning_covariance = Eigen::Matrix3d::Zero();
 };
 
 using SnapshotPtr = std::shared_ptr<const Snapshot>;

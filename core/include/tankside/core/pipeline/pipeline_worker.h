@@ -27,6 +27,7 @@ namespace tankside::core {
 struct PipelineOutput {
   SnapshotPtr snapshot;                       // null before the first publication
   std::shared_ptr<const LaserScan> laser;     // the last forward frame's segments
+  std::shared_ptr<const VoFrameResult> vo;    // the last downward frame's match
   std::uint64_t dropped_frames = 0;           // frames replaced while waiting
   std::uint64_t restarts = 0;
   std::string error;                          // why the worker stopped, if it did

@@ -5,6 +5,7 @@
 // Snapshot of the result on request.
 
 #include <cstdint>
+#include <optional>
 
 #include "tankside/core/model/sensor_event.h"
 #include "tankside/core/model/snapshot.h"
@@ -19,6 +20,9 @@ struct SensorPipelineOptions {
   PerceptionOptions perception;
   SlamRunOptions slam;
   bool known_ids = false;  // sightings' ids are the correspondences
+  // Also run dead reckoning (slam.* with filter deadreckon) on the same derived events, for
+  // the station's comparison track and plots; the filter's numbers do not change.
+  bool dead_reckoning_beside = false;
 };
 
 // Every part from the registry (`slam.*`, `laser.*`, `vo.*`, ...); the forward camera is the
@@ -38,11 +42,14 @@ class SensorPipeline {
   SnapshotPtr snapshot() const;
 
   const SlamRunner& runner() const { return runner_; }
+  // The dead reckoning beside the filter; null unless options.dead_reckoning_beside.
+  const SlamRunner* deadReckoning() const { return dead_reckoning_ ? &*dead_reckoning_ : nullptr; }
   const PerceptionStage& perception() const { return perception_; }
 
  private:
   PerceptionStage perception_;
   SlamRunner runner_;
+  std::optional<SlamRunner> dead_reckoning_;
   Stamp last_stamp_;
   std::uint64_t steps_ = 0;
 };
