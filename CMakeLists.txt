@@ -70,7 +70,8 @@ if(TANKSIDE_BUILD_GUI)
   find_package(Qt5 5.15 REQUIRED COMPONENTS Core Gui Widgets Test)
   find_package(VTK 9.1 REQUIRED COMPONENTS
     CommonCore CommonDataModel FiltersSources RenderingCore RenderingOpenGL2
-    RenderingAnnotation RenderingFreeType InteractionStyle GUISupportQt)
+    RenderingAnnotation RenderingFreeType InteractionStyle GUISupportQt
+    ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2)
   add_subdirectory(gui)
 endif()
 

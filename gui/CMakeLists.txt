@@ -16,7 +16,15 @@ add_library(tankside_gui STATIC
   src/map_view.h
   src/parameter_panel.cpp
   src/parameter_panel.h
+  src/plot_panel.cpp
+  src/plot_panel.h
+  src/plot_view.cpp
+  src/plot_view.h
+  src/review_controller.cpp
+  src/review_controller.h
   src/station_parameters.cpp
+  src/vo_overlay.cpp
+  src/vtk_image_capture.cpp
 )
 add_library(tankside::gui ALIAS tankside_gui)
 target_include_directories(tankside_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -1,5 +1,8 @@
 #include "camera_view.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <QPainter>
 
 namespace tankside::gui {
@@ -26,21 +29,42 @@ void CameraView::setOverlay(std::vector<OverlayMark> marks) {
   update();
 }
 
+void CameraView::setOverlayRects(std::vector<OverlayRect> rects, QString caption) {
+  overlay_rects_ = std::move(rects);
+  overlay_caption_ = std::move(caption);
+  update();
+}
+
+QImage CameraView::renderImage(int width_px) const {
+  const QSize source = image_.isNull() ? size() : image_.size();
+  const int height_px = std::max(1, static_cast<int>(std::lround(static_cast<double>(width_px) * source.height() /
+                                                                 std::max(1, source.width()))));
+  QImage out(std::max(1, width_px), height_px, QImage::Format_RGB32);
+  QPainter p(&out);
+  draw(p, out.size());
+  return out;
+}
+
 bool CameraView::isStale() const {
   return image_.isNull() || !received_.isValid() || received_.elapsed() > stale_after_ms_;
 }
 
 void CameraView::paintEvent(QPaintEvent*) {
   QPainter p(this);
-  p.fillRect(rect(), QColor(18, 20, 24));
+  draw(p, size());
+}
+
+void CameraView::draw(QPainter& p, const QSize& canvas) const {
+  const QRect area(QPoint(0, 0), canvas);
+  p.fillRect(area, QColor(18, 20, 24));
   p.setRenderHint(QPainter::SmoothPixmapTransform);
   if (image_.isNull()) {
     p.setPen(QColor(150, 155, 165));
-    p.drawText(rect(), Qt::AlignCenter, title_ + "\nno signal");
+    p.drawText(area, Qt::AlignCenter, title_ + "\nno signal");
     return;
   }
-  const QSize fitted = image_.size().scaled(size(), Qt::KeepAspectRatio);
-  const QRect target(QPoint((width() - fitted.width()) / 2, (height() - fitted.height()) / 2),
+  const QSize fitted = image_.size().scaled(canvas, Qt::KeepAspectRatio);
+  const QRect target(QPoint((canvas.width() - fitted.width()) / 2, (canvas.height() - fitted.height()) / 2),
                      fitted);
   p.drawImage(target, image_);
   if (!overlay_.empty()) {
@@ -52,6 +76,23 @@ void CameraView::paintEvent(QPaintEvent*) {
       const double x = target.left() + (m.image_px.x() + 0.5) * sx;
       const double y = target.top() + (m.image_px.y() + 0.5) * sy;
       p.drawLine(QPointF(x - m.half_width_px * sx, y), QPointF(x + m.half_width_px * sx, y));
+    }
+  }
+  if (!overlay_rects_.empty() || !overlay_caption_.isEmpty()) {
+    const double sx = static_cast<double>(target.width()) / image_.width();
+    const double sy = static_cast<double>(target.height()) / image_.height();
+    p.setRenderHint(QPainter::Antialiasing);
+    for (const OverlayRect& r : overlay_rects_) {
+      p.setPen(QPen(r.colour, 2, r.dashed ? Qt::DashLine : Qt::SolidLine));
+      p.setBrush(Qt::NoBrush);
+      const QRectF drawn(target.left() + r.image_px.left() * sx, target.top() + r.image_px.top() * sy,
+                         r.image_px.width() * sx, r.image_px.height() * sy);
+      p.drawRect(drawn);
+      if (!r.label.isEmpty()) p.drawText(drawn.topLeft() + QPointF(3, 13), r.label);
+    }
+    if (!overlay_caption_.isEmpty()) {
+      p.setPen(QColor(240, 240, 160));
+      p.drawText(target.adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignBottom, overlay_caption_);
     }
   }
   const bool stale = isStale();

@@ -9,6 +9,7 @@
 #include <QElapsedTimer>
 #include <QImage>
 #include <QPointF>
+#include <QRectF>
 #include <QString>
 #include <QWidget>
 
@@ -24,6 +25,15 @@ struct OverlayMark {
   QColor colour;
 };
 
+// A rectangle over the picture, in the picture's own pixels (the visual odometry's template
+// where it was taken and where it was found), with an optional label at its top-left corner.
+struct OverlayRect {
+  QRectF image_px;
+  QColor colour;
+  bool dashed = false;
+  QString label;
+};
+
 class CameraView : public QWidget {
   Q_OBJECT
 
@@ -35,6 +45,13 @@ class CameraView : public QWidget {
   // Marks over the current picture, until replaced; an empty list removes them.
   void setOverlay(std::vector<OverlayMark> marks);
   std::size_t overlayCount() const { return overlay_.size(); }
+  // Rectangles and a caption line (bottom left) over the current picture, until replaced.
+  void setOverlayRects(std::vector<OverlayRect> rects, QString caption = {});
+  const std::vector<OverlayRect>& overlayRects() const { return overlay_rects_; }
+  const QString& overlayCaption() const { return overlay_caption_; }
+  // The picture with its overlays as the view draws them, `width_px` wide (the height keeps
+  // the picture's aspect ratio): the picture's own pixels resampled, not a screen grab.
+  QImage renderImage(int width_px) const;
   bool hasFrame() const { return !image_.isNull(); }
   // A frame is stale when none newer arrived within this many milliseconds.
   void setStaleAfterMs(int ms) { stale_after_ms_ = ms; }
@@ -46,12 +63,17 @@ class CameraView : public QWidget {
   void paintEvent(QPaintEvent* event) override;
 
  private:
+  // Draws into `p` over a canvas of `canvas` size: the picture fitted, its overlays, caption.
+  void draw(QPainter& p, const QSize& canvas) const;
+
   QString title_;
   QImage image_;
   core::Stamp capture_;
   QElapsedTimer received_;
   int stale_after_ms_ = 1000;
   std::vector<OverlayMark> overlay_;
+  std::vector<OverlayRect> overlay_rects_;
+  QString overlay_caption_;
 };
 
 }  // namespace tankside::gui

@@ -4,12 +4,18 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QFileDialog>
+#include <QInputDialog>
 #include <QLabel>
+#include <QLineEdit>
+#include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTimer>
+
+#include <stdexcept>
 
 #include "camera_view.h"
 #include "image_conversion.h"
@@ -17,6 +23,9 @@
 #include "log_panel.h"
 #include "map_view.h"
 #include "parameter_panel.h"
+#include "plot_panel.h"
+#include "plot_view.h"
+#include "review_controller.h"
 #include "station_parameters.h"
 #include "tankside/core/pipeline/pipeline_worker.h"
 #include "tankside/core/sim/trial_player.h"
@@ -30,7 +39,7 @@ constexpr const char* kGeometryKey = "main_window/geometry";
 constexpr const char* kStateKey = "main_window/state";
 // Bumped whenever the set of docks changes, so an old saved state is not applied to a new
 // layout.
-constexpr int kLayoutVersion = 1;
+constexpr int kLayoutVersion = 2;
 
 QDockWidget* makeDock(QMainWindow* window, const QString& title, const QString& object_name,
                       QWidget* content) {
@@ -64,6 +73,7 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
   createMenus();
   createStatusBar();
   applyDisplayParameters();
+  review_->refreshPlots();  // the plot tabs exist (and say why they are empty) from the start
 
   std::weak_ptr<GuiThreadRelay> relay = relay_;
   listener_ = registry_.addListener([this, relay](const std::string& name,
@@ -111,6 +121,7 @@ void MainWindow::startDemo(std::unique_ptr<core::TrialPlayer> player) {
   }
   drawn_snapshot_.reset();
   drawn_laser_.reset();
+  drawn_vo_.reset();
   pipeline_restarts_seen_ = 0;
   pipeline_error_shown_ = false;
   map_->clearEstimate();
@@ -118,6 +129,9 @@ void MainWindow::startDemo(std::unique_ptr<core::TrialPlayer> player) {
   polygons.insert(polygons.end(), scenario.pillars_m.begin(), scenario.pillars_m.end());
   map_->setTank(polygons);
   map_->clearTrack();
+  review_->reset();
+  review_->setSource("simulated trial '" + scenario.name + "'");
+  review_->setOutline(polygons);
   demo_lap_ = 0;
   demo_error_shown_ = false;
   if (demo_timer_ == nullptr) {
@@ -145,6 +159,7 @@ void MainWindow::pollDemo() {
     demo_lap_ = view.lap;
     map_->clearTrack();
     map_->clearEstimate();
+    review_->reset();
     logger_.info("sim", "trial finished; starting lap " + std::to_string(view.lap + 1));
   }
   if (view.forward) forward_camera_->setFrame(toQImage(view.forward->image_bgr), view.forward->header.capture);
@@ -172,10 +187,16 @@ void MainWindow::drawPipeline() {
   if (out.restarts != pipeline_restarts_seen_) {
     pipeline_restarts_seen_ = out.restarts;
     map_->clearEstimate();
+    review_->reset();
   }
   if (out.snapshot && out.snapshot != drawn_snapshot_) {
     drawn_snapshot_ = out.snapshot;
     map_->setEstimate(*out.snapshot);
+    const core::LaserScan* new_laser = out.laser != drawn_laser_ ? out.laser.get() : nullptr;
+    const core::VoFrameResult* new_vo = out.vo != drawn_vo_ ? out.vo.get() : nullptr;
+    drawn_vo_ = out.vo;
+    review_->showState(out.snapshot, new_laser, new_vo);
+    review_->setCursorTime(out.snapshot->stamp.seconds());
   }
   if (out.laser && out.laser != drawn_laser_) {
     drawn_laser_ = out.laser;
@@ -201,18 +222,24 @@ void MainWindow::createDocks() {
   downward_camera_ = new CameraView(tr("Downward camera"), this);
   parameters_ = new ParameterPanel(registry_, this);
   log_ = new LogPanel(logger_, this);
+  plots_ = new PlotPanel(this);
+  plots_->setObjectName("plot_panel");
+  review_ = new ReviewController(registry_, map_, plots_, downward_camera_, this);
 
   auto* forward = makeDock(this, tr("Forward camera"), "dock_forward_camera", forward_camera_);
   auto* downward = makeDock(this, tr("Downward camera"), "dock_downward_camera", downward_camera_);
   auto* params = makeDock(this, tr("Parameters"), "dock_parameters", parameters_);
   auto* log = makeDock(this, tr("Log"), "dock_log", log_);
+  auto* plots = makeDock(this, tr("Plots"), "dock_plots", plots_);
 
   addDockWidget(Qt::LeftDockWidgetArea, forward);
   addDockWidget(Qt::LeftDockWidgetArea, downward);
   addDockWidget(Qt::RightDockWidgetArea, params);
+  addDockWidget(Qt::BottomDockWidgetArea, plots);
   addDockWidget(Qt::BottomDockWidgetArea, log);
   resizeDocks({forward, params}, {440, 360}, Qt::Horizontal);
-  resizeDocks({log}, {160}, Qt::Vertical);
+  resizeDocks({plots, log}, {560, 240}, Qt::Horizontal);
+  resizeDocks({plots}, {260}, Qt::Vertical);
 
   connect(parameters_, &ParameterPanel::parameterRefused, this, [this](const QString& reason) {
     logger_.warning("params", reason.toStdString());
@@ -227,6 +254,8 @@ void MainWindow::createDocks() {
 
 void MainWindow::createMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
+  createReviewMenus(file);
+  file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
 
@@ -246,6 +275,80 @@ void MainWindow::createMenus() {
                           "odometry and compass, with EKF SLAM and FastSLAM.</p>")
                            .arg(QLatin1String(core::kVersion)));
   });
+}
+
+void MainWindow::createReviewMenus(QMenu* file) {
+  QMenu* exports = file->addMenu(tr("&Export"));
+  exports->addAction(tr("&Trajectory CSV..."), this, [this] {
+    runExport(tr("trajectory"), tr("CSV (*.csv)"), [this](const std::string& p) { review_->exportTrajectoryCsv(p); });
+  });
+  exports->addAction(tr("&Map CSV..."), this, [this] {
+    runExport(tr("map"), tr("CSV (*.csv)"), [this](const std::string& p) { review_->exportMapCsv(p); });
+  });
+  exports->addAction(tr("&Plot data CSV (visible range)..."), this, [this] {
+    runExport(tr("plot data"), tr("CSV (*.csv)"), [this](const std::string& p) { review_->exportPlotCsv(p); });
+  });
+  exports->addAction(tr("View as &PNG..."), this, [this] {
+    QStringList views = {"map", "forward", "downward"};
+    for (const char* key : {"position_error", "heading_error", "nees", "laser_range", "vo_score"}) views << key;
+    bool ok = false;
+    const QString view = QInputDialog::getItem(this, tr("Export view"), tr("View:"), views, 0, false, &ok);
+    if (!ok) return;
+    const int width = QInputDialog::getInt(this, tr("Export view"), tr("Width in pixels:"), 1920, 64, 16384, 1, &ok);
+    if (!ok) return;
+    runExport(tr("view"), tr("PNG image (*.png)"),
+              [this, view, width](const std::string& p) { exportViewPng(view, width, QString::fromStdString(p)); });
+  });
+  QAction* report = exports->addAction(tr("Mission &report (HTML)..."), this, [this] {
+    runExport(tr("report"), tr("HTML (*.html)"), [this](const std::string& p) { review_->exportReport(p); });
+  });
+  report->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+R")));
+
+  QMenu* review = menuBar()->addMenu(tr("&Review"));
+  QAction* bookmark = review->addAction(tr("Add &bookmark..."), this, [this] {
+    const double t_s = review_->lastState() ? review_->lastState()->stamp.seconds() : 0.0;
+    bool ok = false;
+    const QString label = QInputDialog::getText(this, tr("Bookmark"), tr("Label at t = %1 s:").arg(t_s, 0, 'f', 2),
+                                                QLineEdit::Normal, QString(), &ok);
+    if (!ok) return;
+    const QString note = QInputDialog::getMultiLineText(this, tr("Bookmark"), tr("Note (optional):"), QString(), &ok);
+    try {
+      review_->addBookmark({t_s, label.toStdString(), ok ? note.toStdString() : std::string()});
+      logger_.info("review", "bookmark '" + label.toStdString() + "' at " + std::to_string(t_s) + " s" +
+                                 (review_->bookmarkPath().empty() ? " (no log open: kept until the station closes)"
+                                                                  : " saved to " + review_->bookmarkPath()));
+    } catch (const std::exception& e) {
+      logger_.error("review", std::string("bookmark kept but not saved: ") + e.what());
+    }
+  });
+  bookmark->setShortcut(QKeySequence(QStringLiteral("Ctrl+B")));
+}
+
+void MainWindow::runExport(const QString& what, const QString& filter,
+                           const std::function<void(const std::string&)>& write) {
+  const QString path = QFileDialog::getSaveFileName(this, tr("Export %1").arg(what), QString(), filter);
+  if (path.isEmpty()) return;
+  try {
+    write(path.toStdString());
+    logger_.info("export", what.toStdString() + " written to " + path.toStdString());
+  } catch (const std::exception& e) {
+    logger_.error("export", what.toStdString() + " not written: " + e.what());
+    QMessageBox::warning(this, tr("Export %1").arg(what), QString::fromStdString(e.what()));
+  }
+}
+
+QImage MainWindow::renderView(const QString& view, int width_px) {
+  if (view == "map") return map_->renderImage(width_px);
+  if (view == "forward") return forward_camera_->renderImage(width_px);
+  if (view == "downward") return downward_camera_->renderImage(width_px);
+  if (PlotView* plot = plots_->view(view.toStdString())) return plot->renderImage(width_px);
+  return {};
+}
+
+void MainWindow::exportViewPng(const QString& view, int width_px, const QString& path) {
+  const QImage image = renderView(view, width_px);
+  if (image.isNull()) throw std::runtime_error("no view named '" + view.toStdString() + "'");
+  if (!image.save(path, "PNG")) throw std::runtime_error("cannot write " + path.toStdString());
 }
 
 void MainWindow::createStatusBar() {

@@ -3,9 +3,11 @@
 // in docks that the user arranges. The arrangement and window geometry persist across runs;
 // View > Reset layout brings back the original one.
 
+#include <functional>
 #include <memory>
 
 #include <QByteArray>
+#include <QImage>
 #include <QMainWindow>
 #include <QString>
 
@@ -14,8 +16,10 @@
 #include "tankside/core/logging/logger.h"
 #include "tankside/core/model/snapshot.h"
 #include "tankside/core/params/parameter_registry.h"
+#include "tankside/core/vo/visual_odometry_stage.h"
 
 class QLabel;
+class QMenu;
 class QSettings;
 class QTimer;
 
@@ -31,6 +35,8 @@ class GuiThreadRelay;
 class LogPanel;
 class MapView;
 class ParameterPanel;
+class PlotPanel;
+class ReviewController;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -46,6 +52,14 @@ class MainWindow : public QMainWindow {
   LogPanel* logPanel() const { return log_; }
   CameraView* forwardCamera() const { return forward_camera_; }
   CameraView* downwardCamera() const { return downward_camera_; }
+  PlotPanel* plotPanel() const { return plots_; }
+  ReviewController* review() const { return review_; }
+
+  // One view ("map", "forward", "downward", or a plot's key such as "position_error") as an
+  // image `width_px` wide at that resolution; a null image for an unknown name.
+  QImage renderView(const QString& view, int width_px);
+  // Throws std::runtime_error naming the path or the view when it cannot be written.
+  void exportViewPng(const QString& view, int width_px, const QString& path);
 
   void resetLayout();
   void saveLayout();
@@ -69,6 +83,9 @@ class MainWindow : public QMainWindow {
   void pollDemo();
   void drawPipeline();
   void stopDemo();
+  // File > Export and Review > Add bookmark: ask for a file (or a label), report failures.
+  void createReviewMenus(QMenu* file);
+  void runExport(const QString& what, const QString& filter, const std::function<void(const std::string&)>& write);
 
   core::ParameterRegistry& registry_;
   core::Logger& logger_;
@@ -80,6 +97,7 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<core::PipelineWorker> pipeline_;
   core::SnapshotPtr drawn_snapshot_;
   std::shared_ptr<const core::LaserScan> drawn_laser_;
+  std::shared_ptr<const core::VoFrameResult> drawn_vo_;
   std::uint64_t pipeline_restarts_seen_ = 0;
   bool pipeline_error_shown_ = false;
   core::CameraModel forward_camera_model_;
@@ -92,6 +110,8 @@ class MainWindow : public QMainWindow {
   LogPanel* log_ = nullptr;
   CameraView* forward_camera_ = nullptr;
   CameraView* downward_camera_ = nullptr;
+  PlotPanel* plots_ = nullptr;
+  ReviewController* review_ = nullptr;
   QLabel* source_label_ = nullptr;
   QLabel* revision_label_ = nullptr;
   QLabel* problem_label_ = nullptr;

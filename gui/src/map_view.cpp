@@ -1,5 +1,7 @@
 #include "map_view.h"
 
+#include "vtk_image_capture.h"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -17,6 +19,7 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkInteractorStyleRubberBand2D.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -27,6 +30,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
 
 namespace tankside::gui {
 
@@ -46,6 +50,10 @@ constexpr double kEstimate[3] = {0.95, 0.35, 0.85};
 constexpr double kLandmark[3] = {1.00, 0.90, 0.30};
 constexpr double kTentative[3] = {0.55, 0.50, 0.30};
 constexpr double kParticle[3] = {0.60, 0.75, 1.00};
+constexpr double kScan[3] = {0.35, 0.95, 0.55};
+constexpr double kScanLine[3] = {0.20, 0.80, 0.95};
+constexpr double kCorner[3] = {1.00, 0.45, 0.20};
+constexpr double kAssociation[3] = {1.00, 1.00, 1.00};
 constexpr int kEllipseSegments = 40;
 constexpr std::size_t kMaxParticlesDrawn = 2000;
 
@@ -122,8 +130,64 @@ class MapView::Internals {
   std::vector<Eigen::Vector2d> estimate_points;
   std::size_t landmark_count = 0;
   std::size_t particle_count = 0;
+  double effective_sample_size = 0.0;
+  vtkNew<vtkTextActor> particle_caption;
+  // Review layers.
+  std::vector<vtkSmartPointer<vtkActor>> reference_tracks;
+  vtkSmartPointer<vtkActor> scan_points = makeLineActor(kScan, 1.0f);
+  vtkSmartPointer<vtkActor> scan_lines = makeLineActor(kScanLine, 2.5f);
+  vtkSmartPointer<vtkActor> corners = makeLineActor(kCorner, 2.5f);
+  vtkSmartPointer<vtkActor> associations = makeLineActor(kAssociation, 1.0f);
+  std::size_t scan_point_count = 0;
+  std::size_t scan_line_count = 0;
+  std::size_t corner_count = 0;
+  std::size_t association_count = 0;
   std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> tank_bounds;  // min, max corners
   MapDisplayOptions options;
+
+  // The cloud coloured by normalised weight, dim blue (least) to bright yellow (most), with
+  // the effective sample size of the weights drawn.
+  void drawParticles(const std::vector<core::ParticleState>& all) {
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> vertices;
+    vtkNew<vtkUnsignedCharArray> colours;
+    colours->SetNumberOfComponents(3);
+    colours->SetName("weight");
+    const std::size_t stride = std::max<std::size_t>(1, all.size() / kMaxParticlesDrawn);
+    double total = 0.0;
+    double largest = 0.0;
+    for (std::size_t i = 0; i < all.size(); i += stride) {
+      total += std::max(0.0, all[i].weight);
+      largest = std::max(largest, all[i].weight);
+    }
+    double sum_sq = 0.0;
+    std::size_t drawn = 0;
+    for (std::size_t i = 0; i < all.size(); i += stride, ++drawn) {
+      const double w = total > 0.0 ? std::max(0.0, all[i].weight) / total : 0.0;
+      sum_sq += w * w;
+      const double f = largest > 0.0 ? std::clamp(std::max(0.0, all[i].weight) / largest, 0.0, 1.0) : 0.0;
+      const Eigen::Vector2d p = all[i].world_from_body.translation();
+      const vtkIdType id = points->InsertNextPoint(p.x(), p.y(), 0.045);
+      vertices->InsertNextCell(1, &id);
+      const unsigned char rgb[3] = {static_cast<unsigned char>(60 + 195 * f), static_cast<unsigned char>(80 + 160 * f),
+                                    static_cast<unsigned char>(200 - 150 * f)};
+      colours->InsertNextTypedTuple(rgb);
+    }
+    vtkNew<vtkPolyData> cloud;
+    cloud->SetPoints(points);
+    cloud->SetVerts(vertices);
+    cloud->GetPointData()->SetScalars(colours);
+    auto* mapper = vtkPolyDataMapper::SafeDownCast(particles->GetMapper());
+    mapper->SetInputData(cloud);
+    mapper->SetColorModeToDirectScalars();
+    mapper->ScalarVisibilityOn();
+    particle_count = drawn;
+    effective_sample_size = sum_sq > 0.0 ? 1.0 / sum_sq : 0.0;
+    particle_caption->SetVisibility(drawn > 0 ? 1 : 0);
+    char caption[96];
+    std::snprintf(caption, sizeof caption, "%zu particles, effective sample size %.1f", drawn, effective_sample_size);
+    particle_caption->SetInput(caption);
+  }
 
   void rebuildGrid() {
     vtkNew<vtkPoints> minor_points;
@@ -242,7 +306,18 @@ MapView::MapView(QWidget* parent) : QWidget(parent), internals_(std::make_unique
                       in.pose_ellipse.Get(), in.estimate.Get()}) {
     in.renderer->AddActor(a);
   }
-  in.particles->GetProperty()->SetPointSize(2.0f);
+  in.particles->GetProperty()->SetPointSize(3.0f);
+  for (vtkActor* a : {in.scan_points.Get(), in.scan_lines.Get(), in.corners.Get(), in.associations.Get()}) {
+    in.renderer->AddActor(a);
+  }
+  in.scan_points->GetProperty()->SetPointSize(3.0f);
+  in.particle_caption->GetTextProperty()->SetFontSize(14);
+  in.particle_caption->GetTextProperty()->SetColor(0.80, 0.84, 0.90);
+  in.particle_caption->GetTextProperty()->SetJustificationToRight();
+  in.particle_caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  in.particle_caption->GetPositionCoordinate()->SetValue(0.985, 0.015);
+  in.particle_caption->SetVisibility(0);
+  in.renderer->AddViewProp(in.particle_caption);
   in.estimate->SetVisibility(0);
 
   in.grid_caption->GetTextProperty()->SetFontSize(14);
@@ -363,22 +438,7 @@ void MapView::setEstimate(const core::Snapshot& snapshot) {
     Internals::setLines(in.tentative, tentative_points, tentative_lines);
     in.landmark_count = snapshot.landmarks.size();
   }
-  {
-    vtkNew<vtkPoints> points;
-    vtkNew<vtkCellArray> vertices;
-    const std::size_t stride = std::max<std::size_t>(1, snapshot.particles.size() / kMaxParticlesDrawn);
-    std::size_t drawn = 0;
-    for (std::size_t i = 0; i < snapshot.particles.size(); i += stride, ++drawn) {
-      const Eigen::Vector2d p = snapshot.particles[i].world_from_body.translation();
-      const vtkIdType id = points->InsertNextPoint(p.x(), p.y(), 0.045);
-      vertices->InsertNextCell(1, &id);
-    }
-    vtkNew<vtkPolyData> cloud;
-    cloud->SetPoints(points);
-    cloud->SetVerts(vertices);
-    vtkPolyDataMapper::SafeDownCast(in.particles->GetMapper())->SetInputData(cloud);
-    in.particle_count = drawn;
-  }
+  in.drawParticles(snapshot.particles);
   in.render();
 }
 
@@ -387,6 +447,8 @@ void MapView::clearEstimate() {
   in.estimate_points.clear();
   in.landmark_count = 0;
   in.particle_count = 0;
+  in.effective_sample_size = 0.0;
+  in.particle_caption->SetVisibility(0);
   for (vtkActor* a : {in.estimate_track.Get(), in.pose_ellipse.Get(), in.landmarks.Get(), in.tentative.Get(),
                       in.particles.Get()}) {
     vtkNew<vtkPoints> points;
@@ -400,6 +462,7 @@ void MapView::clearEstimate() {
 std::size_t MapView::estimateTrackLength() const { return internals_->estimate_points.size(); }
 std::size_t MapView::drawnLandmarks() const { return internals_->landmark_count; }
 std::size_t MapView::drawnParticles() const { return internals_->particle_count; }
+double MapView::drawnEffectiveSampleSize() const { return internals_->effective_sample_size; }
 
 void MapView::clearTrack() {
   internals_->track_points.clear();
@@ -433,6 +496,106 @@ void MapView::fitView() {
 QImage MapView::grabRendered() {
   internals_->renderNow();
   return internals_->widget->grabFramebuffer();
+}
+
+void MapView::setReferenceTracks(const std::vector<MapTrackLayer>& tracks) {
+  Internals& in = *internals_;
+  for (const auto& actor : in.reference_tracks) in.renderer->RemoveActor(actor);
+  in.reference_tracks.clear();
+  for (const MapTrackLayer& track : tracks) {
+    const double colour[3] = {track.colour.redF(), track.colour.greenF(), track.colour.blueF()};
+    auto actor = makeLineActor(colour, 1.5f);
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> lines;
+    for (std::size_t i = 1; i < track.points_m.size(); ++i) {
+      const Eigen::Vector2d& a = track.points_m[i - 1];
+      const Eigen::Vector2d& b = track.points_m[i];
+      addSegment(points, lines, a.x(), a.y(), b.x(), b.y(), 0.035);
+    }
+    Internals::setLines(actor, points, lines);
+    in.renderer->AddActor(actor);
+    in.reference_tracks.push_back(actor);
+  }
+  in.render();
+}
+
+std::size_t MapView::drawnReferenceTracks() const { return internals_->reference_tracks.size(); }
+
+void MapView::setCurrentStep(const core::Snapshot& snapshot) {
+  Internals& in = *internals_;
+  const core::Pose2& pose = snapshot.world_from_body;
+  {
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> vertices;
+    for (std::size_t i = 0; i < snapshot.scan.readings.size(); ++i) {
+      if (!snapshot.scan.readings[i].valid) continue;
+      const Eigen::Vector2d p = pose.transformFrom(snapshot.scan.pointOf(i));
+      const vtkIdType id = points->InsertNextPoint(p.x(), p.y(), 0.07);
+      vertices->InsertNextCell(1, &id);
+    }
+    in.scan_point_count = static_cast<std::size_t>(points->GetNumberOfPoints());
+    vtkNew<vtkPolyData> scan;
+    scan->SetPoints(points);
+    scan->SetVerts(vertices);
+    vtkPolyDataMapper::SafeDownCast(in.scan_points->GetMapper())->SetInputData(scan);
+  }
+  {
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> lines;
+    for (const core::LineFeature& l : snapshot.lines) {
+      const Eigen::Vector2d a = pose.transformFrom(l.start_m);
+      const Eigen::Vector2d b = pose.transformFrom(l.end_m);
+      addSegment(points, lines, a.x(), a.y(), b.x(), b.y(), 0.075);
+    }
+    Internals::setLines(in.scan_lines, points, lines);
+    in.scan_line_count = snapshot.lines.size();
+  }
+  {
+    vtkNew<vtkPoints> corner_points;
+    vtkNew<vtkCellArray> corner_lines;
+    vtkNew<vtkPoints> link_points;
+    vtkNew<vtkCellArray> link_lines;
+    std::size_t links = 0;
+    for (const core::CornerFeature& c : snapshot.corners) {
+      const Eigen::Vector2d p = pose.transformFrom(c.position_m);
+      // A diamond marks the corner.
+      const double r = 0.06;
+      addSegment(corner_points, corner_lines, p.x() - r, p.y(), p.x(), p.y() + r, 0.08);
+      addSegment(corner_points, corner_lines, p.x(), p.y() + r, p.x() + r, p.y(), 0.08);
+      addSegment(corner_points, corner_lines, p.x() + r, p.y(), p.x(), p.y() - r, 0.08);
+      addSegment(corner_points, corner_lines, p.x(), p.y() - r, p.x() - r, p.y(), 0.08);
+      if (c.associated_landmark < 0) continue;
+      for (const core::LandmarkEstimate& l : snapshot.landmarks) {
+        if (l.id != c.associated_landmark) continue;
+        addSegment(link_points, link_lines, p.x(), p.y(), l.position_m.x(), l.position_m.y(), 0.08);
+        ++links;
+        break;
+      }
+    }
+    Internals::setLines(in.corners, corner_points, corner_lines);
+    Internals::setLines(in.associations, link_points, link_lines);
+    in.corner_count = snapshot.corners.size();
+    in.association_count = links;
+  }
+  in.render();
+}
+
+void MapView::clearCurrentStep() {
+  core::Snapshot empty;
+  setCurrentStep(empty);
+}
+
+std::size_t MapView::drawnScanPoints() const { return internals_->scan_point_count; }
+std::size_t MapView::drawnScanLines() const { return internals_->scan_line_count; }
+std::size_t MapView::drawnCorners() const { return internals_->corner_count; }
+std::size_t MapView::drawnAssociations() const { return internals_->association_count; }
+
+QImage MapView::renderImage(int width_px) {
+  Internals& in = *internals_;
+  in.renderNow();
+  QImage image = captureRenderer(in.renderer, width_px);
+  in.render();  // the window shows its normal view again
+  return image;
 }
 
 }  // namespace tankside::gui

@@ -4,9 +4,11 @@
 // header reaches the rest of the station.
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <QColor>
 #include <QImage>
 #include <QWidget>
 
@@ -15,6 +17,13 @@
 #include "tankside/core/model/snapshot.h"
 
 namespace tankside::gui {
+
+// A track drawn beside the estimate's (dead reckoning, ground truth), world frame, metres.
+struct MapTrackLayer {
+  std::string label;
+  QColor colour;
+  std::vector<Eigen::Vector2d> points_m;
+};
 
 class MapView : public QWidget {
   Q_OBJECT
@@ -43,12 +52,34 @@ class MapView : public QWidget {
   std::size_t estimateTrackLength() const;
   std::size_t drawnLandmarks() const;
   std::size_t drawnParticles() const;
+  // The effective sample size of the particle weights drawn (1 / sum of squared normalised
+  // weights), shown beside the cloud; 0 without particles. Particles are coloured by weight,
+  // dim blue (least) to bright yellow (most).
+  double drawnEffectiveSampleSize() const;
+
+  // Review layers, each replaced whole by the state given (nothing accumulates here):
+  // reference tracks beside the estimate's, one polyline each in its colour.
+  void setReferenceTracks(const std::vector<MapTrackLayer>& tracks);
+  std::size_t drawnReferenceTracks() const;
+  // The current step of `snapshot` placed at its estimated pose: the range scan's valid
+  // readings (points), its lines and corners, and a link from each corner to the landmark it
+  // was associated with.
+  void setCurrentStep(const core::Snapshot& snapshot);
+  void clearCurrentStep();
+  std::size_t drawnScanPoints() const;
+  std::size_t drawnScanLines() const;
+  std::size_t drawnCorners() const;
+  std::size_t drawnAssociations() const;
 
   // Frames the tank when one is set, else the whole grid.
   void fitView();
 
   // Renders now and returns what the view shows, as the user sees it.
   QImage grabRendered();
+  // Renders the view `width_px` wide (the height keeps the view's aspect ratio) at that
+  // resolution: VTK renders it in tiles of the window's size, then the result is scaled to
+  // the exact width.
+  QImage renderImage(int width_px);
 
  private:
   class Internals;

@@ -5,6 +5,8 @@ add_executable(gui_test
   parameter_panel_test.cpp
   log_panel_test.cpp
   camera_view_test.cpp
+  review_views_test.cpp
+  station_review_test.cpp
 )
 target_link_libraries(gui_test PRIVATE tankside::gui Qt5::Test GTest::gtest tankside_warnings
                       ${VTK_LIBRARIES})
