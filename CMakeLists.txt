@@ -71,7 +71,7 @@ if(TANKSIDE_BUILD_GUI)
   find_package(VTK 9.1 REQUIRED COMPONENTS
     CommonCore CommonDataModel FiltersSources RenderingCore RenderingOpenGL2
     RenderingAnnotation RenderingFreeType InteractionStyle GUISupportQt
-    ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2)
+    ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 FiltersHybrid)
   add_subdirectory(gui)
 endif()
 

@@ -33,6 +33,8 @@ class PlotPanel : public QWidget {
   PlotView* view(const std::string& key) const;  // null for an unknown key
   PlotView* currentView() const;
   std::size_t plotCount() const { return views_.size(); }
+  // Fixed, so that the dock keeps its size whatever the plots hold.
+  QSize sizeHint() const override { return {560, 260}; }
 
  private:
   QTabWidget* tabs_ = nullptr;

@@ -27,7 +27,6 @@
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
 
-#include "tankside/core/review/mission_report.h"
 #include "tankside/core/review/svg_text.h"
 
 namespace tankside::gui {
@@ -200,6 +199,10 @@ void PlotView::setPlot(const core::Plot& plot) {
   if (in.zoomed && keep_hi > keep_lo) {
     axis->SetRange(keep_lo, keep_hi);
     axis->SetBehavior(vtkAxis::FIXED);
+  } else if (const auto span = core::plotTimeSpan(plot); span && span->second - span->first < 1e-6) {
+    // One instant of data: a second either side of it, rather than a range of zero width.
+    axis->SetRange(span->first - 1.0, span->first + 1.0);
+    axis->SetBehavior(vtkAxis::FIXED);
   } else {
     axis->SetBehavior(vtkAxis::AUTO);
   }
@@ -228,7 +231,13 @@ void PlotView::setFollowCursor(bool follow) {
 bool PlotView::followsCursor() const { return internals_->follow; }
 
 std::pair<double, double> PlotView::visibleTimeRange() const {
-  vtkAxis* axis = internals_->timeAxis();
+  const Internals& in = *internals_;
+  // Showing everything (the axis follows the data, and a tab not on screen has not drawn its
+  // latest data yet): the data's own span.
+  if (!in.zoomed) {
+    if (const auto span = core::plotTimeSpan(in.plot)) return *span;
+  }
+  vtkAxis* axis = in.timeAxis();
   return {axis->GetMinimum(), axis->GetMaximum()};
 }
 

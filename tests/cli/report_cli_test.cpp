@@ -61,7 +61,7 @@ std::vector<std::pair<double, double>> csvPositions(const fs::path& path) {
 TEST(CliReport, HoldsTheMetricsAndTrajectoryOfSlamOnTheSameLog) {
   const fs::path dir = freshDirectory("report-mission");
   const std::string log = (dir / "trial.mcap").string();
-  ASSERT_EQ(run({"sim", "--scenario", "paper-room", "--duration", "8", "--seed", "5", "--out", log}).code, 0);
+  ASSERT_EQ(run({"sim", "--scenario", "paper-room", "--duration", "6", "--seed", "5", "--out", log}).code, 0);
   core::writeBookmarks(core::bookmarkSidecarPath(log), {{2.5, "first turn", "the left wall leaves the view"}});
 
   const fs::path html_path = dir / "report.html";

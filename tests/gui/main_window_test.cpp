@@ -153,6 +153,7 @@ TEST_F(MainWindowTest, ShowsASimulatedTrialWhenNoVehicleIsGiven) {
   MainWindow window(registry_, logger_, settingsPath());
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  QTest::qWait(300);  // the docks settle their sizes after the first show
   const QImage empty_map = window.mapView()->grabRendered();
   window.startDemo(std::move(player));
   ASSERT_TRUE(waitFor([&] {

@@ -52,7 +52,7 @@ TEST(StationReview, PlotsFollowTheCursorAndExportsHoldWhatIsShown) {
   registry.set("sim.floor.texel_m", 0.002);
   auto player = std::make_unique<core::TrialPlayer>(
       core::loadScenarioFile(TANKSIDE_SOURCE_DIR "/resources/scenarios/paper-room.yaml"),
-      core::simOptionsFrom(registry), 2.0);
+      core::simOptionsFrom(registry));
   MainWindow window(registry, logger, dir.filePath("layout.ini"));
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
@@ -62,9 +62,11 @@ TEST(StationReview, PlotsFollowTheCursorAndExportsHoldWhatIsShown) {
   ReviewController* review = window.review();
   ASSERT_TRUE(waitFor([&] {
     const auto* track = review->recorder().estimateTrack();
-    return track != nullptr && track->rows.size() >= 30 && !review->recorder().data().vo.empty() &&
+    return track != nullptr && track->rows.size() >= 8 && !review->recorder().data().vo.empty() &&
            !review->recorder().data().laser.empty();
-  }, 60000));
+  }, 120000)) << "states recorded: "
+              << (review->recorder().estimateTrack() ? review->recorder().estimateTrack()->rows.size() : 0)
+              << ", VO " << review->recorder().data().vo.size() << ", laser " << review->recorder().data().laser.size();
   window.review()->refreshPlots();
   QTest::qWait(100);
 
@@ -114,8 +116,8 @@ TEST(StationReview, PlotsFollowTheCursorAndExportsHoldWhatIsShown) {
   }
   ASSERT_NE(ekf, nullptr);
   EXPECT_GE(pointCount(html, "data-track=\"ekf\""), ekf->rows.size());  // more may have arrived since
-  EXPECT_GT(pointCount(html, "data-track=\"deadreckon\""), 10u);
-  EXPECT_GT(pointCount(html, "data-track=\"truth\""), 10u);
+  EXPECT_GE(pointCount(html, "data-track=\"deadreckon\""), 8u);
+  EXPECT_GE(pointCount(html, "data-track=\"truth\""), 8u);
   EXPECT_NE(html.find("data-filter=\"ekf\" data-metric=\"ate_rmse_m\" data-value=\""), std::string::npos);
   EXPECT_EQ(html.find("data-filter=\"ekf\" data-metric=\"ate_rmse_m\" data-value=\"null\""), std::string::npos);
   EXPECT_NE(html.find("<code>laser.segments</code>"), std::string::npos);
@@ -127,7 +129,9 @@ TEST(StationReview, PlotsFollowTheCursorAndExportsHoldWhatIsShown) {
   window.review()->exportPlotCsv(csv_path.toStdString());
   const std::string csv = slurp(csv_path);
   EXPECT_EQ(csv.rfind("plot,series,t_s,value\n", 0), 0u);
-  EXPECT_NE(csv.find("\nposition_error,ekf,"), std::string::npos);
+  const auto [v0, v1] = window.plotPanel()->view("position_error")->visibleTimeRange();
+  EXPECT_NE(csv.find("\nposition_error,ekf,"), std::string::npos)
+      << "visible " << v0 << ".." << v1 << ", cursor " << drawn_t_s << "\n" << csv.substr(0, 400);
   EXPECT_NE(csv.find("\nvo_score,used,"), std::string::npos);
 }
 

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "tankside/core/review/svg_plot.h"
 #include "tankside/core/review/svg_text.h"
 
@@ -20,11 +22,8 @@ constexpr const char* kStyle =
     "td.num{text-align:right;font-variant-numeric:tabular-nums}.legend span{margin-right:16px}"
     ".note{color:#8a5a00}.plot{display:block;margin:8px 0}";
 
-std::string exactNumber(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
-}
+// The shortest text that reads back to the same double, as the command line's JSON writes it.
+std::string exactNumber(double value) { return nlohmann::json(value).dump(); }
 
 std::string shortNumber(double value) {
   char buffer[64];
@@ -41,13 +40,6 @@ void metricCell(std::ostringstream& html, const std::string& filter, const char*
 
 }  // namespace
 
-std::string trackColour(const std::string& label) {
-  if (label == "truth") return "#2a9d3a";
-  if (label == "deadreckon") return "#999999";
-  if (label == "ekf") return "#c000c0";
-  if (label == "fastslam") return "#0072b2";
-  return "#555555";
-}
 
 std::string renderMissionReportHtml(const MissionReport& report) {
   std::ostringstream html;

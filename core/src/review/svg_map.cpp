@@ -42,6 +42,10 @@ std::string svgMap(const MapDrawing& map, const SvgMapOptions& options) {
   const Eigen::Vector2d hi = bounds.hi.array() + margin;
   const Eigen::Vector2d span = hi - lo;
 
+  // Metres per screen pixel: strokes are given in world units (vector-effect is not read by
+  // every renderer), so a 1.5 px line is 1.5 * px_m wide.
+  const double px_m = std::max(span.x() / options.width_px, span.y() / options.height_px);
+  const auto width = [&](double pixels) { return svgNumber(pixels * px_m); };
   std::ostringstream svg;
   // viewBox in world metres with y flipped: the box spans y in [-hi.y, -lo.y].
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"map\" width=\"" << options.width_px << "\" height=\""
@@ -51,25 +55,25 @@ std::string svgMap(const MapDrawing& map, const SvgMapOptions& options) {
   svg << "<g transform=\"scale(1,-1)\" fill=\"none\" stroke-linejoin=\"round\">\n";
 
   const double step = niceStep(std::max(span.x(), span.y()), 10);
-  svg << "<g class=\"grid\" stroke=\"#e4e4e4\" stroke-width=\"1\" vector-effect=\"non-scaling-stroke\">";
+  svg << "<g class=\"grid\" stroke=\"#e4e4e4\" stroke-width=\"" << width(1) << "\">";
   for (double x = std::ceil(lo.x() / step) * step; x <= hi.x(); x += step) {
     svg << "<line x1=\"" << svgNumber(x) << "\" y1=\"" << svgNumber(lo.y()) << "\" x2=\"" << svgNumber(x)
-        << "\" y2=\"" << svgNumber(hi.y()) << "\" vector-effect=\"non-scaling-stroke\"/>";
+        << "\" y2=\"" << svgNumber(hi.y()) << "\"/>";
   }
   for (double y = std::ceil(lo.y() / step) * step; y <= hi.y(); y += step) {
     svg << "<line x1=\"" << svgNumber(lo.x()) << "\" y1=\"" << svgNumber(y) << "\" x2=\"" << svgNumber(hi.x())
-        << "\" y2=\"" << svgNumber(y) << "\" vector-effect=\"non-scaling-stroke\"/>";
+        << "\" y2=\"" << svgNumber(y) << "\"/>";
   }
   svg << "</g>\n";
 
   for (const auto& polygon : map.outline_m) {
-    svg << "<polygon class=\"outline\" stroke=\"#333\" stroke-width=\"2\" vector-effect=\"non-scaling-stroke\" points=\"";
+    svg << "<polygon class=\"outline\" stroke=\"#333\" stroke-width=\"" << width(2) << "\" points=\"";
     for (const auto& p : polygon) svg << svgNumber(p.x(), 7) << ',' << svgNumber(p.y(), 7) << ' ';
     svg << "\"/>\n";
   }
   for (const auto& track : map.tracks) {
     svg << "<polyline data-track=\"" << escapeMarkup(track.label) << "\" stroke=\"" << escapeMarkup(track.colour)
-        << "\" stroke-width=\"1.5\" vector-effect=\"non-scaling-stroke\" points=\"";
+        << "\" stroke-width=\"" << width(1.5) << "\" points=\"";
     for (const auto& p : track.points_m) svg << svgNumber(p.x(), 7) << ',' << svgNumber(p.y(), 7) << ' ';
     svg << "\"/>\n";
   }
@@ -77,7 +81,7 @@ std::string svgMap(const MapDrawing& map, const SvgMapOptions& options) {
   for (const auto& p : map.true_landmarks_m) {
     svg << "<rect class=\"true-landmark\" x=\"" << svgNumber(p.x() - mark) << "\" y=\"" << svgNumber(p.y() - mark)
         << "\" width=\"" << svgNumber(2 * mark) << "\" height=\"" << svgNumber(2 * mark)
-        << "\" stroke=\"#555\" stroke-width=\"1\" vector-effect=\"non-scaling-stroke\"/>\n";
+        << "\" stroke=\"#555\" stroke-width=\"" << width(1) << "\"/>\n";
   }
   for (const auto& l : map.landmarks) {
     // 2-sigma ellipse: semi-axes 2 sqrt(eigenvalue) along the eigenvectors.
@@ -91,7 +95,7 @@ std::string svgMap(const MapDrawing& map, const SvgMapOptions& options) {
         << "\"/><ellipse transform=\"translate(" << svgNumber(l.position_m.x(), 7) << ','
         << svgNumber(l.position_m.y(), 7) << ") rotate(" << svgNumber(angle_deg) << ")\" rx=\""
         << svgNumber(2.0 * std::sqrt(values(1))) << "\" ry=\"" << svgNumber(2.0 * std::sqrt(values(0)))
-        << "\" stroke=\"" << colour << "\" stroke-width=\"1\" vector-effect=\"non-scaling-stroke\"/></g>\n";
+        << "\" stroke=\"" << colour << "\" stroke-width=\"" << width(1) << "\"/></g>\n";
   }
   svg << "</g>\n";
   svg << "<text x=\"" << svgNumber(lo.x() + 0.5 * margin) << "\" y=\"" << svgNumber(-hi.y() + 1.2 * margin)

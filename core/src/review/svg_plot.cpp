@@ -92,7 +92,10 @@ std::string svgPlot(const Plot& plot, const SvgPlotOptions& options) {
   int legend_row = 0;
   for (const TimeSeries& s : plot.series) {
     const std::string owner = seriesOwner(s);
-    if (!colours.contains(owner)) colours[owner] = paletteColour(colours.size());
+    if (!colours.contains(owner)) {
+      const std::string known = trackColour(owner);
+      colours[owner] = known != "#555555" ? known : paletteColour(colours.size());
+    }
     const std::string& colour = colours[owner];
     svg << "<polyline data-series=\"" << escapeMarkup(s.label) << "\" fill=\"none\" stroke=\"" << colour
         << "\" stroke-width=\"" << (s.bound ? "1" : "1.5") << "\"" << (s.bound ? " stroke-dasharray=\"5,3\"" : "")

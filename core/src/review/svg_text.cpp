@@ -45,4 +45,12 @@ std::string paletteColour(std::size_t index) {
   return kPalette[index % kPalette.size()];
 }
 
+std::string trackColour(const std::string& label) {
+  if (label == "truth") return "#2a9d3a";
+  if (label == "deadreckon") return "#999999";
+  if (label == "ekf") return "#c000c0";
+  if (label == "fastslam") return "#0072b2";
+  return "#555555";
+}
+
 }  // namespace tankside::core

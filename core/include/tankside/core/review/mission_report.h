@@ -3,7 +3,8 @@
 // plots as inline SVG) that the station and `tankside-cli report` write alike.
 //
 // Machine-readable where it matters: each metric cell carries data-filter, data-metric and
-// data-value (the number with 17 significant digits, or "null"), each plot is an
+// data-value (the shortest text that reads back to the same double, as the command line's
+// JSON has it, or "null"), each plot is an
 // <svg data-plot="KEY">, each map track a <polyline data-track="LABEL">.
 
 #include <cstdint>
@@ -15,6 +16,7 @@
 #include "tankside/core/review/bookmark_file.h"
 #include "tankside/core/review/review_series.h"
 #include "tankside/core/review/svg_map.h"
+#include "tankside/core/review/svg_text.h"
 
 namespace tankside::core {
 
@@ -43,9 +45,6 @@ std::string renderMissionReportHtml(const MissionReport& report);
 
 // Writes the report; throws std::runtime_error naming the path when it cannot be written.
 void writeMissionReport(const std::string& path, const MissionReport& report);
-
-// The track colours the report and the station's map agree on.
-std::string trackColour(const std::string& label);
 
 }  // namespace tankside::core
 

@@ -5,7 +5,7 @@
 // The drawing is in world metres: one group flips y (transform="scale(1,-1)") and every
 // coordinate inside it is the world coordinate itself, so each track's polyline
 // (data-track="LABEL") lists the track's points exactly as the trajectory CSV does (to
-// 7 significant digits). Strokes keep their width on screen whatever the scale.
+// 7 significant digits). Strokes are sized in world units for the drawing's pixel size.
 
 #include <string>
 #include <vector>

@@ -19,4 +19,8 @@ double niceStep(double span, int ticks);
 // A colour from a fixed palette, by index (wraps around), as "#rrggbb".
 std::string paletteColour(std::size_t index);
 
+// The colour of a track or of a filter's series ("truth", "deadreckon", "ekf", "fastslam"),
+// the same on the report's map, its plots and the station's plots; "#555555" for others.
+std::string trackColour(const std::string& label);
+
 }  // namespace tankside::core
