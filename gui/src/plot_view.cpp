@@ -106,12 +106,14 @@ class PlotView::Internals {
     cursor_table->SetValue(1, 1, y_high);
     cursor_table->Modified();
     cursor_plot->SetVisible(cursor_t_s.has_value());
-    if (follow && cursor_t_s) {
+    // Showing everything, the axis takes in the cursor line by itself; a range the user
+    // zoomed to moves with the cursor.
+    if (follow && zoomed && cursor_t_s) {
       vtkAxis* axis = timeAxis();
       const double lo = axis->GetMinimum();
       const double hi = axis->GetMaximum();
       const double width = hi - lo;
-      if (width > 0.0 && (t < lo || t > hi)) {
+      if (width > 1e-6 && (t < lo || t > hi)) {
         // Keep the zoomed width; put the cursor three quarters across, so what comes next shows.
         axis->SetRange(t - 0.75 * width, t + 0.25 * width);
         axis->SetBehavior(vtkAxis::FIXED);
@@ -235,7 +237,14 @@ std::pair<double, double> PlotView::visibleTimeRange() const {
   // Showing everything (the axis follows the data, and a tab not on screen has not drawn its
   // latest data yet): the data's own span.
   if (!in.zoomed) {
-    if (const auto span = core::plotTimeSpan(in.plot)) return *span;
+    auto span = core::plotTimeSpan(in.plot);
+    if (in.cursor_t_s) {
+      // The cursor line is one of the chart's plots, so the automatic range takes it in.
+      if (!span) span = std::pair(*in.cursor_t_s, *in.cursor_t_s);
+      span->first = std::min(span->first, *in.cursor_t_s);
+      span->second = std::max(span->second, *in.cursor_t_s);
+    }
+    if (span) return *span;
   }
   vtkAxis* axis = in.timeAxis();
   return {axis->GetMinimum(), axis->GetMaximum()};
