@@ -25,6 +25,14 @@ add_library(tankside_gui STATIC
   src/station_parameters.cpp
   src/timeline.cpp
   src/timeline.h
+  src/plot_panel.cpp
+  src/plot_panel.h
+  src/plot_view.cpp
+  src/plot_view.h
+  src/review_controller.cpp
+  src/review_controller.h
+  src/vo_overlay.cpp
+  src/vtk_image_capture.cpp
 )
 add_library(tankside::gui ALIAS tankside_gui)
 target_include_directories(tankside_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -22,7 +22,9 @@
 #include "log_panel.h"
 #include "map_view.h"
 #include "parameter_panel.h"
+#include "plot_panel.h"
 #include "responsiveness_probe.h"
+#include "review_controller.h"
 #include "station_controller.h"
 #include "station_parameters.h"
 #include "timeline.h"
@@ -38,7 +40,7 @@ constexpr const char* kRecentKey = "main_window/recent_files";
 constexpr int kMaxRecent = 8;
 // Bumped whenever the set of docks changes, so an old saved state is not applied to a new
 // layout.
-constexpr int kLayoutVersion = 2;
+constexpr int kLayoutVersion = 3;
 
 bool isPlayableLog(const QString& path) {
   return path.endsWith(".mcap", Qt::CaseInsensitive) || path.endsWith(".rblog", Qt::CaseInsensitive);
@@ -81,6 +83,12 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
                                       StationViews{forward_camera_, downward_camera_, map_, timeline_}, this);
   connect(controller_, &StationController::problem, this, &MainWindow::showMessage);
   connect(controller_, &StationController::summaryChanged, this, [this](const QString& s) { source_label_->setText(s); });
+  plots_ = new PlotPanel(this);
+  plots_->setObjectName("plot_panel");
+  addViewDock(tr("Plots"), "dock_plots", plots_, Qt::BottomDockWidgetArea);
+  review_ = new ReviewController(registry_, *controller_,
+                                 ReviewViews{map_, forward_camera_, downward_camera_, plots_, timeline_}, this);
+  connect(review_, &ReviewController::problem, this, &MainWindow::showMessage);
   createMenus();
   createStatusBar();
   applyDisplayParameters();
@@ -198,6 +206,7 @@ void MainWindow::createMenus() {
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
+  review_->addMenus(file, menuBar(), this);
 
   view_menu_ = menuBar()->addMenu(tr("&View"));
   for (QDockWidget* dock : findChildren<QDockWidget*>()) view_menu_->addAction(dock->toggleViewAction());

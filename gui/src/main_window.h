@@ -32,6 +32,8 @@ class GuiThreadRelay;
 class LogPanel;
 class MapView;
 class ParameterPanel;
+class PlotPanel;
+class ReviewController;
 class StationController;
 class Timeline;
 
@@ -52,6 +54,8 @@ class MainWindow : public QMainWindow {
   CameraView* downwardCamera() const { return downward_camera_; }
   Timeline* timeline() const { return timeline_; }
   StationController* controller() const { return controller_; }
+  PlotPanel* plotPanel() const { return plots_; }
+  ReviewController* review() const { return review_; }
   QString messageText() const;
   QStringList recentFiles() const;
 
@@ -101,6 +105,8 @@ class MainWindow : public QMainWindow {
   CameraView* downward_camera_ = nullptr;
   Timeline* timeline_ = nullptr;
   StationController* controller_ = nullptr;
+  PlotPanel* plots_ = nullptr;
+  ReviewController* review_ = nullptr;
   QMenu* view_menu_ = nullptr;
   QMenu* recent_menu_ = nullptr;
   QLabel* source_label_ = nullptr;

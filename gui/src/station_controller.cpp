@@ -137,6 +137,13 @@ void StationController::start(std::unique_ptr<core::EventSource> source, const c
   const core::CameraModel camera = description.forward_camera.value_or(core::ForwardCameraOptions().camera());
   core::SensorPipelineOptions options = core::sensorPipelineOptionsFrom(*registry_.snapshot());
   options.perception.forward_camera = camera;
+  // Dead reckoning beside the filter on the same perception, for the map's comparison track
+  // and the review plots (Snapshot::dead_reckoning); the filter's own numbers do not change.
+  if (options.slam.filter != "deadreckon") {
+    core::SlamRunOptions dead_reckoning = options.slam;
+    dead_reckoning.filter = "deadreckon";
+    options.more_filters.push_back(dead_reckoning);
+  }
   auto history = std::make_unique<core::StateHistory>();
   auto worker =
       std::make_unique<core::PipelineWorker>(*source, options, start, core::PipelineWorkerOptions{}, &registry_, history.get());
@@ -350,6 +357,7 @@ void StationController::draw(const core::StationStatePtr& state) {
     views_.map->setTrack(spaced(truth));
     if (snapshot.truth) views_.map->setVehiclePose(*snapshot.truth);
   }
+  emit stateDrawn(state);
 }
 
 }  // namespace tankside::gui
