@@ -59,8 +59,8 @@ void ReviewRecorder::recordHistory(const StateHistory& history) {
 }
 
 void ReviewRecorder::extendWith(const ReviewData& earlier) {
-  if (!last_stamp_) return;
-  const double after_s = last_stamp_->seconds();
+  // Nothing recorded yet (a re-run from the very start): all of the earlier pass.
+  const double after_s = last_stamp_ ? last_stamp_->seconds() : -std::numeric_limits<double>::infinity();
   for (const FilterTrack& t : earlier.tracks) {
     std::vector<TrajectoryRow>& rows = track(t.filter).rows;
     for (const TrajectoryRow& row : t.rows) {

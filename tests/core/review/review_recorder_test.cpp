@@ -98,6 +98,15 @@ TEST(ReviewRecorder, TheWholeHistoryOneRowPerStateAndAnEarlierPassBeyondIt) {
   EXPECT_EQ(recorder.data().laser.size(), 10u);
   EXPECT_DOUBLE_EQ(recorder.estimateTrack()->rows.back().world_from_body.x(), 0.49);
   EXPECT_DOUBLE_EQ(recorder.estimateTrack()->rows[21].t_s, 2.1);
+
+  // Sought back to the very start: the history holds nothing yet, the earlier pass all.
+  history.clear();
+  recorder.recordHistory(history);
+  EXPECT_EQ(recorder.statesRecorded(), 0u);
+  recorder.extendWith(whole);
+  EXPECT_EQ(recorder.statesRecorded(), 50u);
+  EXPECT_EQ(recorder.data().laser.size(), 10u);
+  EXPECT_EQ(recorder.data().vo.size(), whole.vo.size());
 }
 
 }  // namespace
