@@ -85,7 +85,8 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
   connect(controller_, &StationController::summaryChanged, this, [this](const QString& s) { source_label_->setText(s); });
   plots_ = new PlotPanel(this);
   plots_->setObjectName("plot_panel");
-  addViewDock(tr("Plots"), "dock_plots", plots_, Qt::BottomDockWidgetArea);
+  QDockWidget* plots = addViewDock(tr("Plots"), "dock_plots", plots_, Qt::BottomDockWidgetArea);
+  resizeDocks({plots}, {640}, Qt::Horizontal);
   review_ = new ReviewController(registry_, *controller_,
                                  ReviewViews{map_, forward_camera_, downward_camera_, plots_, timeline_}, this);
   connect(review_, &ReviewController::problem, this, &MainWindow::showMessage);

@@ -31,7 +31,7 @@ namespace tankside::gui {
 
 namespace {
 
-constexpr int kRefreshMs = 350;
+constexpr int kRefreshMs = 700;
 
 QColor qColour(const std::string& hex) { return QColor(QString::fromStdString(hex)); }
 
@@ -42,7 +42,7 @@ ReviewController::ReviewController(const core::ParameterRegistry& registry, Stat
     : QObject(parent), registry_(registry), station_(station), views_(views) {
   refresh_timer_ = new QTimer(this);
   refresh_timer_->setInterval(kRefreshMs);
-  connect(refresh_timer_, &QTimer::timeout, this, &ReviewController::refreshPlots);
+  connect(refresh_timer_, &QTimer::timeout, this, [this] { rebuild(false); });
   refresh_timer_->start();
   connect(&station_, &StationController::sourceChanged, this, &ReviewController::onSourceChanged);
   connect(&station_, &StationController::stateDrawn, this, &ReviewController::showState);
@@ -142,35 +142,43 @@ void ReviewController::drawReferenceTracks(double until_s) {
   views_.map->setReferenceTracks(layers);
 }
 
-void ReviewController::refreshPlots() {
+void ReviewController::refreshPlots() { rebuild(true); }
+
+void ReviewController::rebuild(bool even_hidden) {
   const core::StateHistory& history = station_.history();
   const std::uint64_t revision = history.revision();
-  if (recorded_any_ && revision == recorded_revision_) {
+  const bool drawable = views_.plots != nullptr && (even_hidden || views_.plots->isVisible());
+  const bool recorded = recorded_any_ && revision == recorded_revision_;
+  if (recorded && !(plots_stale_ && drawable)) {
     if (views_.plots != nullptr && !shown_) views_.plots->setCursorTime(station_.cursor().seconds());
     return;
   }
-  recorded_any_ = true;
-  recorded_revision_ = revision;
-  // A replay sought back keeps the rest of its pass in the plots until the re-run is there
-  // again; a new lap or source starts them afresh.
-  const core::StationStatePtr newest = history.newest();
-  const std::uint64_t restarts = newest ? newest->counters.restarts : 0;
-  const bool same_pass = station_.description().seekable && !station_.isLive() && restarts == recorded_restarts_;
-  recorded_restarts_ = restarts;
-  const core::ReviewData earlier = same_pass ? recorder_.data() : core::ReviewData{};
-  recorder_.recordHistory(history);
-  if (same_pass) recorder_.extendWith(earlier);
-  const core::ReviewData& data = recorder_.data();
-  if (data.truth.empty() && recorder_.statesRecorded() > 0) {
-    truth_note_ = tr("This source has no ground truth: the position error, heading error and NEES plots "
-                     "need it, so they are not drawn. The laser range and VO score plots are.");
-  } else {
-    truth_note_.clear();
+  if (!recorded) {
+    recorded_any_ = true;
+    recorded_revision_ = revision;
+    // A replay sought back keeps the rest of its pass in the plots until the re-run is there
+    // again; a new lap or source starts them afresh.
+    const core::StationStatePtr newest = history.newest();
+    const std::uint64_t restarts = newest ? newest->counters.restarts : recorded_restarts_;
+    const bool same_pass = station_.description().seekable && !station_.isLive() && restarts == recorded_restarts_;
+    recorded_restarts_ = restarts;
+    const core::ReviewData earlier = same_pass ? recorder_.data() : core::ReviewData{};
+    recorder_.recordHistory(history);
+    if (same_pass) recorder_.extendWith(earlier);
+    if (recorder_.data().truth.empty() && recorder_.statesRecorded() > 0) {
+      truth_note_ = tr("This source has no ground truth: the position error, heading error and NEES plots "
+                       "need it, so they are not drawn. The laser range and VO score plots are.");
+    } else {
+      truth_note_.clear();
+    }
+    plots_stale_ = true;
   }
-  if (views_.plots != nullptr) {
-    views_.plots->setPlots(core::reviewPlots(data));
+  // A hidden Plots dock costs nothing but the recording (the map's dead-reckoning track).
+  if (drawable) {
+    views_.plots->setPlots(core::reviewPlots(recorder_.data()));
     views_.plots->setNote(truth_note_);
     views_.plots->setCursorTime(shown_ ? shown_->stamp.seconds() : station_.cursor().seconds());
+    plots_stale_ = false;
   }
 }
 

@@ -52,7 +52,8 @@ class ReviewController : public QObject {
 
  public:
   // Follows `station`: its source (sourceChanged), the state it draws (stateDrawn), its
-  // history and cursor (a timer, about 3 Hz, rebuilds the plots when the history moved).
+  // history and cursor (a timer, about 1.5 Hz, rebuilds the plots when the history moved and
+  // the Plots dock is on screen).
   ReviewController(const core::ParameterRegistry& registry, StationController& station, ReviewViews views,
                    QObject* parent = nullptr);
 
@@ -103,6 +104,9 @@ class ReviewController : public QObject {
 
  private:
   void onSourceChanged();
+  // Records the history again when it moved; draws the plots when they are on screen (or
+  // `even_hidden`).
+  void rebuild(bool even_hidden);
   void drawReferenceTracks(double until_s);
   void showBookmarks();
   void runExport(QWidget* dialogs, const QString& what, const QString& filter,
@@ -115,6 +119,7 @@ class ReviewController : public QObject {
   core::ReviewRecorder recorder_;
   std::uint64_t recorded_revision_ = 0;
   std::uint64_t recorded_restarts_ = 0;
+  bool plots_stale_ = false;
   bool recorded_any_ = false;
   core::StationStatePtr shown_;
   std::string name_;
