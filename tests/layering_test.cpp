@@ -122,7 +122,8 @@ TEST(Layering, NetPublicHeadersExposeNoZeroMq) {
 // The modules of core, each with the modules it may include (besides itself): model <
 // params < camera < laser, vo, features < scanmatch < slam < pipeline; logging beside params,
 // log (MCAP + rblog) beside the sensors, sim beside them (it renders what the sensors see),
-// eval (metrics and accuracy studies over simulated data) above the sensors and sim.
+// eval (metrics and accuracy studies over simulated data) above the sensors and sim; review
+// (plot series, the report, bookmarks) above pipeline, and nothing below it may include it.
 // core/cli, the command line, sits on top and may include everything.
 const std::map<std::string, std::set<std::string>>& moduleOrder() {
   static const std::map<std::string, std::set<std::string>> order = {
@@ -140,6 +141,8 @@ const std::map<std::string, std::set<std::string>>& moduleOrder() {
       {"eval", {"model", "params", "logging", "camera", "laser", "vo", "features", "sim", "scanmatch", "slam"}},
       {"pipeline", {"model", "params", "logging", "camera", "laser", "vo", "features", "sim", "log",
                     "scanmatch", "slam", "eval"}},
+      {"review", {"model", "params", "logging", "camera", "laser", "vo", "features", "log", "scanmatch", "slam",
+                  "eval", "pipeline"}},
   };
   return order;
 }

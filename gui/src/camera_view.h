@@ -12,6 +12,7 @@
 #include <QElapsedTimer>
 #include <QImage>
 #include <QPointF>
+#include <QRectF>
 #include <QString>
 #include <QTimer>
 #include <QWidget>
@@ -26,6 +27,15 @@ struct OverlayMark {
   QPointF image_px;
   double half_width_px = 6.0;
   QColor colour;
+};
+
+// A rectangle over the picture, in the picture's own pixels (the visual odometry's template
+// where it was taken and where it was found), with an optional label at its top-left corner.
+struct OverlayRect {
+  QRectF image_px;
+  QColor colour;
+  bool dashed = false;
+  QString label;
 };
 
 class CameraView : public QWidget {
@@ -43,6 +53,13 @@ class CameraView : public QWidget {
   std::size_t overlayCount() const { return overlay_.size(); }
   const std::vector<OverlayMark>& overlay() const { return overlay_; }
   std::optional<core::Stamp> overlayStamp() const { return overlay_stamp_; }
+  // Rectangles and a caption line (bottom left) over the current picture, until replaced.
+  void setOverlayRects(std::vector<OverlayRect> rects, QString caption = {});
+  const std::vector<OverlayRect>& overlayRects() const { return overlay_rects_; }
+  const QString& overlayCaption() const { return overlay_caption_; }
+  // The picture with its overlays as the view draws them, `width_px` wide (the height keeps
+  // the picture's aspect ratio): the picture's own pixels resampled, not a screen grab.
+  QImage renderImage(int width_px) const;
   bool hasFrame() const { return !image_.isNull(); }
   core::Stamp frameStamp() const { return capture_; }
   // A frame is stale when none newer arrived within this many milliseconds while frames are
@@ -57,6 +74,9 @@ class CameraView : public QWidget {
   void paintEvent(QPaintEvent* event) override;
 
  private:
+  // Draws into `p` over a canvas of `canvas` size: the picture fitted, its overlays, caption.
+  void draw(QPainter& p, const QSize& canvas) const;
+
   QString title_;
   QImage image_;
   core::Stamp capture_;
@@ -67,6 +87,8 @@ class CameraView : public QWidget {
   std::vector<OverlayMark> overlay_;
   std::optional<core::Stamp> overlay_stamp_;
   QTimer repaint_;
+  std::vector<OverlayRect> overlay_rects_;
+  QString overlay_caption_;
 };
 
 }  // namespace tankside::gui

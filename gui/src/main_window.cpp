@@ -23,7 +23,9 @@
 #include "log_panel.h"
 #include "map_view.h"
 #include "parameter_panel.h"
+#include "plot_panel.h"
 #include "responsiveness_probe.h"
+#include "review_controller.h"
 #include "station_controller.h"
 #include "station_parameters.h"
 #include "timeline.h"
@@ -83,6 +85,13 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
   connect(controller_, &StationController::problem, this, &MainWindow::showMessage);
   connect(controller_, &StationController::summaryChanged, this, [this](const QString& s) { source_label_->setText(s); });
   live_ = new LiveVehicleViews(*this, *controller_, registry_, logger_, centre_layout);
+  plots_ = new PlotPanel(this);
+  plots_->setObjectName("plot_panel");
+  QDockWidget* plots = addViewDock(tr("Plots"), "dock_plots", plots_, Qt::BottomDockWidgetArea);
+  resizeDocks({plots}, {640}, Qt::Horizontal);
+  review_ = new ReviewController(registry_, *controller_,
+                                 ReviewViews{map_, forward_camera_, downward_camera_, plots_, timeline_}, this);
+  connect(review_, &ReviewController::problem, this, &MainWindow::showMessage);
   createMenus();
   createStatusBar();
   applyDisplayParameters();
@@ -200,6 +209,7 @@ void MainWindow::createMenus() {
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
+  review_->addMenus(file, menuBar(), this);
 
   view_menu_ = menuBar()->addMenu(tr("&View"));
   for (QDockWidget* dock : findChildren<QDockWidget*>()) view_menu_->addAction(dock->toggleViewAction());

@@ -33,6 +33,8 @@ class LiveVehicleViews;
 class LogPanel;
 class MapView;
 class ParameterPanel;
+class PlotPanel;
+class ReviewController;
 class StationController;
 class Timeline;
 
@@ -54,6 +56,8 @@ class MainWindow : public QMainWindow {
   Timeline* timeline() const { return timeline_; }
   StationController* controller() const { return controller_; }
   LiveVehicleViews* liveViews() const { return live_; }
+  PlotPanel* plotPanel() const { return plots_; }
+  ReviewController* review() const { return review_; }
   QString messageText() const;
   QStringList recentFiles() const;
 
@@ -104,6 +108,8 @@ class MainWindow : public QMainWindow {
   Timeline* timeline_ = nullptr;
   StationController* controller_ = nullptr;
   LiveVehicleViews* live_ = nullptr;
+  PlotPanel* plots_ = nullptr;
+  ReviewController* review_ = nullptr;
   QMenu* view_menu_ = nullptr;
   QMenu* recent_menu_ = nullptr;
   QLabel* source_label_ = nullptr;

@@ -209,6 +209,13 @@ void StationController::start(std::unique_ptr<core::EventSource> source, const c
   core::PipelineWorkerOptions worker_options;
   // A replay keeps every state it ran: a seek back is a lookup, so it needs no checkpoint.
   if (!description.live) worker_options.checkpoint_interval_s = 0.0;
+  // Dead reckoning beside the filter on the same perception, for the map's comparison track
+  // and the review plots (Snapshot::dead_reckoning); the filter's own numbers do not change.
+  if (options.slam.filter != "deadreckon") {
+    core::SlamRunOptions dead_reckoning = options.slam;
+    dead_reckoning.filter = "deadreckon";
+    options.more_filters.push_back(dead_reckoning);
+  }
   auto worker =
       std::make_unique<core::PipelineWorker>(*source, options, start, worker_options, &registry_, history.get());
   stop();
@@ -529,6 +536,7 @@ void StationController::draw(const core::StationStatePtr& state) {
     views_.map->setTrack(spaced(truth));
     if (snapshot.truth) views_.map->setVehiclePose(*snapshot.truth);
   }
+  emit stateDrawn(state);
 }
 
 void StationController::drawPictures(const core::StationState& state) {

@@ -119,6 +119,9 @@ class StationController : public QObject {
   void problem(const QString& text);  // a message for the window (bad log, refused setting)
   void summaryChanged(const QString& text);
   void vehicleLinkChanged();  // a link opened or closed (vehicleLink())
+  // After the views above drew `state` (the state at the cursor), for the views added beside
+  // them (review_controller.h).
+  void stateDrawn(const core::StationStatePtr& state);
 
  private:
   void start(std::unique_ptr<core::EventSource> source, const core::Pose2& start);

@@ -7,6 +7,8 @@ add_executable(gui_test
   camera_view_test.cpp
   station_controller_test.cpp
   live_vehicle_test.cpp
+  review_views_test.cpp
+  station_review_test.cpp
 )
 target_link_libraries(gui_test PRIVATE tankside::gui tankside_cli_app nlohmann_json::nlohmann_json Qt5::Test
                       GTest::gtest tankside_warnings ${VTK_LIBRARIES})

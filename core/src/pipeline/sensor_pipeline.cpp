@@ -1,6 +1,7 @@
 #include "tankside/core/pipeline/sensor_pipeline.h"
 
 #include <chrono>
+#include <string>
 
 #include "tankside/core/laser/laser_parameters.h"
 #include "tankside/core/sim/forward_camera_renderer.h"
@@ -46,6 +47,14 @@ SnapshotPtr SensorPipeline::snapshot() const {
   snapshot->corners = runner.lastCorners();
   snapshot->links = runner.lastLinks();
   if (!runner.truth().empty()) snapshot->truth = runner.truth().back().world_from_body;
+  for (std::size_t i = 1; i < runners_.size(); ++i) {
+    if (std::string(runners_[i].filter().name()) != "deadreckon") continue;
+    Snapshot dead_reckoning;
+    runners_[i].filter().fillSnapshot(dead_reckoning);
+    snapshot->dead_reckoning = dead_reckoning.world_from_body;
+    snapshot->dead_reckoning_covariance = dead_reckoning.pose_covariance;
+    break;
+  }
   PipelineDiagnostics& d = snapshot->diagnostics;
   d.laser_ms = perception_.lastLaserMs();
   d.slam_ms = last_slam_ms_;

@@ -96,6 +96,11 @@ struct Snapshot {
   std::optional<Pose2> truth;  // for display only, when the source has it
   PipelineDiagnostics diagnostics;
   FilterConsistency consistency;
+  // Dead reckoning (visual odometry + compass, no map) run beside the filter on the same
+  // events (a "deadreckon" runner among SensorPipelineOptions::more_filters), for the
+  // station's comparison track and plots; empty where it is not run.
+  std::optional<Pose2> dead_reckoning;
+  Eigen::Matrix3d dead_reckoning_covariance = Eigen::Matrix3d::Zero();
 };
 
 using SnapshotPtr = std::shared_ptr<const Snapshot>;

@@ -43,7 +43,8 @@ class SensorPipeline {
   void setDroppedFrames(std::uint64_t dropped) { dropped_frames_ = dropped; }
 
   // The current estimate of the first filter with the last scan, its lines and corners, the
-  // step's association links and its diagnostics (timings of the last frame and event).
+  // step's association links and its diagnostics (timings of the last frame and event); with
+  // a "deadreckon" runner among more_filters, its pose as Snapshot::dead_reckoning.
   SnapshotPtr snapshot() const;
 
   const SlamRunner& runner(std::size_t filter = 0) const { return runners_.at(filter); }
