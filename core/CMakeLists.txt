@@ -66,11 +66,14 @@ add_library(tankside_core
   src/pipeline/state_history.cpp
   src/log/mission_reader.cpp
   src/log/mission_recorder.cpp
+  src/log/parameter_change_log.cpp
   src/log/proto_schema.cpp
   src/camera/camera_model.cpp
   src/camera/normalised_coordinate_map.cpp
   src/camera/camera_calibration_file.cpp
   src/camera/image_file.cpp
+  src/laser/laser_diagnostics.cpp
+  src/laser/laser_preview.cpp
   src/laser/laser_options.cpp
   src/laser/laser_parameters.cpp
   src/laser/laser_rangefinder.cpp
@@ -105,6 +108,7 @@ add_library(tankside_core
   src/vo/visual_odometry_stage.cpp
   src/vo/vo_options.cpp
   src/vo/vo_parameters.cpp
+  src/vo/vo_preview.cpp
   src/vo/warp_refinement.cpp
   src/vo/cubic_spline_image.cpp
 )
@@ -130,6 +134,8 @@ add_library(tankside_cli_app STATIC
   cli/export_command.cpp
   cli/recover_command.cpp
   cli/slam_command.cpp
+  cli/slam_run.h
+  cli/compare_command.cpp
   cli/laser_command.cpp
   cli/calibrate_command.cpp
   cli/laser_study_command.cpp

@@ -15,6 +15,7 @@ target_compile_definitions(bench_sim PRIVATE TANKSIDE_SOURCE_DIR="${PROJECT_SOUR
 tankside_add_benchmark(bench_fast_slam SOURCES fast_slam_bench.cpp LIBS tankside::core)
 tankside_add_benchmark(bench_ekf_slam SOURCES ekf_slam_bench.cpp LIBS tankside::core)
 tankside_add_benchmark(bench_laser SOURCES laser_bench.cpp LIBS tankside::core opencv_calib3d opencv_imgproc)
+tankside_add_benchmark(bench_frozen_laser SOURCES frozen_laser_bench.cpp LIBS tankside::core)
 
 # Visual odometry: per-frame speed against cv::phaseCorrelate (Google Benchmark), and the
 # shift accuracy table of issue #6 (a plain measurement program, see its header).

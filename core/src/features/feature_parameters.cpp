@@ -210,7 +210,33 @@ FeatureOptions featureOptionsFrom(const ParameterRegistry& registry, FeatureProf
     t.apply(options, t.kind == Kind::kInteger ? static_cast<double>(registry.integer(name)) : registry.real(name));
   }
   options.lines.random_seed = static_cast<std::uint64_t>(registry.integer("features.random_seed"));
-  options.check();
+  try {
+    options.check();
+  } catch (const std::invalid_argument& e) {
+    // The options name their fields alone ("inlier_distance_m"); the registry's names say
+    // which profile ("features.dense.inlier_distance_m"), as the panel shows them.
+    const std::string message = e.what();
+    std::string named;
+    std::size_t i = 0;
+    while (i < message.size()) {
+      const auto word_char = [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; };
+      if (!word_char(message[i])) {
+        named += message[i++];
+        continue;
+      }
+      std::size_t end = i;
+      while (end < message.size() && word_char(message[end])) ++end;
+      const std::string word = message.substr(i, end - i);
+      const bool after_dot = i > 0 && message[i - 1] == '.';
+      const Tunable* field = nullptr;
+      for (const Tunable& t : kTunables) {
+        if (!after_dot && word == t.field) field = &t;
+      }
+      named += field != nullptr ? nameOf(profile, *field) : word;
+      i = end;
+    }
+    throw std::invalid_argument(named);
+  }
   return options;
 }
 

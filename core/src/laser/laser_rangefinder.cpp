@@ -95,9 +95,16 @@ LaserScan LaserRangefinder::emptyScan() const {
   return scan;
 }
 
-LaserScan LaserRangefinder::measure(const cv::Mat& frame_bgr) {
+LaserScan LaserRangefinder::measure(const cv::Mat& frame_bgr, LaserDiagnostics* diagnostics) {
   sampler_.checkFrame(frame_bgr);
-  return options_.method == LaserMethod::kPaper ? measurePaper(frame_bgr) : measureRefined(frame_bgr);
+  if (diagnostics != nullptr) {
+    *diagnostics = LaserDiagnostics{};
+    diagnostics->method = options_.method;
+    diagnostics->row_begin = sampler_.rowBegin();
+    diagnostics->row_end = sampler_.rowEnd();
+  }
+  return options_.method == LaserMethod::kPaper ? measurePaper(frame_bgr, diagnostics)
+                                                : measureRefined(frame_bgr, diagnostics);
 }
 
 void LaserRangefinder::finishSegment(LaserSegment& segment, double separation_px,
@@ -119,7 +126,7 @@ void LaserRangefinder::finishSegment(LaserSegment& segment, double separation_px
   segment.sigma_m = depth * depth / (fy * b) * separation_sigma_px;  // eq. (9)
 }
 
-LaserScan LaserRangefinder::measurePaper(const cv::Mat& frame_bgr) {
+LaserScan LaserRangefinder::measurePaper(const cv::Mat& frame_bgr, LaserDiagnostics* diagnostics) {
   LaserScan scan = emptyScan();
   sampler_.sampleGreen(frame_bgr, green_);
   const int rows = sampler_.rowCount();
@@ -130,6 +137,8 @@ LaserScan LaserRangefinder::measurePaper(const cv::Mat& frame_bgr) {
   for (LaserSegment& segment : scan.segments) {
     maxima_rows.clear();
     bool inside = false;
+    const std::size_t first_trace = diagnostics != nullptr ? diagnostics->columns.size() : 0;
+    const std::vector<double> column_px = diagnostics != nullptr ? columnsOf(segment.index) : std::vector<double>{};
     for (int j = 0; j < m; ++j) {
       const int column = segment.index * m + j;
       const float* g = green_.data() + static_cast<std::size_t>(column) * rows;
@@ -147,6 +156,16 @@ LaserScan LaserRangefinder::measurePaper(const cv::Mat& frame_bgr) {
       for (std::size_t k = 0; k < keep; ++k) {
         maxima_rows.push_back(static_cast<double>(sampler_.rowBegin() + maxima[k].second));
       }
+      if (diagnostics != nullptr) {
+        LaserColumnTrace trace;
+        trace.segment = segment.index;
+        trace.column_px = column_px[static_cast<std::size_t>(j)];
+        trace.used = true;
+        for (std::size_t k = 0; k < keep; ++k) {
+          trace.maxima.push_back({static_cast<double>(sampler_.rowBegin() + maxima[k].second), -1});
+        }
+        diagnostics->columns.push_back(std::move(trace));
+      }
     }
     if (!inside) {
       segment.validity = SegmentValidity::kOutsideImage;
@@ -157,6 +176,13 @@ LaserScan LaserRangefinder::measurePaper(const cv::Mat& frame_bgr) {
       continue;
     }
     const TwoGroupPartition groups = partitionIntoTwoGroups(maxima_rows);  // eq. (7)
+    if (diagnostics != nullptr && groups.high_count > 0) {
+      for (std::size_t c = first_trace; c < diagnostics->columns.size(); ++c) {
+        for (LaserColumnMaximum& maximum : diagnostics->columns[c].maxima) {
+          maximum.group = maximum.row_px < groups.split ? 0 : 1;
+        }
+      }
+    }
     if (groups.high_count == 0) {
       segment.validity = SegmentValidity::kOneLine;
       continue;
@@ -169,7 +195,7 @@ LaserScan LaserRangefinder::measurePaper(const cv::Mat& frame_bgr) {
 }
 
 
-LaserScan LaserRangefinder::measureRefined(const cv::Mat& frame_bgr) {
+LaserScan LaserRangefinder::measureRefined(const cv::Mat& frame_bgr, LaserDiagnostics* diagnostics) {
   LaserScan scan = emptyScan();
   sampler_.sampleGreen(frame_bgr, green_);
   const CameraIntrinsics& k = camera_.intrinsics();
@@ -215,6 +241,21 @@ LaserScan LaserRangefinder::measureRefined(const cv::Mat& frame_bgr) {
       finding.separation_px = pair.separation_px;
       finding.midpoint_px = pair.midpoint_px;
     }
+    const std::size_t first_trace = diagnostics != nullptr ? diagnostics->columns.size() : 0;
+    if (diagnostics != nullptr) {
+      const std::vector<double> column_px = columnsOf(segment.index);
+      for (int j = 0; j < m; ++j) {
+        const ColumnFinding& f = findings[static_cast<std::size_t>(j)];
+        LaserColumnTrace trace;
+        trace.segment = segment.index;
+        trace.column_px = column_px[static_cast<std::size_t>(j)];
+        if (f.paired) {
+          trace.maxima.push_back({f.midpoint_px - 0.5 * f.separation_px, 0});
+          trace.maxima.push_back({f.midpoint_px + 0.5 * f.separation_px, 1});
+        }
+        diagnostics->columns.push_back(std::move(trace));
+      }
+    }
     if (!inside) {
       segment.validity = SegmentValidity::kOutsideImage;
       continue;
@@ -246,6 +287,7 @@ LaserScan LaserRangefinder::measureRefined(const cv::Mat& frame_bgr) {
       for (int j = 0; j < m; ++j) {
         const ColumnFinding& f = findings[static_cast<std::size_t>(j)];
         if (!f.paired || f.ambiguous || std::abs(f.separation_px - centre_sep) > agree) continue;
+        if (diagnostics != nullptr) diagnostics->columns[first_trace + static_cast<std::size_t>(j)].used = true;
         offsets.push_back(columns[static_cast<std::size_t>(j)] - segment.centre_column_px);
         seps.push_back(f.separation_px);
         mids.push_back(f.midpoint_px);

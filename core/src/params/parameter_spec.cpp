@@ -162,24 +162,28 @@ std::optional<std::string> validateParameterValue(const ParameterSpec& spec,
     case ParameterType::kInteger:
     case ParameterType::kReal: {
       double v = 0.0;
+      // Whole numbers compared exactly (a double has 53 bits: 2^53 + 1 would pass 2^53).
+      long double exact = 0.0L;
       if (const auto* i = std::get_if<std::int64_t>(&value)) {
         v = static_cast<double>(*i);
+        exact = static_cast<long double>(*i);
       } else if (const auto* d = std::get_if<double>(&value);
                  d != nullptr && spec.type == ParameterType::kReal) {
         v = *d;
+        exact = static_cast<long double>(v);
         if (!std::isfinite(v)) return n + ": " + describeNumber(v) + " is not a finite number";
       } else {
         return n + (spec.type == ParameterType::kInteger ? ": expected a whole number"
                                                           : ": expected a number");
       }
-      if (spec.sentinel && v == *spec.sentinel) return std::nullopt;
+      if (spec.sentinel && exact == static_cast<long double>(*spec.sentinel)) return std::nullopt;
       const std::string unit = spec.unit.empty() ? "" : " " + spec.unit;
       const std::string besides = spec.sentinel ? " (or exactly " + describeNumber(*spec.sentinel) + ")" : "";
-      if (spec.minimum && v < *spec.minimum) {
+      if (spec.minimum && exact < static_cast<long double>(*spec.minimum)) {
         return n + ": " + describeNumber(v) + unit + " is below the minimum " +
                describeNumber(*spec.minimum) + unit + besides;
       }
-      if (spec.maximum && v > *spec.maximum) {
+      if (spec.maximum && exact > static_cast<long double>(*spec.maximum)) {
         return n + ": " + describeNumber(v) + unit + " is above the maximum " +
                describeNumber(*spec.maximum) + unit + besides;
       }

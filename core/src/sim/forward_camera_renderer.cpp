@@ -114,7 +114,7 @@ void ForwardCameraOptions::check() const {
   requireRange(height_above_floor_m, 0.0, 10.0, "height_above_floor_m");
   requireRange(water_depth_m, 0.01, 20.0, "water_depth_m");
   if (height_above_floor_m >= water_depth_m) {
-    throw std::invalid_argument("forward camera: height_above_floor_m must be below water_depth_m");
+    throw std::invalid_argument("forward camera: sim.forward.height_above_floor_m must be below sim.water.depth_m");
   }
   requireRange(attenuation_per_m, 0.0, 20.0, "attenuation_per_m");
   requireRange(ambient_dn, 0.0, 255.0, "ambient_dn");

@@ -50,7 +50,7 @@ ShiftEstimate invalid(ShiftEstimate estimate, std::string reason) {
 ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& current,
                             const VoOptions& options,
                             const std::optional<Eigen::Vector2d>& predicted_shift_px,
-                            const std::optional<ShiftPrior>& prior) {
+                            const std::optional<ShiftPrior>& prior, ShiftDiagnostics* diagnostics) {
   // A prior is a prediction too, with its own gate.
   const bool has_prediction = prior.has_value() || predicted_shift_px.has_value();
   const Eigen::Vector2d prediction_px =
@@ -74,6 +74,11 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
                                      : Eigen::Vector2d::Zero();
   const cv::Rect rect = templateRect(previous.resampled.size(), options.template_fraction, offset);
   const cv::Mat templ = previous.resampled(rect);
+  if (diagnostics != nullptr) {
+    *diagnostics = ShiftDiagnostics{};
+    diagnostics->resample_factor = factor;
+    diagnostics->template_rect = rect;
+  }
 
   ShiftEstimate estimate;
   cv::Scalar mean;
@@ -90,6 +95,10 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   const int max_peaks = refined ? std::max(2, options.max_candidates) : 2;
   const CorrelationPeaks peaks = findCorrelationPeaks(surface, options.lobe_radius_px, max_peaks);
   const CorrelationPeak& best = peaks.best();
+  if (diagnostics != nullptr) {
+    diagnostics->surface = surface.clone();
+    diagnostics->peak = best.location;
+  }
   estimate.score = best.score;
   estimate.peak_ratio = peaks.peakRatio();
   estimate.sharpness = best.sharpness;

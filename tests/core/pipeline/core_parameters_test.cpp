@@ -105,6 +105,9 @@ TEST(CoreParameters, EveryValueInsideARangeIsTakenByTheOptionsOrRefusedAsACombin
       "ekf.gate_probability",        "ekf.new_landmark_probability",      "fastslam.gate_probability",
       "fastslam.new_landmark_probability", "laser.max_depth_m",          "laser.min_depth_m",
       "scanmatch.final_pair_distance_m",   "scanmatch.initial_pair_distance_m",
+      "features.rangefinder.inlier_distance_m", "features.rangefinder.neighbourhood_m",
+      "features.dense.inlier_distance_m",  "features.dense.neighbourhood_m",
+      "sim.forward.height_above_floor_m",  "sim.water.depth_m",
   };
   for (const std::string& name : combinations) EXPECT_TRUE(expected.count(name) > 0) << "refused as a combination: " << name;
 }
@@ -120,7 +123,10 @@ TEST(CoreParameters, JustOutsideARangeTheRegistryRefusesNamingTheParameter) {
       const double step = integer ? 1.0 : std::max(std::abs(*bound) * 1e-9, 1e-12);
       const double outside = *bound + sign * step;
       if (spec.sentinel && outside == *spec.sentinel) continue;
-      const std::optional<std::string> reason = registry.check(spec.name, valueOf(spec, outside));
+      // Integers in whole steps of their own type (2^53 + 1 is no double).
+      const ParameterValue value = integer ? ParameterValue(static_cast<std::int64_t>(*bound) + static_cast<std::int64_t>(sign))
+                                           : ParameterValue(outside);
+      const std::optional<std::string> reason = registry.check(spec.name, value);
       ASSERT_TRUE(reason.has_value()) << spec.name << " = " << outside;
       EXPECT_EQ(reason->rfind(spec.name + ":", 0), 0u) << *reason;
     }

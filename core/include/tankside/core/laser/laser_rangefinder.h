@@ -14,6 +14,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "tankside/core/camera/camera_model.h"
+#include "tankside/core/laser/laser_diagnostics.h"
 #include "tankside/core/laser/laser_options.h"
 #include "tankside/core/laser/laser_scan.h"
 #include "tankside/core/laser/undistorted_column_sampler.h"
@@ -37,7 +38,8 @@ class LaserRangefinder {
 
   // Throws std::invalid_argument when the frame is not 8-bit BGR of the calibration's size.
   // A frame without laser light is not an error: its segments come back invalid (no_line).
-  LaserScan measure(const cv::Mat& frame_bgr);
+  // With `diagnostics`, also what was looked at and found on the way (laser_diagnostics.h).
+  LaserScan measure(const cv::Mat& frame_bgr, LaserDiagnostics* diagnostics = nullptr);
 
   const LaserRangefinderOptions& options() const { return options_; }
   const CameraModel& camera() const { return camera_; }
@@ -48,8 +50,8 @@ class LaserRangefinder {
   const UndistortedColumnSampler& sampler() const { return sampler_; }
 
  private:
-  LaserScan measurePaper(const cv::Mat& frame_bgr);
-  LaserScan measureRefined(const cv::Mat& frame_bgr);
+  LaserScan measurePaper(const cv::Mat& frame_bgr, LaserDiagnostics* diagnostics);
+  LaserScan measureRefined(const cv::Mat& frame_bgr, LaserDiagnostics* diagnostics);
   LaserScan emptyScan() const;
   void finishSegment(LaserSegment& segment, double separation_px, double separation_sigma_px,
                      double midpoint_px) const;

@@ -42,6 +42,16 @@ struct ShiftPrior {
   double gate_px = 3.0;
 };
 
+// What the template search looked at (the station's frozen-pair view): the template taken
+// from the previous resampled frame, the correlation surface of eq. 12 over the current one
+// and its highest peak. Resampled pixels; full resolution is resample_factor times that.
+struct ShiftDiagnostics {
+  int resample_factor = 1;
+  cv::Rect template_rect;  // in the previous resampled frame
+  cv::Mat surface;         // CV_32F, normalised cross-correlation per template position
+  cv::Point peak;          // the highest peak's template position in the current resampled frame
+};
+
 // `predicted_px`, when known, is the expected (du, dv) (from the previous motion): the
 // refined method places its template so that it lands near the current frame's centre, and
 // accepts a lower correlation (min_score_when_predicted) for a shift that agrees with it
@@ -50,6 +60,7 @@ struct ShiftPrior {
 ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& current,
                             const VoOptions& options,
                             const std::optional<Eigen::Vector2d>& predicted_px = std::nullopt,
-                            const std::optional<ShiftPrior>& prior = std::nullopt);
+                            const std::optional<ShiftPrior>& prior = std::nullopt,
+                            ShiftDiagnostics* diagnostics = nullptr);
 
 }  // namespace tankside::core
