@@ -6,6 +6,7 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLineEdit>
+#include <QMenu>
 #include <QPushButton>
 #include <QTreeWidget>
 #include <QVBoxLayout>
@@ -20,16 +21,16 @@ namespace {
 constexpr int kNameColumn = 0;
 constexpr int kValueColumn = 1;
 constexpr int kUnitColumn = 2;
-constexpr const char* kRefusedStyle = "QLineEdit { background: #5a2020; color: white; }";
+constexpr const char* kRefusedStyle =
+    "QLineEdit, QComboBox, QCheckBox { background: #7a2020; color: white; }";
+constexpr const char* kChangedStyle = "QLineEdit, QComboBox { font-weight: bold; color: #3c8cff; }";
+const QColor kChangedColour(60, 140, 255);
+const QColor kReasonColour(255, 110, 100);
 
 QString toolTipFor(const core::ParameterSpec& spec) {
   QString tip = QString::fromStdString(spec.name + "\n" + spec.description + "\ndefault: " +
                                        core::formatParameterValue(spec.default_value));
-  if (spec.minimum || spec.maximum) {
-    tip += QString::fromStdString(
-        "\nrange: " + (spec.minimum ? core::formatParameterValue(*spec.minimum) : "") + " .. " +
-        (spec.maximum ? core::formatParameterValue(*spec.maximum) : ""));
-  }
+  if (spec.minimum || spec.maximum) tip += QString::fromStdString("\nrange: " + spec.rangeText());
   if (!spec.unit.empty()) tip += QString::fromStdString(" " + spec.unit);
   return tip;
 }
@@ -41,7 +42,7 @@ ParameterPanel::ParameterPanel(core::ParameterRegistry& registry, QWidget* paren
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   filter_ = new QLineEdit(this);
-  filter_->setPlaceholderText(tr("Filter parameters"));
+  filter_->setPlaceholderText(tr("Search parameters (name or description)"));
   filter_->setClearButtonEnabled(true);
   filter_->setObjectName("parameter_filter");
   layout->addWidget(filter_);
@@ -57,13 +58,17 @@ ParameterPanel::ParameterPanel(core::ParameterRegistry& registry, QWidget* paren
   tree_->header()->setSectionResizeMode(kValueColumn, QHeaderView::Stretch);
   tree_->header()->setSectionResizeMode(kUnitColumn, QHeaderView::ResizeToContents);
   tree_->setAlternatingRowColors(true);
+  tree_->setWordWrap(true);
+  tree_->setContextMenuPolicy(Qt::CustomContextMenu);
+  connect(tree_, &QTreeWidget::customContextMenuRequested, this, &ParameterPanel::showContextMenu);
   layout->addWidget(tree_, 1);
 
   auto* buttons = new QHBoxLayout();
   auto* load = new QPushButton(tr("Load preset…"), this);
   auto* save = new QPushButton(tr("Save preset…"), this);
-  auto* defaults = new QPushButton(tr("Defaults"), this);
-  defaults->setToolTip(tr("Set every parameter back to its default"));
+  auto* defaults = new QPushButton(tr("All defaults"), this);
+  defaults->setToolTip(tr("Set every parameter back to its default (right-click a row or a group for one "
+                          "value or one group)"));
   buttons->addWidget(load);
   buttons->addWidget(save);
   buttons->addStretch(1);
@@ -76,11 +81,16 @@ ParameterPanel::ParameterPanel(core::ParameterRegistry& registry, QWidget* paren
   build();
 
   // Values can change elsewhere (a loaded preset, the command line, a replayed log): follow
-  // them on the GUI thread.
+  // them on the GUI thread. A changed value ends the refusal of what was typed before.
   std::weak_ptr<GuiThreadRelay> relay = relay_;
   listener_ = registry_.addListener([this, relay](const std::string& name,
                                                   const core::ParameterValue&) {
-    if (auto r = relay.lock()) r->post([this, name] { showValue(name); });
+    if (auto r = relay.lock()) {
+      r->post([this, name] {
+        if (edit_refusals_.erase(name) > 0) settleRefusal(name);
+        showValue(name);
+      });
+    }
   });
 }
 
@@ -90,17 +100,17 @@ ParameterPanel::~ParameterPanel() {
 }
 
 void ParameterPanel::build() {
-  std::map<std::string, QTreeWidgetItem*> groups;
   for (const core::ParameterSpec& spec : registry_.specs()) {
     const auto dot = spec.name.find('.');
     const std::string group = dot == std::string::npos ? "general" : spec.name.substr(0, dot);
-    QTreeWidgetItem*& group_item = groups[group];
+    QTreeWidgetItem*& group_item = groups_[group];
     if (group_item == nullptr) {
       group_item = new QTreeWidgetItem(tree_, {QString::fromStdString(group)});
       group_item->setFirstColumnSpanned(true);
       QFont bold = group_item->font(kNameColumn);
       bold.setBold(true);
       group_item->setFont(kNameColumn, bold);
+      group_item->setData(kNameColumn, Qt::UserRole + 1, QString::fromStdString(group));
     }
     auto* item = new QTreeWidgetItem(group_item);
     item->setText(kNameColumn,
@@ -108,6 +118,8 @@ void ParameterPanel::build() {
     item->setText(kUnitColumn, QString::fromStdString(spec.unit));
     item->setToolTip(kNameColumn, toolTipFor(spec));
     item->setData(kNameColumn, Qt::UserRole, QString::fromStdString(spec.name));
+    item->setData(kNameColumn, Qt::UserRole + 2, QString::fromStdString(spec.description));
+    items_[spec.name] = item;
     addEditor(spec, item);
   }
   tree_->expandAll();
@@ -152,13 +164,28 @@ QWidget* ParameterPanel::editorFor(const std::string& name) const {
   return it == editors_.end() ? nullptr : it->second;
 }
 
+QTreeWidgetItem* ParameterPanel::itemFor(const std::string& name) const {
+  const auto it = items_.find(name);
+  return it == items_.end() ? nullptr : it->second;
+}
+
+QTreeWidgetItem* ParameterPanel::groupItemFor(const std::string& group) const {
+  const auto it = groups_.find(group);
+  return it == groups_.end() ? nullptr : it->second;
+}
+
 void ParameterPanel::setFilter(const QString& text) {
+  if (filter_->text() != text) {
+    const QSignalBlocker block(filter_);
+    filter_->setText(text);
+  }
   for (int g = 0; g < tree_->topLevelItemCount(); ++g) {
     QTreeWidgetItem* group = tree_->topLevelItem(g);
     bool any = false;
     for (int i = 0; i < group->childCount(); ++i) {
       QTreeWidgetItem* item = group->child(i);
-      const bool match = item->data(kNameColumn, Qt::UserRole).toString().contains(text, Qt::CaseInsensitive);
+      const bool match = item->data(kNameColumn, Qt::UserRole).toString().contains(text, Qt::CaseInsensitive) ||
+                         item->data(kNameColumn, Qt::UserRole + 2).toString().contains(text, Qt::CaseInsensitive);
       item->setHidden(!match);
       any = any || match;
     }
@@ -166,16 +193,25 @@ void ParameterPanel::setFilter(const QString& text) {
   }
 }
 
+QString ParameterPanel::refusalShown(const std::string& name) const {
+  const auto it = reason_rows_.find(name);
+  return it == reason_rows_.end() ? QString() : it->second->text(kNameColumn);
+}
+
+bool ParameterPanel::highlightedAsChanged(const std::string& name) const {
+  const QTreeWidgetItem* item = itemFor(name);
+  return item != nullptr && item->font(kNameColumn).bold();
+}
+
 void ParameterPanel::commitText(const std::string& name, QLineEdit* editor) {
   try {
     registry_.setFromText(name, editor->text().toStdString());
-    editor->setStyleSheet({});
-    editor->setToolTip(toolTipFor(registry_.spec(name)));
+    if (edit_refusals_.erase(name) > 0) settleRefusal(name);
     showValue(name);  // canonical formatting
     emit parameterApplied(QString::fromStdString(name), editor->text());
   } catch (const core::ParameterError& e) {
-    editor->setStyleSheet(kRefusedStyle);
-    editor->setToolTip(QString::fromUtf8(e.what()));
+    edit_refusals_[name] = e.what();
+    showRefusal(name, e.what());
     emit parameterRefused(QString::fromUtf8(e.what()));
   }
 }
@@ -183,9 +219,13 @@ void ParameterPanel::commitText(const std::string& name, QLineEdit* editor) {
 void ParameterPanel::commitValue(const std::string& name, const core::ParameterValue& value) {
   try {
     registry_.set(name, value);
+    if (edit_refusals_.erase(name) > 0) settleRefusal(name);
+    showValue(name);
     emit parameterApplied(QString::fromStdString(name),
                           QString::fromStdString(core::formatParameterValue(value)));
   } catch (const core::ParameterError& e) {
+    edit_refusals_[name] = e.what();
+    showRefusal(name, e.what());
     emit parameterRefused(QString::fromUtf8(e.what()));
     showValue(name);
   }
@@ -193,46 +233,164 @@ void ParameterPanel::commitValue(const std::string& name, const core::ParameterV
 
 void ParameterPanel::showValue(const std::string& name) {
   QWidget* editor = editorFor(name);
-  if (editor == nullptr) return;
+  QTreeWidgetItem* item = itemFor(name);
+  if (editor == nullptr || item == nullptr) return;
+  const core::ParameterSpec spec = registry_.spec(name);
   const core::ParameterValue value = registry_.value(name);
-  const QSignalBlocker block(editor);
-  if (auto* box = qobject_cast<QCheckBox*>(editor)) {
-    box->setChecked(std::get<bool>(value));
-  } else if (auto* combo = qobject_cast<QComboBox*>(editor)) {
-    combo->setCurrentText(QString::fromStdString(std::get<std::string>(value)));
-  } else if (auto* line = qobject_cast<QLineEdit*>(editor)) {
-    if (!line->hasFocus() || !line->isModified()) {
-      line->setText(QString::fromStdString(core::formatParameterValue(value)));
-      line->setModified(false);
-      line->setStyleSheet({});
+  const bool changed = !(value == spec.default_value);
+  const bool refused = reason_rows_.count(name) > 0;
+  {
+    const QSignalBlocker block(editor);
+    if (auto* box = qobject_cast<QCheckBox*>(editor)) {
+      box->setChecked(std::get<bool>(value));
+    } else if (auto* combo = qobject_cast<QComboBox*>(editor)) {
+      combo->setCurrentText(QString::fromStdString(std::get<std::string>(value)));
+    } else if (auto* line = qobject_cast<QLineEdit*>(editor)) {
+      // What is being typed, or a refused text, stays for the operator to correct.
+      const bool keep_typed = (line->hasFocus() && line->isModified()) || edit_refusals_.count(name) > 0;
+      if (!keep_typed) {
+        line->setText(QString::fromStdString(core::formatParameterValue(value)));
+        line->setModified(false);
+      }
     }
+  }
+  editor->setStyleSheet(refused ? kRefusedStyle : changed ? kChangedStyle : "");
+  QFont font = item->font(kNameColumn);
+  font.setBold(changed);
+  item->setFont(kNameColumn, font);
+  item->setForeground(kNameColumn, changed ? QBrush(kChangedColour) : QBrush());
+  QString tip = toolTipFor(spec);
+  if (changed) tip += tr("\nchanged from the default");
+  item->setToolTip(kNameColumn, tip);
+  if (!refused) editor->setToolTip(tip);
+}
+
+void ParameterPanel::showRefusal(const std::string& name, const std::string& reason) {
+  QTreeWidgetItem* item = itemFor(name);
+  QWidget* editor = editorFor(name);
+  if (item == nullptr || editor == nullptr) return;
+  QTreeWidgetItem*& row = reason_rows_[name];
+  if (row == nullptr) {
+    row = new QTreeWidgetItem(item);
+    row->setFirstColumnSpanned(true);
+    row->setForeground(kNameColumn, QBrush(kReasonColour));
+    row->setFlags(Qt::ItemIsEnabled);
+    item->setExpanded(true);
+  }
+  const QString text = QString::fromStdString(reason);
+  row->setText(kNameColumn, text);
+  row->setToolTip(kNameColumn, text);
+  editor->setStyleSheet(kRefusedStyle);
+  editor->setToolTip(text);
+}
+
+void ParameterPanel::clearRefusal(const std::string& name) {
+  const auto it = reason_rows_.find(name);
+  if (it != reason_rows_.end()) {
+    delete it->second;
+    reason_rows_.erase(it);
+  }
+  showValue(name);
+}
+
+void ParameterPanel::settleRefusal(const std::string& name) {
+  if (const auto edit = edit_refusals_.find(name); edit != edit_refusals_.end()) {
+    showRefusal(name, edit->second);
+  } else if (const auto pipeline = pipeline_refusals_.find(name); pipeline != pipeline_refusals_.end()) {
+    showRefusal(name, pipeline->second);
+  } else {
+    clearRefusal(name);
+  }
+}
+
+void ParameterPanel::showPipelineRefusals(const std::map<std::string, std::string>& by_parameter) {
+  for (auto it = pipeline_refusals_.begin(); it != pipeline_refusals_.end();) {
+    const std::string name = it->first;
+    if (by_parameter.count(name) > 0) {
+      ++it;
+      continue;
+    }
+    it = pipeline_refusals_.erase(it);
+    settleRefusal(name);
+  }
+  for (const auto& [name, reason] : by_parameter) {
+    if (itemFor(name) == nullptr) continue;
+    pipeline_refusals_[name] = reason;
+    if (edit_refusals_.count(name) == 0) showRefusal(name, reason);  // what was typed last speaks first
+  }
+}
+
+void ParameterPanel::resetParameter(const std::string& name) {
+  registry_.set(name, registry_.spec(name).default_value);
+  emit parameterApplied(QString::fromStdString(name),
+                        QString::fromStdString(core::formatParameterValue(registry_.value(name))));
+}
+
+void ParameterPanel::resetGroup(const std::string& group) {
+  std::vector<std::pair<std::string, core::ParameterValue>> defaults;
+  for (const core::ParameterSpec& spec : registry_.specs()) {
+    if (spec.name.rfind(group + ".", 0) == 0) defaults.emplace_back(spec.name, spec.default_value);
+  }
+  if (defaults.empty()) return;
+  registry_.setAll(defaults);  // one change: the pipeline sees the whole group reset at once
+  emit parameterApplied(QString::fromStdString(group + ".*"), tr("defaults (%1 values)").arg(defaults.size()));
+}
+
+void ParameterPanel::showContextMenu(const QPoint& at) {
+  QTreeWidgetItem* item = tree_->itemAt(at);
+  if (item == nullptr) return;
+  QMenu menu(this);
+  const std::string name = item->data(kNameColumn, Qt::UserRole).toString().toStdString();
+  std::string group = item->data(kNameColumn, Qt::UserRole + 1).toString().toStdString();
+  if (!name.empty()) {
+    const std::string fallback = core::formatParameterValue(registry_.spec(name).default_value);
+    menu.addAction(tr("Reset %1 to %2").arg(QString::fromStdString(name), QString::fromStdString(fallback)),
+                   this, [this, name] { resetParameter(name); });
+    group = name.substr(0, name.find('.'));
+  }
+  if (!group.empty()) {
+    menu.addAction(tr("Reset every %1.* value").arg(QString::fromStdString(group)), this,
+                   [this, group] { resetGroup(group); });
+  }
+  if (!menu.isEmpty()) menu.exec(tree_->viewport()->mapToGlobal(at));
+}
+
+QString ParameterPanel::loadPresetFrom(const QString& path) {
+  try {
+    const std::size_t count = core::loadPresetFile(registry_, path.toStdString());
+    emit parameterApplied(path, tr("%1 values").arg(count));
+    return {};
+  } catch (const core::PresetError& e) {
+    emit parameterRefused(QString::fromUtf8(e.what()));
+    return QString::fromUtf8(e.what());
+  } catch (const core::ParameterError& e) {
+    emit parameterRefused(QString::fromUtf8(e.what()));
+    return QString::fromUtf8(e.what());
+  }
+}
+
+QString ParameterPanel::savePresetTo(const QString& path) {
+  try {
+    core::savePresetFile(registry_, path.toStdString());
+    emit parameterApplied(path, tr("saved"));
+    return {};
+  } catch (const core::PresetError& e) {
+    emit parameterRefused(QString::fromUtf8(e.what()));
+    return QString::fromUtf8(e.what());
   }
 }
 
 void ParameterPanel::loadPreset() {
   const QString path = QFileDialog::getOpenFileName(this, tr("Load parameter preset"), {},
                                                     tr("Presets (*.yaml *.yml);;All files (*)"));
-  if (path.isEmpty()) return;
-  try {
-    const std::size_t count = core::loadPresetFile(registry_, path.toStdString());
-    emit parameterApplied(path, tr("%1 values").arg(count));
-  } catch (const core::PresetError& e) {
-    emit parameterRefused(QString::fromUtf8(e.what()));
-  } catch (const core::ParameterError& e) {
-    emit parameterRefused(QString::fromUtf8(e.what()));
-  }
+  if (!path.isEmpty()) loadPresetFrom(path);
 }
 
 void ParameterPanel::savePreset() {
   const QString path = QFileDialog::getSaveFileName(this, tr("Save parameter preset"),
                                                     QStringLiteral("preset.yaml"),
                                                     tr("Presets (*.yaml *.yml)"));
-  if (path.isEmpty()) return;
-  try {
-    core::savePresetFile(registry_, path.toStdString());
-  } catch (const core::PresetError& e) {
-    emit parameterRefused(QString::fromUtf8(e.what()));
-  }
+  if (!path.isEmpty()) savePresetTo(path);
 }
 
 }  // namespace tankside::gui

@@ -155,6 +155,7 @@ void StationController::start(std::unique_ptr<core::EventSource> source, const c
   drawn_history_revision_ = 0;
   problems_reported_ = 0;
   refusals_reported_.clear();
+  refusals_emitted_.reset();
   error_reported_ = false;
   if (views_.map != nullptr) {
     views_.map->clearEstimate();
@@ -291,6 +292,13 @@ void StationController::tick() {
       refusals_reported_[module] = reason;
       logger_.warning("params", module + ": " + reason);
       emit problem(QString::fromStdString(module + ": " + reason));
+    }
+    for (auto it = refusals_reported_.begin(); it != refusals_reported_.end();) {
+      it = state->refusals.count(it->first) == 0 ? refusals_reported_.erase(it) : std::next(it);
+    }
+    if (refusals_emitted_ != state->refusals) {
+      refusals_emitted_ = state->refusals;
+      emit refusalsChanged(state->refused_parameters, state->refusals);
     }
   }
   if (views_.timeline != nullptr) {

@@ -9,6 +9,7 @@
 // re-runs from the nearest checkpoint, so the pictures come back too). Live: the cursor
 // follows the newest state unless dragged back; "Live" returns to it.
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -74,6 +75,7 @@ class StationController : public QObject {
   core::Stamp cursor() const { return cursor_; }
   const core::StateHistory& history() const { return *history_; }
   const core::PipelineWorker* worker() const { return worker_.get(); }
+  const core::CameraModel& forwardCamera() const { return forward_camera_; }
   ResponsivenessProbe* probe() const { return probe_; }
   QString sourceSummary() const;
 
@@ -87,6 +89,9 @@ class StationController : public QObject {
   void sourceChanged(const QString& title);
   void problem(const QString& text);  // a message for the window (bad log, refused setting)
   void summaryChanged(const QString& text);
+  // The pipeline's refusals changed: per parameter and per module (StationState's).
+  void refusalsChanged(const std::map<std::string, std::string>& by_parameter,
+                       const std::map<std::string, std::string>& by_module);
 
  private:
   void start(std::unique_ptr<core::EventSource> source, const core::Pose2& start);
@@ -116,6 +121,7 @@ class StationController : public QObject {
   std::shared_ptr<const core::DownwardFrame> drawn_downward_;
   std::size_t problems_reported_ = 0;
   std::map<std::string, std::string> refusals_reported_;
+  std::optional<std::map<std::string, std::string>> refusals_emitted_;
   bool error_reported_ = false;
 };
 

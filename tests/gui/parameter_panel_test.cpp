@@ -67,7 +67,8 @@ TEST_F(ParameterPanelTest, RefusedEditLeavesRegistryAndSaysWhy) {
   baseline->setText("0.2");
   emit baseline->editingFinished();
   EXPECT_DOUBLE_EQ(registry_.real("laser.baseline_m"), 0.2);
-  EXPECT_TRUE(baseline->styleSheet().isEmpty());
+  EXPECT_TRUE(panel.refusalShown("laser.baseline_m").isEmpty());
+  EXPECT_FALSE(baseline->styleSheet().contains("#7a2020")) << "no longer marked refused";
 }
 
 TEST_F(ParameterPanelTest, FollowsChangesMadeOnOtherThreads) {
