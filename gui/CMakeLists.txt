@@ -6,6 +6,10 @@ add_library(tankside_gui STATIC
   src/camera_view.cpp
   src/camera_view.h
   src/display_check.cpp
+  src/frozen_laser_view.cpp
+  src/frozen_laser_view.h
+  src/frozen_vo_view.cpp
+  src/frozen_vo_view.h
   src/gui_thread_relay.h
   src/image_conversion.cpp
   src/laser_overlay.cpp

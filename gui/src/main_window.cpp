@@ -18,6 +18,8 @@
 #include <QVBoxLayout>
 
 #include "camera_view.h"
+#include "frozen_laser_view.h"
+#include "frozen_vo_view.h"
 #include "gui_thread_relay.h"
 #include "log_panel.h"
 #include "map_view.h"
@@ -38,7 +40,7 @@ constexpr const char* kRecentKey = "main_window/recent_files";
 constexpr int kMaxRecent = 8;
 // Bumped whenever the set of docks changes, so an old saved state is not applied to a new
 // layout.
-constexpr int kLayoutVersion = 2;
+constexpr int kLayoutVersion = 3;
 
 bool isPlayableLog(const QString& path) {
   return path.endsWith(".mcap", Qt::CaseInsensitive) || path.endsWith(".rblog", Qt::CaseInsensitive);
@@ -80,6 +82,16 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
   controller_ = new StationController(registry_, logger_,
                                       StationViews{forward_camera_, downward_camera_, map_, timeline_}, this);
   connect(controller_, &StationController::problem, this, &MainWindow::showMessage);
+  connect(controller_, &StationController::refusalsChanged, parameters_, &ParameterPanel::showPipelineRefusals);
+  frozen_laser_->setFrameSource([this]() -> std::optional<std::pair<core::ForwardFrame, core::CameraModel>> {
+    const core::StationStatePtr state = controller_->shownState();
+    if (!state || !state->forward) return std::nullopt;
+    return std::pair{*state->forward, controller_->forwardCamera()};
+  });
+  frozen_vo_->setFrameSource([this]() -> std::shared_ptr<const core::DownwardFrame> {
+    const core::StationStatePtr state = controller_->shownState();
+    return state ? state->downward : nullptr;
+  });
   connect(controller_, &StationController::summaryChanged, this, [this](const QString& s) { source_label_->setText(s); });
   createMenus();
   createStatusBar();
@@ -167,14 +179,22 @@ void MainWindow::createDocks() {
   downward_camera_ = new CameraView(tr("Downward camera"), this);
   parameters_ = new ParameterPanel(registry_, this);
   log_ = new LogPanel(logger_, this);
+  frozen_laser_ = new FrozenLaserView(registry_, this);
+  frozen_vo_ = new FrozenVoView(registry_, this);
   timeline_ = new Timeline(this);
   timeline_->setObjectName("timeline");
 
   auto* forward = addViewDock(tr("Forward camera"), "dock_forward_camera", forward_camera_, Qt::LeftDockWidgetArea);
-  addViewDock(tr("Downward camera"), "dock_downward_camera", downward_camera_, Qt::LeftDockWidgetArea);
+  auto* downward = addViewDock(tr("Downward camera"), "dock_downward_camera", downward_camera_, Qt::LeftDockWidgetArea);
   auto* params = addViewDock(tr("Parameters"), "dock_parameters", parameters_, Qt::RightDockWidgetArea);
   auto* timeline = addViewDock(tr("Timeline"), "dock_timeline", timeline_, Qt::BottomDockWidgetArea);
   auto* log = addViewDock(tr("Log"), "dock_log", log_, Qt::BottomDockWidgetArea);
+  auto* frozen = addViewDock(tr("Frozen frame"), "dock_frozen_laser", frozen_laser_, Qt::LeftDockWidgetArea);
+  tabifyDockWidget(forward, frozen);
+  forward->raise();
+  auto* frozen_pair = addViewDock(tr("Frozen pair"), "dock_frozen_vo", frozen_vo_, Qt::LeftDockWidgetArea);
+  tabifyDockWidget(downward, frozen_pair);
+  downward->raise();
   resizeDocks({forward, params}, {440, 360}, Qt::Horizontal);
   resizeDocks({timeline, log}, {80, 140}, Qt::Vertical);
 

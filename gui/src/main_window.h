@@ -28,6 +28,8 @@ class QSettings;
 namespace tankside::gui {
 
 class CameraView;
+class FrozenLaserView;
+class FrozenVoView;
 class GuiThreadRelay;
 class LogPanel;
 class MapView;
@@ -48,6 +50,8 @@ class MainWindow : public QMainWindow {
   MapView* mapView() const { return map_; }
   ParameterPanel* parameterPanel() const { return parameters_; }
   LogPanel* logPanel() const { return log_; }
+  FrozenLaserView* frozenLaserView() const { return frozen_laser_; }
+  FrozenVoView* frozenVoView() const { return frozen_vo_; }
   CameraView* forwardCamera() const { return forward_camera_; }
   CameraView* downwardCamera() const { return downward_camera_; }
   Timeline* timeline() const { return timeline_; }
@@ -97,6 +101,8 @@ class MainWindow : public QMainWindow {
   QLabel* message_ = nullptr;
   ParameterPanel* parameters_ = nullptr;
   LogPanel* log_ = nullptr;
+  FrozenLaserView* frozen_laser_ = nullptr;
+  FrozenVoView* frozen_vo_ = nullptr;
   CameraView* forward_camera_ = nullptr;
   CameraView* downward_camera_ = nullptr;
   Timeline* timeline_ = nullptr;

@@ -6,8 +6,9 @@ add_executable(gui_test
   log_panel_test.cpp
   camera_view_test.cpp
   station_controller_test.cpp
+  tuning_test.cpp
 )
-target_link_libraries(gui_test PRIVATE tankside::gui tankside_cli_app nlohmann_json::nlohmann_json Qt5::Test
+target_link_libraries(gui_test PRIVATE tankside::gui tankside_cli_app nlohmann_json::nlohmann_json Qt5::Test opencv_imgproc
                       GTest::gtest tankside_warnings ${VTK_LIBRARIES})
 target_include_directories(gui_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(gui_test PRIVATE TANKSIDE_BINARY_DIR="${PROJECT_BINARY_DIR}"
