@@ -45,6 +45,7 @@ const std::vector<Subcommand>& subcommands() {
       {"laser-study", "rangefinder accuracy on simulated frames, paper vs refined method", &runLaserStudyCommand},
       {"eval", "Monte-Carlo trials on the simulator, every filter, median and worst metrics", &runEvalCommand},
       {"slam", "localisation and mapping over a log, with accuracy metrics", &runSlamCommand},
+      {"compare", "one log run with two parameter sets (or filters): both metric sets side by side", &runCompareCommand},
       {"vo", "visual odometry between two downward frames", &runVoCommand},
       {"vo-scale", "calibrate the visual odometry's metres per pixel from two frames", &runVoScaleCommand},
       {"deadreckon", "visual odometry + compass over a mission log, with accuracy metrics", &runDeadreckonCommand},

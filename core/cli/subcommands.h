@@ -27,6 +27,7 @@ int runLaserCommand(const std::vector<std::string>& args, std::ostream& out, std
 int runLaserStudyCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runEvalCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int runCompareCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runVoCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runVoScaleCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int runDeadreckonCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
