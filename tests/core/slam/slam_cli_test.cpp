@@ -1,4 +1,5 @@
 // tankside-cli slam on small logs written by the test.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -324,6 +325,54 @@ TEST(SlamCommand, TheConsistencyCheckIsReported) {
   const SlamRun dr = slam({log.string(), "--filter", "deadreckon"});
   ASSERT_EQ(dr.code, 0) << dr.err;
   EXPECT_FALSE(dr.json.contains("consistency"));
+}
+
+TEST(CompareCommand, BothRunsAreTheSlamCommandsOwn) {
+  const fs::path log = writeCircleLog(true, true, 7);
+  const fs::path preset = testDirectory() / "b.yaml";
+  std::ofstream(preset) << "fastslam:\n  particles: 60\n";
+  std::ostringstream out;
+  std::ostringstream err;
+  const int code = runCli({"compare", log.string(), "--known-ids", "--init-from-truth", "--seed", "3", "--filter", "ekf",
+                           "--filter-b", "fastslam", "--params-b", preset.string()},
+                          out, err);
+  ASSERT_EQ(code, 0) << err.str();
+  const nlohmann::json both = nlohmann::json::parse(out.str());
+  const SlamRun a = slam({log.string(), "--filter", "ekf", "--known-ids", "--init-from-truth", "--seed", "3"});
+  const SlamRun b = slam({log.string(), "--filter", "fastslam", "--known-ids", "--init-from-truth", "--seed", "3",
+                          "--params", preset.string()});
+  ASSERT_EQ(a.code, 0);
+  ASSERT_EQ(b.code, 0);
+  EXPECT_EQ(both["a"]["result"]["filter"], "ekf");
+  EXPECT_EQ(both["b"]["result"]["filter"], "fastslam");
+  EXPECT_EQ(both["b"]["changed"]["fastslam.particles"], "60");
+  for (const char* metric : {"ate_rmse_m", "max_error_m", "final_error_m", "nees_mean", "steps", "landmarks"}) {
+    EXPECT_EQ(both["a"]["result"][metric], a.json[metric]) << metric;
+    EXPECT_EQ(both["b"]["result"][metric], b.json[metric]) << metric;
+  }
+  EXPECT_DOUBLE_EQ(both["difference"]["ate_rmse_m"].get<double>(),
+                   b.json["ate_rmse_m"].get<double>() - a.json["ate_rmse_m"].get<double>());
+
+  std::ostringstream table;
+  std::ostringstream table_err;
+  ASSERT_EQ(runCli({"compare", log.string(), "--known-ids", "--init-from-truth", "--filter", "ekf", "--filter-b",
+                    "deadreckon", "--table"},
+                   table, table_err),
+            0)
+      << table_err.str();
+  const std::string text = table.str();
+  EXPECT_EQ(text.rfind("| metric | A (ekf) | B (deadreckon) | B - A |\n|---|---|---|---|\n", 0), 0u) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 10) << text;
+  EXPECT_NE(text.find("| ATE RMSE (m) |"), std::string::npos) << text;
+}
+
+TEST(CompareCommand, ABadSetIsRefusedNamingItsOption) {
+  const fs::path log = writeCircleLog(true, true, 8);
+  std::ostringstream out;
+  std::ostringstream err;
+  EXPECT_EQ(runCli({"compare", log.string(), "--set-b", "fastslam.particles=0"}, out, err), 1);
+  EXPECT_NE(err.str().find("--set-b fastslam.particles"), std::string::npos) << err.str();
+  EXPECT_TRUE(out.str().empty());
 }
 
 }  // namespace
