@@ -322,6 +322,8 @@ void ParameterPanel::showPipelineRefusals(const std::map<std::string, std::strin
 
 void ParameterPanel::resetParameter(const std::string& name) {
   registry_.set(name, registry_.spec(name).default_value);
+  if (edit_refusals_.erase(name) > 0) settleRefusal(name);
+  showValue(name);
   emit parameterApplied(QString::fromStdString(name),
                         QString::fromStdString(core::formatParameterValue(registry_.value(name))));
 }
@@ -333,6 +335,10 @@ void ParameterPanel::resetGroup(const std::string& group) {
   }
   if (defaults.empty()) return;
   registry_.setAll(defaults);  // one change: the pipeline sees the whole group reset at once
+  for (const auto& [name, value] : defaults) {
+    if (edit_refusals_.erase(name) > 0) settleRefusal(name);
+    showValue(name);
+  }
   emit parameterApplied(QString::fromStdString(group + ".*"), tr("defaults (%1 values)").arg(defaults.size()));
 }
 
