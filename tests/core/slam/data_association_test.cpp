@@ -95,10 +95,10 @@ TEST(DataAssociation, KnownIdsAreGated) {
 TEST(DataAssociation, OptionsAreChecked) {
   AssociationOptions o;
   o.gate_probability = 1.0;
-  EXPECT_THROW(o.check(), std::invalid_argument);
+  EXPECT_THROW(o.check("ekf"), std::invalid_argument);
   o = AssociationOptions{};
   o.new_landmark_probability = 0.5;
-  EXPECT_THROW(o.check(), std::invalid_argument);
+  EXPECT_THROW(o.check("fastslam"), std::invalid_argument);
   EXPECT_THROW(associationMethodFromName("psychic"), std::invalid_argument);
 }
 
@@ -280,7 +280,7 @@ TEST(JointAssociation, GatesOfLargeSetsFollowTheChiSquareQuantile) {
 TEST(JointAssociation, TheBudgetMustBePositive) {
   AssociationOptions o;
   o.max_search_nodes = 0;
-  EXPECT_THROW(o.check(), std::invalid_argument);
+  EXPECT_THROW(o.check("ekf"), std::invalid_argument);
 }
 
 }  // namespace
