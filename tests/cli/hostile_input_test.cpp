@@ -221,7 +221,8 @@ TEST(HostileCli, TensOfThousandsOfLandmarkIdsStopAtTheMapLimit) {
     out << "# rblog 1\n";
     for (int i = 0; i < 1200; ++i) out << 0.01 * i << " landmark 2.0 0.1 " << 10 * i << "\n";
   }
-  const Result r = run({"slam", log.string(), "--filter", "ekf", "--known-ids"});
+  // The limit is the filter's own ekf.max_landmarks (2000 by default), here 1000.
+  const Result r = run({"slam", log.string(), "--filter", "ekf", "--known-ids", "--set", "ekf.max_landmarks=1000"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto json = jsonOf(r);
   EXPECT_LE(json.at("landmarks").get<int>(), 1000);
