@@ -15,6 +15,7 @@
 // dragged back; "Live" returns to it.
 
 #include <chrono>
+#include <map>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -105,6 +106,7 @@ class StationController : public QObject {
   std::shared_ptr<const core::DownwardFrame> drawnDownward() const { return drawn_downward_; }
   // Replay: the run's progress shows on the timeline (a pre-run or a seek past what was run).
   bool runShown() const { return run_shown_; }
+  const core::CameraModel& forwardCamera() const { return forward_camera_; }
   ResponsivenessProbe* probe() const { return probe_; }
   QString sourceSummary() const;
 
@@ -122,6 +124,9 @@ class StationController : public QObject {
   // After the views above drew `state` (the state at the cursor), for the views added beside
   // them (review_controller.h).
   void stateDrawn(const core::StationStatePtr& state);
+  // The pipeline's refusals changed: per parameter and per module (StationState's).
+  void refusalsChanged(const std::map<std::string, std::string>& by_parameter,
+                       const std::map<std::string, std::string>& by_module);
 
  private:
   void start(std::unique_ptr<core::EventSource> source, const core::Pose2& start);
@@ -164,6 +169,7 @@ class StationController : public QObject {
   std::shared_ptr<const core::DownwardFrame> drawn_downward_;
   std::size_t problems_reported_ = 0;
   std::map<std::string, std::string> refusals_reported_;
+  std::optional<std::map<std::string, std::string>> refusals_emitted_;
   bool error_reported_ = false;
 
   // Replay's playback through the history: the cursor is anchor_stamp_ + rate_ x the wall
