@@ -30,11 +30,7 @@ constexpr const char* kUsage =
     "\"clock_uncertainty_ms\"}. Exit 1 when the role was refused or the vehicle never answered.\n";
 
 double axis(const CommandLine& c, const char* name) {
-  const auto text = c.value(name);
-  if (!text) return 0.0;
-  const double v = std::stod(*text);
-  if (!(v >= -1.0 && v <= 1.0)) throw UsageError(std::string("pilot: ") + name + " must be in [-1, 1]");
-  return v;
+  return realOption(c, "pilot", name, 0.0, -1.0, 1.0);
 }
 
 std::optional<net::Ack> waitAck(net::VehicleLink& link, std::uint64_t id, double timeout_s,
@@ -67,8 +63,8 @@ int runPilotCommand(const std::vector<std::string>& args, std::ostream& out, std
   command_line.requirePositionals(0, 0, "no positional arguments");
   const net::SetPoint set_point{axis(command_line, "--surge"), axis(command_line, "--sway"),
                                 axis(command_line, "--yaw-rate")};
-  const double duration_s = command_line.value("--duration") ? std::stod(*command_line.value("--duration")) : 5.0;
-  const double wait_s = command_line.value("--wait") ? std::stod(*command_line.value("--wait")) : 10.0;
+  const double duration_s = realOption(command_line, "pilot", "--duration", 5.0, 0.0, 1e6, true);
+  const double wait_s = realOption(command_line, "pilot", "--wait", 10.0, 0.0, 1e6, true);
   net::VehicleLinkOptions link_options = vehicleLinkOptionsFrom(command_line, "pilot");
   link_options.decode_frames = false;
   link_options.deliver_events = false;

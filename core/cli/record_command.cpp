@@ -8,6 +8,7 @@
 
 #include "command_line.h"
 #include "link_arguments.h"
+#include "number_arguments.h"
 #include "stop_signal.h"
 #include "subcommands.h"
 #include "tankside/core/log/event_codec.h"
@@ -55,16 +56,8 @@ int runRecordCommand(const std::vector<std::string>& args, std::ostream& out, st
   command_line.requirePositionals(0, 0, "no positional arguments");
   const auto path = command_line.value("--out");
   if (!path) throw UsageError("record: --out MISSION.mcap is required");
-  double duration_s = 0.0;
-  if (const auto text = command_line.value("--duration")) {
-    duration_s = std::stod(*text);
-    if (!(duration_s > 0.0)) throw UsageError("record: --duration needs seconds > 0");
-  }
-  double wait_s = 10.0;
-  if (const auto text = command_line.value("--wait")) {
-    wait_s = std::stod(*text);
-    if (!(wait_s > 0.0)) throw UsageError("record: --wait needs seconds > 0");
-  }
+  const double duration_s = realOption(command_line, "record", "--duration", 0.0, 0.0, 1e9, true);
+  const double wait_s = realOption(command_line, "record", "--wait", 10.0, 0.0, 1e6, true);
   net::VehicleLinkOptions link_options = vehicleLinkOptionsFrom(command_line, "record");
   link_options.deliver_events = false;
   link_options.decode_frames = false;

@@ -12,6 +12,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "link_arguments.h"
+#include "number_arguments.h"
 #include "parameter_arguments.h"
 #include "sim_metadata.h"
 #include "stop_signal.h"
@@ -71,7 +72,9 @@ void runCamera(const std::string& source, bool forward, net::VehicleServer& serv
   std::uint64_t sequence = 0;
   while (!stop) {
     cv::VideoCapture capture;
-    const bool opened = allDigits(source) ? capture.open(std::stoi(source), cv::CAP_V4L2)
+    // A device index is a short run of digits (a longer one would not fit an int).
+    const bool index = allDigits(source) && source.size() <= 4;
+    const bool opened = index ? capture.open(std::stoi(source), cv::CAP_V4L2)
                                           : capture.open(source, device ? cv::CAP_V4L2 : cv::CAP_ANY);
     if (!opened || !capture.isOpened()) {
       state.setSensor(name, source + ": cannot open");
@@ -219,13 +222,9 @@ int runHardwareVehicle(const CommandLine& command_line, std::ostream& out, std::
   net::defineLinkParameters(registry);
   applyParameterArguments(command_line, registry);
   const net::LinkParameters link_parameters = net::linkParametersFrom(registry);
-  int baud = 4800;
-  if (const auto text = command_line.value("--baud")) baud = std::stoi(*text);
-  double file_rate_hz = 10.0;
-  if (const auto text = command_line.value("--compass-rate-hz")) file_rate_hz = std::stod(*text);
-  if (!(file_rate_hz > 0.0 && file_rate_hz <= 1000.0)) throw UsageError("vehicle: --compass-rate-hz in (0, 1000]");
-  double exit_after_s = 0.0;
-  if (const auto text = command_line.value("--exit-after")) exit_after_s = std::stod(*text);
+  const int baud = static_cast<int>(wholeNumberOption(command_line, "vehicle", "--baud", 4800, 1, 4000000));
+  const double file_rate_hz = realOption(command_line, "vehicle", "--compass-rate-hz", 10.0, 0.0, 1000.0, true);
+  const double exit_after_s = realOption(command_line, "vehicle", "--exit-after", 0.0, 0.0, 1e9, true);
 
   std::vector<std::pair<std::string, std::string>> calibrations;
   if (const auto f = command_line.value("--calib-forward")) {
@@ -258,11 +257,13 @@ int runHardwareVehicle(const CommandLine& command_line, std::ostream& out, std::
   server.setSettingHandler([&](const std::string& name, const std::string& value) -> std::string {
     if (name == "forward_camera.exposure" || name == "down_camera.exposure") {
       double v = 0.0;
+      std::size_t used = 0;
       try {
-        v = std::stod(value);
+        v = std::stod(value, &used);
       } catch (const std::exception&) {
-        return name + ": '" + value + "' is not a number";
+        used = 0;
       }
+      if (used == 0 || used != value.size() || !std::isfinite(v)) return name + ": '" + value + "' is not a number";
       (name == "forward_camera.exposure" ? forward_exposure : down_exposure) = v;
       return "";
     }

@@ -7,6 +7,7 @@
 
 #include "command_line.h"
 #include "link_arguments.h"
+#include "number_arguments.h"
 #include "parameter_arguments.h"
 #include "sim_metadata.h"
 #include "stop_signal.h"
@@ -87,11 +88,7 @@ int runSimVehicle(const CommandLine& command_line, std::ostream& out, std::ostre
   const net::LinkParameters link_parameters = net::linkParametersFrom(registry);
   const core::Scenario scenario = core::loadScenarioFile(
       core::resolveScenario(command_line.value("--scenario").value_or("paper-room"), core::bundledScenarioDirectories()));
-  double exit_after_s = 0.0;
-  if (const auto text = command_line.value("--exit-after")) {
-    exit_after_s = std::stod(*text);
-    if (!(exit_after_s > 0.0)) throw UsageError("vehicle: --exit-after needs seconds > 0");
-  }
+  const double exit_after_s = realOption(command_line, "vehicle", "--exit-after", 0.0, 0.0, 1e9, true);
 
   net::VehicleServerOptions server_options = vehicleServerOptionsFrom(command_line);
   if (server_options.vehicle_name == "vehicle") server_options.vehicle_name = "simulated " + scenario.name;

@@ -230,5 +230,30 @@ TEST(HostileCli, TensOfThousandsOfLandmarkIdsStopAtTheMapLimit) {
   EXPECT_NE(r.err.find("limit of 1000 landmarks"), std::string::npos) << r.err;
 }
 
+// A number option of the link commands that is no number, or out of range, is a usage error
+// naming the command, the option and what it takes (checked before any socket opens).
+TEST(HostileCli, LinkCommandsNameTheNumberTheyRefuse) {
+  const struct {
+    std::vector<std::string> args;
+    std::string reason;
+  } cases[] = {
+      {{"vehicle", "--sim", "--exit-after", "soon"}, "vehicle: --exit-after 'soon' is not a number in (0, 1000000000]"},
+      {{"vehicle", "--sim", "--exit-after", "-3"}, "vehicle: --exit-after '-3' is not a number in (0, 1000000000]"},
+      {{"pilot", "--connect", "127.0.0.1:1", "--surge", "x"}, "pilot: --surge 'x' is not a number in [-1, 1]"},
+      {{"pilot", "--connect", "127.0.0.1:1", "--yaw-rate", "2"}, "pilot: --yaw-rate '2' is not a number in [-1, 1]"},
+      {{"pilot", "--connect", "127.0.0.1:1", "--duration", "nan"}, "pilot: --duration 'nan' is not a number in (0, 1000000]"},
+      {{"record", "--connect", "127.0.0.1:1", "--out", "/tmp/never.mcap", "--wait", "1s"},
+       "record: --wait '1s' is not a number in (0, 1000000]"},
+      {{"vehicle", "--forward-camera", "0", "--down-camera", "1", "--compass", "/dev/null", "--baud", "fast"},
+       "vehicle: --baud 'fast' is not a whole number in [1, 4000000]"},
+  };
+  for (const auto& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(c.reason), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists("/tmp/never.mcap"));
+}
+
 }  // namespace
 }  // namespace tankside::cli
