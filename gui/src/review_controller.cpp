@@ -112,8 +112,9 @@ void ReviewController::showState(const core::StationStatePtr& state) {
     drawReferenceTracks(snapshot.stamp.seconds());
   }
   if (views_.downward != nullptr) {
-    // The match drawn only over the very picture it was computed from.
-    if (state->vo && state->downward && state->vo->header.capture == state->downward->header.capture) {
+    // The match drawn only over the very picture it was computed from: the state's own, or
+    // the one the station reads back from the log at the same stamp (picture_recall.h).
+    if (state->vo && state->downward_stamp && state->vo->header.capture == *state->downward_stamp) {
       VoOverlay overlay = voOverlayFrom(*state->vo);
       views_.downward->setOverlayRects(std::move(overlay.rects), overlay.caption);
     } else {

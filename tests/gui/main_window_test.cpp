@@ -1,5 +1,6 @@
 #include "main_window.h"
 
+#include <algorithm>
 #include <map>
 
 #include <QDockWidget>
@@ -167,14 +168,23 @@ TEST_F(MainWindowTest, ShowsASimulatedTrialWhenNoVehicleIsGiven) {
     }
   }
   EXPECT_GT(green, 100);
-  // The map now shows the tank and the vehicle: it differs from the empty grid.
+  // The map now shows the tank and the vehicle: the tank's walls are drawn in near-white,
+  // which the empty grid has nowhere (the docks may settle to another size meanwhile, so
+  // counts are compared, not pixels), and the estimate is drawn.
   const QImage map = window.mapView()->grabRendered();
-  ASSERT_EQ(map.size(), empty_map.size());
-  int changed = 0;
-  for (int y = 0; y < map.height(); y += 2) {
-    for (int x = 0; x < map.width(); x += 2) changed += map.pixel(x, y) != empty_map.pixel(x, y) ? 1 : 0;
-  }
-  EXPECT_GT(changed, 200);
+  auto whiteish = [](const QImage& image) {
+    const QImage rgb = image.convertToFormat(QImage::Format_RGB32);
+    int count = 0;
+    for (int y = 0; y < rgb.height(); ++y) {
+      for (int x = 0; x < rgb.width(); ++x) {
+        const QRgb p = rgb.pixel(x, y);
+        count += std::min({qRed(p), qGreen(p), qBlue(p)}) > 190 ? 1 : 0;
+      }
+    }
+    return count;
+  };
+  EXPECT_GT(whiteish(map), whiteish(empty_map) + 500);
+  EXPECT_TRUE(window.mapView()->drawnEstimate().has_value());
   window.grab().save(QStringLiteral(TANKSIDE_BINARY_DIR "/gui_test_demo.png"));
 }
 

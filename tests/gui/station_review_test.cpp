@@ -145,7 +145,12 @@ TEST_F(StationReviewTest, PlotsHoldTheRunWithTheCursorAndEveryViewFollowsASeekBa
   EXPECT_EQ(window.mapView()->drawnScanLines(), shown->snapshot->lines.size());
   EXPECT_EQ(window.mapView()->drawnCorners(), shown->snapshot->corners.size());
   // The downward picture: the VO template and its match, computed from that very picture.
-  ASSERT_TRUE(shown->downward && shown->vo);
+  // A state of the past keeps its stamps, not its pictures: the station reads the picture back
+  // from the log, and the overlay is drawn over exactly that one.
+  ASSERT_TRUE(shown->vo && shown->downward_stamp);
+  EXPECT_EQ(*shown->downward_stamp, shown->vo->header.capture);
+  ASSERT_TRUE(waitFor([&] { return station.drawnDownward() != nullptr; }, 10000)) << "the picture was not read back";
+  EXPECT_EQ(station.drawnDownward()->header.capture, shown->vo->header.capture);
   EXPECT_EQ(window.downwardCamera()->frameStamp(), shown->vo->header.capture);
   EXPECT_EQ(window.downwardCamera()->overlayRects().size(), 2u);
   EXPECT_TRUE(window.downwardCamera()->overlayCaption().contains(QString::number(shown->vo->shift.score, 'f', 3)))
