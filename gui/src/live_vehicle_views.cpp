@@ -28,18 +28,19 @@ LiveVehicleViews::LiveVehicleViews(MainWindow& window, StationController& statio
   QDockWidget* pilot = window.addViewDock(tr("Pilot"), "dock_pilot", pilot_dock_, Qt::RightDockWidgetArea);
   QDockWidget* record = window.addViewDock(tr("Record"), "dock_record", record_, Qt::BottomDockWidgetArea);
   QDockWidget* health = window.addViewDock(tr("Link health"), "dock_link_health", health_, Qt::BottomDockWidgetArea);
-  // The pilot below the parameters; the recorder beside the timeline; the link's health
-  // shares the log's place and comes to the front with a link.
+  // The pilot below the parameters; the recorder and the link's health share the log's place
+  // (the window stays narrow enough for a laptop's screen) and the health comes to the front
+  // with a link.
   auto* parameters = window.findChild<QDockWidget*>("dock_parameters");
-  auto* timeline = window.findChild<QDockWidget*>("dock_timeline");
   auto* log = window.findChild<QDockWidget*>("dock_log");
   if (parameters != nullptr) {
     window.splitDockWidget(parameters, pilot, Qt::Vertical);
     window.resizeDocks({parameters, pilot}, {300, 330}, Qt::Vertical);
   }
-  if (timeline != nullptr) window.splitDockWidget(timeline, record, Qt::Horizontal);
-  if (log != nullptr) window.tabifyDockWidget(log, health);
-  if (timeline != nullptr) window.resizeDocks({timeline, record}, {560, 380}, Qt::Horizontal);
+  if (log != nullptr) {
+    window.tabifyDockWidget(log, record);
+    window.tabifyDockWidget(log, health);
+  }
   connect(&station, &StationController::vehicleLinkChanged, this, [&station, health, log] {
     if (station.vehicleLink() != nullptr) {
       health->raise();

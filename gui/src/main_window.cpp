@@ -43,7 +43,7 @@ constexpr const char* kRecentKey = "main_window/recent_files";
 constexpr int kMaxRecent = 8;
 // Bumped whenever the set of docks changes, so an old saved state is not applied to a new
 // layout.
-constexpr int kLayoutVersion = 5;
+constexpr int kLayoutVersion = 6;
 
 bool isPlayableLog(const QString& path) {
   return path.endsWith(".mcap", Qt::CaseInsensitive) || path.endsWith(".rblog", Qt::CaseInsensitive);

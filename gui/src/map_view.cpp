@@ -492,8 +492,10 @@ const MapDisplayOptions& MapView::displayOptions() const { return internals_->op
 void MapView::fitView() {
   if (const auto& b = internals_->tank_bounds) {
     const Eigen::Vector2d size = b->second - b->first;
-    // Parallel scale is half the view's height; leave room for a wide window's aspect too.
-    internals_->fit(0.5 * std::max(size.x(), size.y()) + 0.3, 0.5 * (b->first + b->second));
+    // The parallel scale is half the view's height in metres: the tank's half height, or its
+    // half width over the view's aspect when the view is narrower than the tank, plus a margin.
+    const double aspect = height() > 0 ? std::max(0.1, static_cast<double>(width()) / height()) : 1.0;
+    internals_->fit(std::max(0.5 * size.y(), 0.5 * size.x() / aspect) + 0.3, 0.5 * (b->first + b->second));
   } else {
     internals_->fit(internals_->options.grid_extent_m);
   }

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The README's screenshots of the station, taken on a virtual screen:
+#   packaging/screenshots.sh [BUILD_DIR]        (default: build/release)
+# Writes resources/screenshots/station-demo.png (the simulated trial, live) and
+# station-review.png (a recorded trial opened for review).
+set -euo pipefail
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${1:-$root/build/release}
+out=$root/resources/screenshots
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$out"
+
+# shot NAME DELAY_MS [station arguments...]: the window, DELAY_MS after it opened.
+shot() {
+  local name=$1 delay=$2
+  shift 2
+  xvfb-run -a -s "-screen 0 1400x900x24 -nolisten tcp" \
+    "$build/gui/tankside" --settings "$work/$name.ini" --screenshot "$work/$name.png" \
+    --screenshot-delay "$delay" "$@" >"$work/$name.log" 2>&1 ||
+    { cat "$work/$name.log" >&2; exit 1; }
+  # 8-bit palette PNGs: a quarter of the size, no visible loss on these flat colours.
+  convert "$work/$name.png" -colors 256 "PNG8:$out/$name.png"
+  echo "$out/$name.png"
+}
+
+shot station-demo 25000
+"$build/core/tankside-cli" sim --scenario l-tank --duration 90 --seed 4 --out "$work/trial.mcap" >/dev/null
+shot station-review 40000 "$work/trial.mcap"
