@@ -113,7 +113,9 @@ TEST_F(LiveVehicleTest, ConnectDrawsTheVehicleRecordsAndShowsLinkLossAndRecovery
   ASSERT_TRUE(station.description().initial_pose);
   EXPECT_DOUBLE_EQ(station.description().initial_pose->translation().x(), link.description()->start().x_m());
   EXPECT_DOUBLE_EQ(station.description().initial_pose->translation().y(), link.description()->start().y_m());
-  EXPECT_TRUE(live.linkHealth()->summaryText().contains("outline from the vehicle"));
+  // The health panel refreshes four times a second.
+  EXPECT_TRUE(waitFor([&] { return live.linkHealth()->summaryText().contains("outline from the vehicle"); }, 3000))
+      << live.linkHealth()->summaryText().toStdString();
   // The map draws the estimate of the state shown, which starts where the vehicle is.
   station.tickNow();
   const core::StationStatePtr shown = station.shownState();
