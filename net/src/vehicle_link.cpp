@@ -37,7 +37,13 @@ struct Outgoing {
   link::Request request;
   bool set_point = false;
   bool internal = false;  // the link's own request: its reply is not handed out
+  std::int64_t first_try_ns = 0;  // when a send was first tried (0: not yet)
 };
+
+// A station's request (role, setting, description) that cannot go out yet, because the
+// request channel is still connecting while the streams already arrive, is tried again for
+// this long; set-points and the link's own pings are not (the next one replaces them).
+constexpr double kRequestRetryS = 5.0;
 
 }  // namespace
 
@@ -137,7 +143,10 @@ struct VehicleLink::Impl {
     return id;
   }
 
-  void sendRequest(zmq::socket_t& dealer, link::Request& request, bool set_point, bool internal) {
+  // True when the request went out (or was given up and counted unsent); false when it should
+  // be tried again (see kRequestRetryS).
+  bool sendRequest(zmq::socket_t& dealer, link::Request& request, bool set_point, bool internal,
+                   std::int64_t first_try_ns = 0) {
     request.set_protocol(kProtocolVersion);
     request.set_station(station);
     request.set_send_ns(nowNs());
@@ -148,15 +157,18 @@ struct VehicleLink::Impl {
     } catch (const zmq::error_t& e) {
       problem("send", std::string("request not sent: ") + e.what());
     }
+    const bool retry = !sent && !set_point && !internal && first_try_ns != 0 &&
+                       static_cast<double>(nowNs() - first_try_ns) * 1e-9 < kRequestRetryS;
     std::lock_guard lock(state_mutex);
     if (sent) {
       ++health.requests_sent;
       if (set_point) ++health.set_points_sent;
       pending[request.request_id()] = {request.send_ns(), set_point, internal};
       while (pending.size() > 1000) pending.erase(pending.begin());
-    } else {
+    } else if (!retry) {
       ++health.requests_unsent;
     }
+    return !retry;
   }
 
   void onReply(const zmq::message_t& frame, std::int64_t arrival_ns) {
@@ -402,7 +414,16 @@ struct VehicleLink::Impl {
           current = current_set_point;
           current_ns = set_point_ns;
         }
-        for (Outgoing& o : to_send) sendRequest(dealer, o.request, o.set_point, o.internal);
+        std::deque<Outgoing> again;
+        for (Outgoing& o : to_send) {
+          if (o.first_try_ns == 0) o.first_try_ns = nowNs();
+          if (!sendRequest(dealer, o.request, o.set_point, o.internal, o.first_try_ns)) again.push_back(std::move(o));
+        }
+        if (!again.empty()) {
+          // Ahead of anything queued meanwhile, in their own order.
+          std::lock_guard lock(out_mutex);
+          for (auto it = again.rbegin(); it != again.rend(); ++it) outgoing.push_front(std::move(*it));
+        }
         const std::int64_t now = nowNs();
         if (now >= next_ping) {
           link::Request ping;

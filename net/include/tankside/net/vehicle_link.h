@@ -76,7 +76,7 @@ struct LinkHealth {
   std::uint64_t ack_queue_overflows = 0;
   std::uint64_t frames_dropped = 0;
   std::uint64_t requests_sent = 0;
-  std::uint64_t requests_unsent = 0;  // the vehicle was not connected
+  std::uint64_t requests_unsent = 0;  // the request channel was not connected (within 5 s for a request)
   std::uint64_t set_points_sent = 0;
   std::uint64_t set_points_accepted = 0;  // acknowledged by the vehicle as in force
   std::uint64_t set_points_refused = 0;
