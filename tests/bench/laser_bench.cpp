@@ -11,30 +11,14 @@
 #include "tankside/core/sim/forward_camera_renderer.h"
 #include "tankside/core/sim/tank_geometry.h"
 
+#include "bench_forward_frame.h"
+
 namespace {
 
 using namespace tankside::core;
 
-struct BenchFrame {
-  ForwardCameraOptions camera;
-  cv::Mat image;
-};
-
-const BenchFrame& benchFrame() {
-  static const BenchFrame frame = [] {
-    BenchFrame f;
-    Scenario scenario;
-    scenario.name = "bench";
-    scenario.walls_m = {{0.0, 0.0}, {3.5, 0.0}, {3.5, 3.0}, {0.0, 3.0}};
-    scenario.start = Pose2(1.0, 1.0, 0.0);
-    scenario.waypoints_m = {{2.0, 1.0}};
-    const TankGeometry tank(scenario);
-    ForwardCameraRenderer renderer(f.camera, tank, 7);
-    f.image = renderer.render(Pose2(1.2, 1.1, 0.55));
-    return f;
-  }();
-  return frame;
-}
+using tankside::bench::BenchFrame;
+using tankside::bench::benchFrame;
 
 // cv::remap's maps for the whole frame (fixed-point, as fast as remap goes), made once.
 std::pair<cv::Mat, cv::Mat> undistortionMaps(const BenchFrame& frame) {
