@@ -69,6 +69,7 @@ add_library(tankside_core
   src/pipeline/simulated_trial_source.cpp
   src/pipeline/state_history.cpp
   src/review/bookmark_file.cpp
+  src/review/log_comparison.cpp
   src/review/log_bookmarks.cpp
   src/review/mission_report.cpp
   src/review/plot_csv.cpp

@@ -19,6 +19,7 @@
 #include "tankside/core/model/input_file.h"
 #include "tankside/core/params/preset_file.h"
 #include "tankside/core/pipeline/core_parameters.h"
+#include "tankside/core/review/log_comparison.h"
 
 namespace tankside::cli {
 
@@ -35,14 +36,6 @@ constexpr const char* kUsage =
     "apply to both runs. Prints one JSON object {\"log\",\"a\",\"b\",\"difference\"}: each run's\n"
     "parameters that differ from the defaults and its `slam` result, and B minus A of each\n"
     "metric; --table prints the metrics as a Markdown table instead.\n";
-
-// The metrics compared, in the table's order: key of the slam result, row label.
-const std::pair<const char*, const char*> kMetrics[] = {
-    {"ate_rmse_m", "ATE RMSE (m)"},     {"rmse_unaligned_m", "RMSE unaligned (m)"},
-    {"max_error_m", "max error (m)"},   {"final_error_m", "final error (m)"},
-    {"nees_mean", "mean NEES (3 dof)"}, {"runtime_s", "filter runtime (s)"},
-    {"steps", "steps"},                 {"landmarks", "landmarks"},
-};
 
 // The values of `registry` that differ from their defaults, as text.
 nlohmann::json changedValues(const core::ParameterRegistry& registry) {
@@ -126,7 +119,7 @@ int runCompareCommand(const std::vector<std::string>& args, std::ostream& out, s
   result["a"] = {{"params", command_line.values("--params")}, {"changed", changedValues(a)}, {"result", run_a.result}};
   result["b"] = {{"params", command_line.values("--params-b")}, {"changed", changedValues(b)}, {"result", run_b.result}};
   nlohmann::json difference = nlohmann::json::object();
-  for (const auto& [key, label] : kMetrics) {
+  for (const auto& [key, label] : core::comparisonMetrics()) {
     const nlohmann::json& va = run_a.result.contains(key) ? run_a.result.at(key) : nlohmann::json();
     const nlohmann::json& vb = run_b.result.contains(key) ? run_b.result.at(key) : nlohmann::json();
     difference[key] = va.is_number() && vb.is_number() ? nlohmann::json(vb.get<double>() - va.get<double>())
@@ -137,7 +130,7 @@ int runCompareCommand(const std::vector<std::string>& args, std::ostream& out, s
   if (command_line.has("--table")) {
     out << "| metric | A (" << cell(run_a.result.at("filter")) << ") | B (" << cell(run_b.result.at("filter"))
         << ") | B - A |\n|---|---|---|---|\n";
-    for (const auto& [key, label] : kMetrics) {
+    for (const auto& [key, label] : core::comparisonMetrics()) {
       out << "| " << label << " | " << cell(run_a.result.value(key, nlohmann::json())) << " | "
           << cell(run_b.result.value(key, nlohmann::json())) << " | " << cell(difference.at(key)) << " |\n";
     }

@@ -50,6 +50,10 @@ std::string trackColour(const std::string& label) {
   if (label == "deadreckon") return "#999999";
   if (label == "ekf") return "#c000c0";
   if (label == "fastslam") return "#0072b2";
+  // The runs of a comparison (log_comparison.h) and the run before a re-run, whatever filter.
+  if (label.starts_with("A:")) return "#e69f00";
+  if (label.starts_with("B:")) return "#009e9e";
+  if (label.starts_with("earlier:")) return "#8c564b";
   return "#555555";
 }
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,9 @@
 #include "../features/synthetic_scan.h"
 #include "cli_app.h"
 #include "tankside/core/model/angle.h"
+#include "tankside/core/params/parameter_registry.h"
+#include "tankside/core/pipeline/core_parameters.h"
+#include "tankside/core/review/log_comparison.h"
 #include "tankside/core/slam/range_bearing_model.h"
 
 namespace tankside::cli {
@@ -373,6 +377,60 @@ TEST(CompareCommand, ABadSetIsRefusedNamingItsOption) {
   EXPECT_EQ(runCli({"compare", log.string(), "--set-b", "fastslam.particles=0"}, out, err), 1);
   EXPECT_NE(err.str().find("--set-b fastslam.particles"), std::string::npos) << err.str();
   EXPECT_TRUE(out.str().empty());
+}
+
+// The station's Compare dock runs each set with core::LogComparisonRun: its figures must be
+// those `compare --init-from-truth` prints for the same two sets.
+TEST(CompareCommand, TheStationsComparisonRunHoldsCompareFigures) {
+  const fs::path log = writeCircleLog(true, true, 9);
+  std::ostringstream out;
+  std::ostringstream err;
+  ASSERT_EQ(runCli({"compare", log.string(), "--known-ids", "--init-from-truth", "--seed", "3", "--filter", "ekf",
+                    "--filter-b", "fastslam", "--set-b", "fastslam.particles=60"},
+                   out, err),
+            0)
+      << err.str();
+  const nlohmann::json both = nlohmann::json::parse(out.str());
+
+  const auto request = [&](const std::string& label, const std::string& filter, bool fewer_particles) {
+    core::ParameterRegistry registry;
+    core::defineCoreParameters(registry);
+    registry.setFromText("slam.filter", filter);
+    registry.setFromText("fastslam.seed", "3");
+    if (fewer_particles) registry.setFromText("fastslam.particles", "60");
+    return core::ComparisonRequest{log.string(), label, registry.values(), true};
+  };
+  core::LogComparisonRun a(request("A", "ekf", false));
+  core::LogComparisonRun b(request("B", "fastslam", true));
+  while (!a.finished() || !b.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(a.result()) << a.error();
+  ASSERT_TRUE(b.result()) << b.error();
+  EXPECT_EQ(a.progress(), 1.0);
+  EXPECT_EQ(a.result()->track.filter, "A:ekf");
+  EXPECT_EQ(b.result()->track.filter, "B:fastslam");
+  const std::vector<std::pair<std::string, std::string>> changed = b.result()->changed;
+  EXPECT_NE(std::find(changed.begin(), changed.end(), std::pair<std::string, std::string>{"fastslam.particles", "60"}),
+            changed.end());
+  for (const auto& [run, json] : {std::pair{&a, both["a"]["result"]}, std::pair{&b, both["b"]["result"]}}) {
+    const core::ComparisonResult r = *run->result();
+    for (const char* metric : {"ate_rmse_m", "rmse_unaligned_m", "max_error_m", "final_error_m", "nees_mean", "steps",
+                               "landmarks"}) {
+      const std::optional<double> value = core::comparisonValue(r, metric);
+      ASSERT_TRUE(value) << run->label() << " " << metric;
+      EXPECT_EQ(*value, json[metric].get<double>()) << run->label() << " " << metric;
+    }
+    EXPECT_EQ(r.steps, r.track.rows.size());
+  }
+}
+
+TEST(CompareCommand, AComparisonRunOfAMissingLogSaysWhy) {
+  core::ParameterRegistry registry;
+  core::defineCoreParameters(registry);
+  core::LogComparisonRun run({(testDirectory() / "no-such.mcap").string(), "A", registry.values(), false});
+  while (!run.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_FALSE(run.result());
+  EXPECT_NE(run.error().find("no-such.mcap"), std::string::npos) << run.error();
+  EXPECT_EQ(run.error().rfind("A: ", 0), 0u) << run.error();
 }
 
 }  // namespace

@@ -19,8 +19,9 @@ double niceStep(double span, int ticks);
 // A colour from a fixed palette, by index (wraps around), as "#rrggbb".
 std::string paletteColour(std::size_t index);
 
-// The colour of a track or of a filter's series ("truth", "deadreckon", "ekf", "fastslam"),
-// the same on the report's map, its plots and the station's plots; "#555555" for others.
+// The colour of a track or of a filter's series ("truth", "deadreckon", "ekf", "fastslam", a
+// compared run "A:..." or "B:...", the run before a re-run "earlier:..."), the same on the
+// report's map, its plots and the station's; "#555555" for others.
 std::string trackColour(const std::string& label);
 
 }  // namespace tankside::core
