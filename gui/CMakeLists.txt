@@ -48,7 +48,9 @@ add_library(tankside_gui STATIC
   src/plot_view.cpp
   src/plot_view.h
   src/review_controller.cpp
+  src/comparison_panel.cpp
   src/review_controller.h
+  src/comparison_panel.h
   src/vo_overlay.cpp
   src/vtk_image_capture.cpp
 )

@@ -27,6 +27,7 @@
 #include "parameter_panel.h"
 #include "plot_panel.h"
 #include "responsiveness_probe.h"
+#include "comparison_panel.h"
 #include "review_controller.h"
 #include "station_controller.h"
 #include "station_parameters.h"
@@ -43,7 +44,7 @@ constexpr const char* kRecentKey = "main_window/recent_files";
 constexpr int kMaxRecent = 8;
 // Bumped whenever the set of docks changes, so an old saved state is not applied to a new
 // layout.
-constexpr int kLayoutVersion = 6;
+constexpr int kLayoutVersion = 7;
 
 bool isPlayableLog(const QString& path) {
   return path.endsWith(".mcap", Qt::CaseInsensitive) || path.endsWith(".rblog", Qt::CaseInsensitive);
@@ -104,6 +105,19 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
   review_ = new ReviewController(registry_, *controller_,
                                  ReviewViews{map_, forward_camera_, downward_camera_, plots_, timeline_}, this);
   connect(review_, &ReviewController::problem, this, &MainWindow::showMessage);
+  connect(controller_, &StationController::rerunStarted, review_, &ReviewController::keepEarlierRun);
+  compare_ = new ComparisonPanel(registry_, this);
+  compare_->setObjectName("comparison_panel");
+  QDockWidget* compare = addViewDock(tr("Compare"), "dock_compare", compare_, Qt::RightDockWidgetArea);
+  if (auto* params = findChild<QDockWidget*>("dock_parameters")) tabifyDockWidget(params, compare);
+  if (auto* params = findChild<QDockWidget*>("dock_parameters")) params->raise();
+  connect(compare_, &ComparisonPanel::resultsChanged, review_,
+          [this] { review_->setComparisonTracks(compare_->overlayTracks()); });
+  connect(controller_, &StationController::sourceChanged, compare_, [this] {
+    const core::SourceDescription& d = controller_->description();
+    const bool log = d.kind == "mission_log" || d.kind == "text_log";
+    compare_->setLog(log ? QString::fromStdString(d.name) : QString());
+  });
   createMenus();
   createStatusBar();
   applyDisplayParameters();

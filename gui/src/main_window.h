@@ -28,6 +28,7 @@ class QSettings;
 namespace tankside::gui {
 
 class CameraView;
+class ComparisonPanel;
 class FrozenLaserView;
 class FrozenVoView;
 class GuiThreadRelay;
@@ -62,6 +63,7 @@ class MainWindow : public QMainWindow {
   LiveVehicleViews* liveViews() const { return live_; }
   PlotPanel* plotPanel() const { return plots_; }
   ReviewController* review() const { return review_; }
+  ComparisonPanel* comparisonPanel() const { return compare_; }
   QString messageText() const;
   QStringList recentFiles() const;
 
@@ -116,6 +118,7 @@ class MainWindow : public QMainWindow {
   LiveVehicleViews* live_ = nullptr;
   PlotPanel* plots_ = nullptr;
   ReviewController* review_ = nullptr;
+  ComparisonPanel* compare_ = nullptr;
   QMenu* view_menu_ = nullptr;
   QMenu* recent_menu_ = nullptr;
   QLabel* source_label_ = nullptr;

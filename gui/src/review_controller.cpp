@@ -53,6 +53,7 @@ void ReviewController::onSourceChanged() {
   const core::SourceDescription& d = station_.description();
   const bool log = d.kind == "mission_log" || d.kind == "text_log";
   recorder_.clear();
+  earlier_tracks_.clear();
   recorded_any_ = false;
   recorded_revision_ = 0;
   recorded_restarts_ = 0;
@@ -140,10 +141,52 @@ void ReviewController::drawReferenceTracks(double until_s) {
     layer.points_m.push_back(shown_->snapshot->dead_reckoning->translation());
   }
   if (!layer.points_m.empty()) layers.push_back(std::move(layer));
+  // Other runs of the log are drawn whole: they are compared with the station's as a whole.
+  for (const auto* tracks : {&earlier_tracks_, &comparison_tracks_}) {
+    for (const core::FilterTrack& track : *tracks) {
+      MapTrackLayer other{track.filter, qColour(core::trackColour(track.filter)), {}};
+      for (const core::TrajectoryRow& row : track.rows) other.points_m.push_back(row.world_from_body.translation());
+      if (!other.points_m.empty()) layers.push_back(std::move(other));
+    }
+  }
   views_.map->setReferenceTracks(layers);
 }
 
 void ReviewController::refreshPlots() { rebuild(true); }
+
+core::ReviewData ReviewController::plotData() const {
+  core::ReviewData data = recorder_.data();
+  for (const auto* tracks : {&earlier_tracks_, &comparison_tracks_}) {
+    data.tracks.insert(data.tracks.end(), tracks->begin(), tracks->end());
+  }
+  return data;
+}
+
+void ReviewController::setComparisonTracks(std::vector<core::FilterTrack> tracks) {
+  comparison_tracks_ = std::move(tracks);
+  plots_stale_ = true;
+  rebuild(false);
+  drawReferenceTracks(shown_ ? shown_->stamp.seconds() : station_.cursor().seconds());
+}
+
+void ReviewController::keepEarlierRun() {
+  refreshPlots();
+  earlier_tracks_.clear();
+  for (const core::FilterTrack& track : recorder_.data().tracks) {
+    if (track.filter == "deadreckon" || track.rows.empty()) continue;  // the same perception: the same track
+    core::FilterTrack earlier = track;
+    earlier.filter = "earlier:" + track.filter;
+    earlier_tracks_.push_back(std::move(earlier));
+  }
+  plots_stale_ = true;
+}
+
+void ReviewController::dropEarlierRun() {
+  earlier_tracks_.clear();
+  plots_stale_ = true;
+  rebuild(false);
+  drawReferenceTracks(shown_ ? shown_->stamp.seconds() : station_.cursor().seconds());
+}
 
 void ReviewController::rebuild(bool even_hidden) {
   const core::StateHistory& history = station_.history();
@@ -176,7 +219,7 @@ void ReviewController::rebuild(bool even_hidden) {
   }
   // A hidden Plots dock costs nothing but the recording (the map's dead-reckoning track).
   if (drawable) {
-    views_.plots->setPlots(core::reviewPlots(recorder_.data()));
+    views_.plots->setPlots(core::reviewPlots(plotData()));
     views_.plots->setNote(truth_note_);
     views_.plots->setCursorTime(shown_ ? shown_->stamp.seconds() : station_.cursor().seconds());
     plots_stale_ = false;

@@ -99,6 +99,18 @@ class ReviewController : public QObject {
   // Why the error plots are empty ("no ground truth ..."), or empty.
   QString truthNote() const { return truth_note_; }
 
+  // Other runs of the same log drawn over the station's own, on the map (whole tracks) and
+  // in the error and NEES plots: the A/B comparison's (comparison_panel.h), each labelled
+  // "A:ekf", "B:fastslam"; replaced whole by each call.
+  void setComparisonTracks(std::vector<core::FilterTrack> tracks);
+  // The run before the last re-run, kept when a re-run starts (labelled "earlier:ekf"), so
+  // the new trajectory and curves show over the old; a new source drops it.
+  void keepEarlierRun();
+  void dropEarlierRun();
+  const std::vector<core::FilterTrack>& earlierTracks() const { return earlier_tracks_; }
+  // The series the plots draw: the station's run, then the earlier run, then the compared ones.
+  core::ReviewData plotData() const;
+
  signals:
   void problem(const QString& text);  // for the window's message bar
 
@@ -127,6 +139,8 @@ class ReviewController : public QObject {
   std::vector<core::Bookmark> bookmarks_;
   std::vector<core::Bookmark> log_bookmarks_;
   QString truth_note_;
+  std::vector<core::FilterTrack> comparison_tracks_;
+  std::vector<core::FilterTrack> earlier_tracks_;
 };
 
 }  // namespace tankside::gui

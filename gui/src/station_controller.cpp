@@ -344,6 +344,7 @@ void StationController::cancelRun() {
 
 void StationController::rerun() {
   if (!worker_ || description_.live || !description_.seekable) return;
+  emit rerunStarted();
   // Without checkpoints the seek starts afresh from the log's start, with the parameters in
   // force; the history is emptied and filled again by the run.
   worker_->seek(description_.first_stamp.value_or(core::Stamp()));

@@ -120,6 +120,8 @@ class StationController : public QObject {
   void sourceChanged(const QString& title);
   void problem(const QString& text);  // a message for the window (bad log, refused setting)
   void summaryChanged(const QString& text);
+  // A re-run of the open log is about to start: the history still holds the run before it.
+  void rerunStarted();
   void vehicleLinkChanged();  // a link opened or closed (vehicleLink())
   // After the views above drew `state` (the state at the cursor), for the views added beside
   // them (review_controller.h).

@@ -261,6 +261,9 @@ void PipelineWorker::handleRequests() {
 }
 
 void PipelineWorker::restartPipeline(const Pose2& start) {
+  // A restart (a new lap, a re-run from the log's start) takes the parameters in force now,
+  // also those edited since the last frame was processed (a replay paused at its end).
+  if (registry_ != nullptr && pipeline_ && registry_->revision() != revision_) refreshLiveOptions();
   if (next_slam_) options_.slam = *next_slam_;
   pipeline_.emplace(options_, start);
   forward_.reset();
