@@ -11,6 +11,7 @@ add_library(tankside_net
   src/line_reader.cpp
   src/link_parameters.cpp
   src/link_recorder.cpp
+  src/link_statistics.cpp
   src/nmea_heading.cpp
   src/pilot_input.cpp
   src/pilot_parameters.cpp

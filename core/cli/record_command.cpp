@@ -15,6 +15,7 @@
 #include "tankside/core/log/mission_recorder.h"
 #include "tankside/core/log/mission_topics.h"
 #include "tankside/net/link_protocol.h"
+#include "tankside/net/link_statistics.h"
 #include "tankside/net/vehicle_link.h"
 #include "tankside/operator.pb.h"
 
@@ -143,36 +144,9 @@ int runRecordCommand(const std::vector<std::string>& args, std::ostream& out, st
     const auto now = Clock::now();
     if (now >= next_statistics || last_round) {
       const net::LinkHealth h = link.health();
-      tankside::LinkStatistics s;
       const std::int64_t now_ns = net::VehicleLink::nowNs();
-      core::log::toTimestamp(core::Stamp::fromNanoseconds(now_ns), *s.mutable_timestamp());
       const double interval = std::chrono::duration<double>(now - previous_at).count();
-      s.set_interval_s(interval);
-      std::uint64_t received = 0, lost = 0, bytes = 0, prev_received = 0, prev_lost = 0, prev_bytes = 0;
-      double latency_sum = 0.0, latency_max = 0.0;
-      int latency_n = 0;
-      for (const auto& st : h.streams) {
-        received += st.received;
-        lost += st.gaps;
-        bytes += st.bytes;
-        if (st.received > 0) {
-          latency_sum += st.latency_mean_ms;
-          latency_max = std::max(latency_max, st.latency_max_ms);
-          ++latency_n;
-        }
-      }
-      for (const auto& st : previous.streams) {
-        prev_received += st.received;
-        prev_lost += st.gaps;
-        prev_bytes += st.bytes;
-      }
-      s.set_messages_received(received - prev_received);
-      s.set_messages_lost(lost - prev_lost);
-      s.set_frames_dropped(h.frames_dropped - previous.frames_dropped);
-      s.set_bytes_per_second(interval > 0.0 ? static_cast<double>(bytes - prev_bytes) / interval : 0.0);
-      s.set_latency_mean_ms(latency_n > 0 ? latency_sum / latency_n : 0.0);
-      s.set_latency_max_ms(latency_max);
-      s.set_heartbeat_age_ms(h.heartbeat_age_s * 1e3);
+      const tankside::LinkStatistics s = net::linkStatisticsBetween(previous, h, interval, now_ns);
       const core::Stamp stamp = core::Stamp::fromNanoseconds(now_ns);
       if (recorder.recordMessage(core::log::kLinkStatisticsTopic, s, stamp, stamp, statistics_sequence++).written) {
         ++topics[core::log::kLinkStatisticsTopic];

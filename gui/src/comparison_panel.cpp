@@ -109,6 +109,12 @@ ComparisonPanel::ComparisonPanel(const core::ParameterRegistry& registry, QWidge
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   table_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  // Every metric in sight: the table is the point of the dock.
+  table_->setMinimumHeight(table_->horizontalHeader()->sizeHint().height() +
+                           static_cast<int>(core::comparisonMetrics().size()) *
+                               (table_->verticalHeader()->defaultSectionSize()) +
+                           4);
   layout->addWidget(table_, 1);
 
   differences_ = new QLabel(this);
@@ -299,9 +305,11 @@ void ComparisonPanel::finish() {
 void ComparisonPanel::fillTable() {
   const auto& metrics = core::comparisonMetrics();
   if (results_.size() == 2) {
-    table_->setHorizontalHeaderLabels({tr("A: %1 (%2)").arg(QString::fromStdString(results_[0].filter), set_titles_[0]),
-                                       tr("B: %1 (%2)").arg(QString::fromStdString(results_[1].filter), set_titles_[1]),
-                                       tr("B - A")});
+    table_->setHorizontalHeaderLabels({tr("A: %1").arg(QString::fromStdString(results_[0].filter)),
+                                       tr("B: %1").arg(QString::fromStdString(results_[1].filter)), tr("B - A")});
+    for (int set = 0; set < 2; ++set) {
+      table_->horizontalHeaderItem(set)->setToolTip(set_titles_[static_cast<std::size_t>(set)]);
+    }
   } else {
     table_->setHorizontalHeaderLabels({tr("A"), tr("B"), tr("B - A")});
   }

@@ -24,7 +24,7 @@ LiveVehicleViews::LiveVehicleViews(MainWindow& window, StationController& statio
   pilot_ = new PilotController(&window, registry, [&station] { return station.vehicleLink(); }, this);
   pilot_dock_ = new PilotDock(*pilot_, station, &window);
   health_ = new LinkHealthPanel(station, &window);
-  record_ = new RecordControl(station, recorder_, logger, &window, &window);
+  record_ = new RecordControl(station, recorder_, logger, &window, &window, &registry);
   QDockWidget* pilot = window.addViewDock(tr("Pilot"), "dock_pilot", pilot_dock_, Qt::RightDockWidgetArea);
   QDockWidget* record = window.addViewDock(tr("Record"), "dock_record", record_, Qt::BottomDockWidgetArea);
   QDockWidget* health = window.addViewDock(tr("Link health"), "dock_link_health", health_, Qt::BottomDockWidgetArea);

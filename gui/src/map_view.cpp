@@ -143,6 +143,8 @@ class MapView::Internals {
   vtkNew<vtkTextActor> particle_caption;
   // Review layers.
   std::vector<vtkSmartPointer<vtkActor>> reference_tracks;
+  // Their names in their colours, down the top-left corner.
+  std::vector<vtkSmartPointer<vtkTextActor>> reference_legend;
   vtkSmartPointer<vtkActor> scan_points = makeLineActor(kScan, 1.0f);
   vtkSmartPointer<vtkActor> scan_lines = makeLineActor(kScanLine, 2.5f);
   vtkSmartPointer<vtkActor> corners = makeLineActor(kCorner, 2.5f);
@@ -511,6 +513,8 @@ void MapView::setReferenceTracks(const std::vector<MapTrackLayer>& tracks) {
   Internals& in = *internals_;
   for (const auto& actor : in.reference_tracks) in.renderer->RemoveActor(actor);
   in.reference_tracks.clear();
+  for (const auto& label : in.reference_legend) in.renderer->RemoveViewProp(label);
+  in.reference_legend.clear();
   for (const MapTrackLayer& track : tracks) {
     const double colour[3] = {track.colour.redF(), track.colour.greenF(), track.colour.blueF()};
     auto actor = makeLineActor(colour, 1.5f);
@@ -524,6 +528,15 @@ void MapView::setReferenceTracks(const std::vector<MapTrackLayer>& tracks) {
     Internals::setLines(actor, points, lines);
     in.renderer->AddActor(actor);
     in.reference_tracks.push_back(actor);
+    auto label = vtkSmartPointer<vtkTextActor>::New();
+    label->SetInput(track.label.c_str());
+    label->GetTextProperty()->SetFontSize(13);
+    label->GetTextProperty()->SetColor(colour);
+    label->GetTextProperty()->SetVerticalJustificationToTop();
+    label->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    label->GetPositionCoordinate()->SetValue(0.015, 0.985 - 0.035 * static_cast<double>(in.reference_legend.size()));
+    in.renderer->AddViewProp(label);
+    in.reference_legend.push_back(label);
   }
   in.render();
 }

@@ -40,13 +40,12 @@ void parseColour(const std::string& hex, unsigned char rgb[3]) {
   }
 }
 
-// The colour of a series: the filter's own for error plots (as on the map and in the
-// report), the palette elsewhere.
+// The colour of a series: its track's own for error plots (a filter, a compared run, the run
+// before a re-run: as on the map and in the report), a bound in its series' colour, the
+// palette elsewhere.
 std::string seriesColour(const core::TimeSeries& s, std::size_t index) {
   const std::string owner = s.bound ? s.label.substr(0, s.label.find(' ')) : s.label;
-  for (const char* filter : {"deadreckon", "ekf", "fastslam"}) {
-    if (owner == filter) return core::trackColour(owner);
-  }
+  if (const std::string known = core::trackColour(owner); known != "#555555") return known;
   if (s.label == "refused") return "#d00000";
   return core::paletteColour(index);
 }

@@ -11,6 +11,8 @@
 #include <QVBoxLayout>
 
 #include "station_controller.h"
+#include "tankside/net/link_statistics.h"
+#include "tankside/net/vehicle_link.h"
 
 namespace tankside::gui {
 
@@ -33,8 +35,8 @@ QString durationText(double s) {
 }  // namespace
 
 RecordControl::RecordControl(StationController& station, std::shared_ptr<net::LinkRecorder> recorder,
-                             core::Logger& logger, QWidget* window, QWidget* parent)
-    : QWidget(parent), station_(station), recorder_(std::move(recorder)), logger_(logger) {
+                             core::Logger& logger, QWidget* window, QWidget* parent, core::ParameterRegistry* parameters)
+    : QWidget(parent), station_(station), recorder_(std::move(recorder)), logger_(logger), parameters_(parameters) {
   auto* layout = new QVBoxLayout(this);
   auto* top = new QHBoxLayout;
   record_ = new QPushButton(tr("Record"), this);
@@ -131,8 +133,10 @@ QString RecordControl::startRecording() {
           QDir(directory).filePath(QStringLiteral("mission-%1.mcap")
                                        .arg(QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz")));
       try {
-        recorder_->start(path.toStdString(), *link);
+        recorder_->start(path.toStdString(), *link, {}, parameters_);
         bookmarks_ = 0;
+        statistics_from_ = link->health();
+        statistics_at_ = std::chrono::steady_clock::now();
         say(tr("recording to %1").arg(path), false);
       } catch (const std::exception& e) {
         why = tr("cannot record to %1: %2").arg(path, QString::fromStdString(e.what()));
@@ -146,6 +150,7 @@ QString RecordControl::startRecording() {
 
 QString RecordControl::stopRecording() {
   if (!recorder_->recording()) return tr("not recording");
+  statistics_from_.reset();
   const net::RecordingStatus s = recorder_->stop();
   QString text = tr("closed %1: %2 messages, %3 bookmarks, %4")
                      .arg(s.files.empty() ? QString() : QString::fromStdString(s.files.back()))
@@ -175,6 +180,17 @@ QString RecordControl::addBookmark() {
 }
 
 void RecordControl::refresh() {
+  // Once a second while recording, the link's health over that second goes into the log.
+  const net::VehicleLink* link = station_.vehicleLink();
+  const auto now = std::chrono::steady_clock::now();
+  if (recorder_->recording() && link != nullptr && statistics_from_ && now - statistics_at_ >= std::chrono::seconds(1)) {
+    const net::LinkHealth health = link->health();
+    recorder_->linkStatistics(net::linkStatisticsBetween(*statistics_from_, health,
+                                                         std::chrono::duration<double>(now - statistics_at_).count(),
+                                                         net::VehicleLink::nowNs()));
+    statistics_from_ = health;
+    statistics_at_ = now;
+  }
   const net::RecordingStatus s = recorder_->status();
   record_->setText(s.recording ? tr("Stop recording") : tr("Record"));
   record_->setStyleSheet(s.recording ? "background: #a01818; color: white; font-weight: bold;" : "");
@@ -187,12 +203,14 @@ void RecordControl::refresh() {
                                                                   .arg(durationText(s.duration_s)));
     return;
   }
-  QString text = tr("<b style='color:#e05050'>REC</b> %1<br>%2, %3, %4 messages, %5 bookmarks, %6 free on the disk")
+  QString text = tr("<b style='color:#e05050'>REC</b> %1<br>%2, %3, %4 messages, %5 bookmarks, %6 parameter "
+                    "changes, %7 free on the disk")
                      .arg(QString::fromStdString(s.files.empty() ? std::string() : s.files.back()).toHtmlEscaped())
                      .arg(bytesText(s.bytes))
                      .arg(durationText(s.duration_s))
                      .arg(s.messages)
                      .arg(s.bookmarks)
+                     .arg(s.parameter_changes)
                      .arg(bytesText(s.free_bytes));
   if (s.queue_overflows > 0) text += tr("<br>%1 messages lost: the disk is too slow").arg(s.queue_overflows);
   if (!s.stop_reason.empty()) text += tr("<br>stopped: %1").arg(QString::fromStdString(s.stop_reason).toHtmlEscaped());

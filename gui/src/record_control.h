@@ -5,7 +5,9 @@
 // beside it, stored in the log on /station/bookmark. The recorder (net/link_recorder.h)
 // copies what the link receives, byte for byte, on a thread of its own.
 
+#include <chrono>
 #include <memory>
+#include <optional>
 
 #include <QString>
 #include <QTimer>
@@ -13,6 +15,7 @@
 
 #include "tankside/core/logging/logger.h"
 #include "tankside/net/link_recorder.h"
+#include "tankside/net/vehicle_link.h"
 
 class QLabel;
 class QLineEdit;
@@ -27,9 +30,10 @@ class RecordControl : public QWidget {
 
  public:
   // `recorder` is the one the station controller's link tap feeds; `window` gets the
-  // bookmark shortcut.
+  // bookmark shortcut. A recording holds every change of `parameters` (null: none), and the
+  // link's health once a second.
   RecordControl(StationController& station, std::shared_ptr<net::LinkRecorder> recorder, core::Logger& logger,
-                QWidget* window, QWidget* parent = nullptr);
+                QWidget* window, QWidget* parent = nullptr, core::ParameterRegistry* parameters = nullptr);
   ~RecordControl() override;
 
   // Each returns an empty string, or why not (also shown in the panel).
@@ -62,6 +66,10 @@ class RecordControl : public QWidget {
   QLabel* message_ = nullptr;
   QTimer timer_;
   int bookmarks_ = 0;
+  core::ParameterRegistry* parameters_ = nullptr;
+  // The link's health at the last /station/link_statistics record, and when.
+  std::optional<net::LinkHealth> statistics_from_;
+  std::chrono::steady_clock::time_point statistics_at_{};
 };
 
 }  // namespace tankside::gui

@@ -32,6 +32,8 @@ namespace tankside::gui {
 namespace {
 
 constexpr int kRefreshMs = 700;
+// The points of another run's track drawn on the map.
+constexpr std::size_t kMaxOverlayPoints = 1500;
 
 QColor qColour(const std::string& hex) { return QColor(QString::fromStdString(hex)); }
 
@@ -144,8 +146,15 @@ void ReviewController::drawReferenceTracks(double until_s) {
   // Other runs of the log are drawn whole: they are compared with the station's as a whole.
   for (const auto* tracks : {&earlier_tracks_, &comparison_tracks_}) {
     for (const core::FilterTrack& track : *tracks) {
+      // Redrawn with every state: a long run is thinned to what a map can show.
       MapTrackLayer other{track.filter, qColour(core::trackColour(track.filter)), {}};
-      for (const core::TrajectoryRow& row : track.rows) other.points_m.push_back(row.world_from_body.translation());
+      const std::size_t step = std::max<std::size_t>(1, track.rows.size() / kMaxOverlayPoints);
+      for (std::size_t i = 0; i < track.rows.size(); i += step) {
+        other.points_m.push_back(track.rows[i].world_from_body.translation());
+      }
+      if (!track.rows.empty() && (track.rows.size() - 1) % step != 0) {
+        other.points_m.push_back(track.rows.back().world_from_body.translation());
+      }
       if (!other.points_m.empty()) layers.push_back(std::move(other));
     }
   }

@@ -1,11 +1,14 @@
 #include "tankside/net/link_recorder.h"
 
+#include <chrono>
 #include <filesystem>
 #include <stdexcept>
 #include <system_error>
 
 #include <google/protobuf/descriptor.h>
 
+#include "tankside/core/log/event_codec.h"
+#include "tankside/core/log/mission_topics.h"
 #include "tankside/core/logging/logger.h"
 #include "tankside/net/link_protocol.h"
 #include "tankside/net/vehicle_link.h"
@@ -37,7 +40,8 @@ void LinkRecorder::tap(const WireMessage& message, std::int64_t arrival_ns) {
   wake_.notify_one();
 }
 
-void LinkRecorder::start(const std::string& path, const VehicleLink& link, core::log::MissionRecorderOptions options) {
+void LinkRecorder::start(const std::string& path, const VehicleLink& link, core::log::MissionRecorderOptions options,
+                         core::ParameterRegistry* parameters) {
   if (writer_.joinable()) throw std::runtime_error("a recording runs already (" + path_ + ")");
   core::log::MissionMetadata metadata;
   const LinkHealth h = link.health();
@@ -54,6 +58,9 @@ void LinkRecorder::start(const std::string& path, const VehicleLink& link, core:
   for (const bool forward : {true, false}) {
     if (const auto c = link.calibration(forward)) metadata.calibrations.push_back(*c);
   }
+  if (parameters != nullptr) {
+    for (const auto& [name, value] : parameters->values()) metadata.parameters[name] = core::formatParameterValue(value);
+  }
   // Throws when the file cannot be created: nothing has changed then.
   auto recorder = std::make_unique<core::log::MissionRecorder>(path, std::move(metadata), std::move(options));
   {
@@ -65,6 +72,11 @@ void LinkRecorder::start(const std::string& path, const VehicleLink& link, core:
     stop_thread_ = false;
   }
   recorder_ = std::move(recorder);
+  statistics_sequence_ = 0;
+  if (parameters != nullptr) {
+    parameter_changes_ = std::make_unique<core::log::ParameterChangeLog>(
+        *parameters, "station", [] { return core::Stamp::fromNanoseconds(VehicleLink::nowNs()); });
+  }
   path_ = path;
   started_ns_ = VehicleLink::nowNs();
   recording_ = true;
@@ -90,19 +102,33 @@ bool LinkRecorder::bookmark(core::Stamp time, const std::string& label, const st
 void LinkRecorder::run() {
   while (true) {
     std::deque<Item> batch;
+    bool last = false;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [this] { return stop_thread_ || !queue_.empty(); });
+      // Woken by every message; a parameter change made while no message arrives is written
+      // within the wait.
+      wake_.wait_for(lock, std::chrono::milliseconds(250), [this] { return stop_thread_ || !queue_.empty(); });
       batch.swap(queue_);
-      if (batch.empty() && stop_thread_) break;
+      last = batch.empty() && stop_thread_;
     }
-    std::uint64_t written = 0, refused = 0, bookmarks = 0;
+    std::uint64_t written = 0, refused = 0, bookmarks = 0, statistics = 0, changes = 0;
     std::string why;
+    if (parameter_changes_) {
+      const std::size_t refused_before = parameter_changes_->refused();
+      changes = parameter_changes_->writeTo(*recorder_);
+      refused += parameter_changes_->refused() - refused_before;
+      written += changes;
+    }
     for (Item& item : batch) {
       core::log::RecordResult r;
       if (item.is_bookmark) {
         r = recorder_->recordBookmark(item.bookmark_time, item.label, item.note);
         if (r.written) ++bookmarks;
+      } else if (item.statistics) {
+        const core::Stamp stamp = core::log::fromTimestamp(item.statistics->timestamp());
+        r = recorder_->recordMessage(core::log::kLinkStatisticsTopic, *item.statistics, stamp, stamp,
+                                     statistics_sequence_++);
+        if (r.written) ++statistics;
       } else {
         const google::protobuf::Descriptor* descriptor =
             google::protobuf::DescriptorPool::generated_pool()->FindMessageTypeByName(item.message.schema);
@@ -125,10 +151,25 @@ void LinkRecorder::run() {
     counts_.messages += written;
     counts_.refused += refused;
     counts_.bookmarks += bookmarks;
+    counts_.link_statistics += statistics;
+    counts_.parameter_changes += changes;
     counts_.files = recorder_->files();
     if (recorder_->stopped()) counts_.stop_reason = recorder_->stopReason();
     if (!why.empty() && counts_.stop_reason.empty()) counts_.stop_reason = why;
+    if (last) break;
   }
+}
+
+bool LinkRecorder::linkStatistics(const tankside::LinkStatistics& statistics) {
+  {
+    std::lock_guard lock(mutex_);
+    if (!recording_) return false;
+    Item item;
+    item.statistics = statistics;
+    queue_.push_back(std::move(item));
+  }
+  wake_.notify_one();
+  return true;
 }
 
 RecordingStatus LinkRecorder::stop() {
@@ -140,6 +181,7 @@ RecordingStatus LinkRecorder::stop() {
   }
   wake_.notify_one();
   writer_.join();
+  parameter_changes_.reset();  // every change up to the writer's last round is in the file
   recorder_->close();
   {
     std::lock_guard lock(mutex_);

@@ -82,7 +82,7 @@ TEST_F(ComparisonTest, ABOnTheOpenLogHoldsCompareFiguresAndDrawsOverTheRun) {
           << key;
     }
   }
-  EXPECT_EQ(panel.table()->horizontalHeaderItem(1)->text().left(11), "B: fastslam");
+  EXPECT_EQ(panel.table()->horizontalHeaderItem(1)->text(), "B: fastslam");
   EXPECT_EQ(panel.differencesText().toStdString(), "A and B differ in: slam.filter: A default, B fastslam");
 
   // Both runs over the station's own: on the map (whole tracks) and on the error plots.

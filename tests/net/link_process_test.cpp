@@ -14,6 +14,9 @@
 #include "tankside/core/log/mission_topics.h"
 #include "tankside/net/link_protocol.h"
 #include "tankside/net/link_recorder.h"
+#include "tankside/net/link_statistics.h"
+#include "tankside/core/params/parameter_registry.h"
+#include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/operator.pb.h"
 #include "tankside/net/vehicle_link.h"
 #include "tankside/net/vehicle_link_source.h"
@@ -538,13 +541,21 @@ TEST(LinkProcesses, TheStationRecorderStoresTheLinkAndItsBookmarks) {
   ASSERT_TRUE(eventually([&] { return link.description() && link.calibration(true) && link.calibration(false); }, 20s))
       << vehicle->err();
   EXPECT_FALSE(recorder.bookmark(core::Stamp::fromSeconds(1.0), "early", ""));  // nothing recorded yet
+  core::ParameterRegistry parameters;
+  core::defineCoreParameters(parameters);
+  parameters.setFromText("laser.threshold", "41");  // before the recording: in its metadata
+  EXPECT_FALSE(recorder.linkStatistics(tankside::LinkStatistics()));  // nothing recorded yet
   const fs::path path = dir / "station.mcap";
-  recorder.start(path.string(), link);
+  recorder.start(path.string(), link, {}, &parameters);
   EXPECT_TRUE(recorder.recording());
   EXPECT_THROW(recorder.start((dir / "second.mcap").string(), link), std::runtime_error);
+  const LinkHealth health_at_start = link.health();
   std::this_thread::sleep_for(1s);
   const core::Stamp marked = core::Stamp::fromNanoseconds(VehicleLink::nowNs());
   EXPECT_TRUE(recorder.bookmark(marked, "bookmark 1", "the corner"));
+  parameters.setFromText("laser.threshold", "37");
+  parameters.setFromText("slam.filter", "fastslam");
+  EXPECT_TRUE(recorder.linkStatistics(linkStatisticsBetween(health_at_start, link.health(), 1.0, VehicleLink::nowNs())));
   std::this_thread::sleep_for(1500ms);
   const RecordingStatus during = recorder.status();
   EXPECT_TRUE(during.recording);
@@ -556,7 +567,10 @@ TEST(LinkProcesses, TheStationRecorderStoresTheLinkAndItsBookmarks) {
   EXPECT_EQ(done.queue_overflows, 0u);
   EXPECT_EQ(done.refused, 0u);
   EXPECT_EQ(done.bookmarks, 1u);
+  EXPECT_EQ(done.parameter_changes, 2u);
+  EXPECT_EQ(done.link_statistics, 1u);
   ASSERT_EQ(done.files.size(), 1u);
+  parameters.setFromText("laser.threshold", "30");  // after the recording: nowhere
   EXPECT_EQ(done.bytes, fs::file_size(path));
   EXPECT_FALSE(recorder.bookmark(marked, "late", ""));
 
@@ -566,8 +580,18 @@ TEST(LinkProcesses, TheStationRecorderStoresTheLinkAndItsBookmarks) {
   std::map<std::string, std::uint64_t> counts;
   std::vector<tankside::Bookmark> bookmarks;
   std::uint64_t bookmark_log_ns = 0;
+  std::vector<tankside::ParameterChange> changes;
+  std::vector<tankside::LinkStatistics> statistics;
   reader.readMessages({}, [&](const core::log::McapMessageView& m) {
     ++counts[m.channel->topic];
+    if (m.channel->topic == core::log::kParameterChangeTopic) {
+      changes.emplace_back();
+      EXPECT_TRUE(changes.back().ParseFromArray(m.data, static_cast<int>(m.size)));
+    }
+    if (m.channel->topic == core::log::kLinkStatisticsTopic) {
+      statistics.emplace_back();
+      EXPECT_TRUE(statistics.back().ParseFromArray(m.data, static_cast<int>(m.size)));
+    }
     if (m.channel->topic == core::log::kBookmarkTopic) {
       tankside::Bookmark b;
       EXPECT_TRUE(b.ParseFromArray(m.data, static_cast<int>(m.size)));
@@ -585,6 +609,24 @@ TEST(LinkProcesses, TheStationRecorderStoresTheLinkAndItsBookmarks) {
   EXPECT_EQ(bookmarks[0].label(), "bookmark 1");
   EXPECT_EQ(bookmarks[0].note(), "the corner");
   EXPECT_EQ(bookmark_log_ns, static_cast<std::uint64_t>(marked.nanoseconds()));
+  // Every edit made while recording, in order, and the set in force at the start.
+  ASSERT_EQ(changes.size(), 2u);
+  EXPECT_EQ(changes[0].name(), "laser.threshold");
+  EXPECT_EQ(changes[0].value(), "37.0");
+  EXPECT_EQ(changes[1].name(), "slam.filter");
+  EXPECT_EQ(changes[1].value(), "fastslam");
+  EXPECT_EQ(changes[0].source(), "station");
+  EXPECT_GE(changes[0].timestamp().seconds(), marked.nanoseconds() / 1000000000);
+  std::string threshold_at_start;
+  for (const core::log::McapMetadata& m : reader.readMetadata()) {
+    if (m.name == "tankside.parameters" && m.metadata.contains("laser.threshold")) {
+      threshold_at_start = m.metadata.at("laser.threshold");
+    }
+  }
+  EXPECT_EQ(threshold_at_start, "41.0");
+  ASSERT_EQ(statistics.size(), 1u);
+  EXPECT_GT(statistics[0].messages_received(), 30u);  // a second of both cameras and the compass
+  EXPECT_DOUBLE_EQ(statistics[0].interval_s(), 1.0);
 }
 
 }  // namespace
