@@ -144,9 +144,12 @@ TEST_F(LiveVehicleTest, ConnectDrawsTheVehicleRecordsAndShowsLinkLossAndRecovery
   QTest::keyClick(&window, Qt::Key_B, Qt::ControlModifier);
   ASSERT_TRUE(waitFor([&] { return record.recorder().status().bookmarks == 1; }, 5000)) << record.messageText().toStdString();
   EXPECT_TRUE(record.noteEdit()->text().isEmpty());
+  // A threshold tuned while recording goes into the log with the time it was made.
+  registry_.setFromText("laser.threshold", "33");
   QTest::qWait(1200);
   record.refresh();
   EXPECT_TRUE(record.statusText().contains("REC")) << record.statusText().toStdString();
+  EXPECT_TRUE(record.statusText().contains("1 parameter changes")) << record.statusText().toStdString();
   EXPECT_TRUE(record.statusText().contains("free on the disk")) << record.statusText().toStdString();
   ASSERT_TRUE(record.stopRecording().isEmpty());
   const net::RecordingStatus recorded = record.recorder().status();
@@ -174,6 +177,8 @@ TEST_F(LiveVehicleTest, ConnectDrawsTheVehicleRecordsAndShowsLinkLossAndRecovery
     ASSERT_EQ(bookmarks.size(), 1u);
     EXPECT_EQ(bookmarks[0].note(), "wall contact ahead");
     EXPECT_EQ(bookmarks[0].label(), "bookmark 1");
+    EXPECT_EQ(counts[core::log::kParameterChangeTopic], 1u);
+    EXPECT_GE(counts[core::log::kLinkStatisticsTopic], 1u);  // once a second of the recording
   }
   // Without a recording a bookmark is refused with the reason, not lost silently.
   EXPECT_FALSE(record.addBookmark().isEmpty());
