@@ -49,6 +49,8 @@ class PilotController : public QObject {
   std::uint64_t sent() const { return sent_; }
   QString lastRoleAnswer() const { return role_answer_; }
   const GamepadInput& gamepad() const { return *gamepad_; }
+  // Its signals are what a connected pad gives (tests drive them without a pad).
+  GamepadInput& gamepad() { return *gamepad_; }
   // Options refused by the input (a preset with bad pilot.* values); empty when in force.
   QString optionsProblem() const { return options_problem_; }
 
