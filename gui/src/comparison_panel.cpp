@@ -61,6 +61,11 @@ ComparisonPanel::ComparisonPanel(const core::ParameterRegistry& registry, QWidge
     c.progress->setTextVisible(true);
     c.progress->setFormat(QStringLiteral("%p%"));
     c.progress->setMaximumWidth(90);
+    // The dock shares the Parameters' place: it must not widen it.
+    for (QComboBox* box : {c.parameters, c.filter}) {
+      box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+      box->setMinimumContentsLength(6);
+    }
     row->addWidget(c.parameters, 3);
     row->addWidget(c.filter, 2);
     row->addWidget(c.progress, 1);
@@ -88,8 +93,8 @@ ComparisonPanel::ComparisonPanel(const core::ParameterRegistry& registry, QWidge
   buttons->addWidget(cancel_);
   buttons->addWidget(clear_);
   buttons->addStretch(1);
-  buttons->addWidget(show_);
   layout->addLayout(buttons);
+  layout->addWidget(show_);
   connect(run_, &QPushButton::clicked, this, [this] { run(); });
   connect(cancel_, &QPushButton::clicked, this, &ComparisonPanel::cancel);
   connect(clear_, &QPushButton::clicked, this, &ComparisonPanel::clear);
@@ -109,12 +114,6 @@ ComparisonPanel::ComparisonPanel(const core::ParameterRegistry& registry, QWidge
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   table_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  // Every metric in sight: the table is the point of the dock.
-  table_->setMinimumHeight(table_->horizontalHeader()->sizeHint().height() +
-                           static_cast<int>(core::comparisonMetrics().size()) *
-                               (table_->verticalHeader()->defaultSectionSize()) +
-                           4);
   layout->addWidget(table_, 1);
 
   differences_ = new QLabel(this);

@@ -45,3 +45,9 @@ tankside_station_refuses(station_refuses_bad_screenshot_delay "--screenshot-dela
                          --screenshot /tmp/tankside_never_written.png --screenshot-delay abc)
 tankside_station_refuses(station_refuses_negative_screenshot_delay "--screenshot-delay '-5'"
                          --screenshot /tmp/tankside_never_written.png --screenshot-delay=-5)
+
+# Not a test: drives the window for the README's screenshots of the frozen views and the
+# Compare dock (packaging/screenshots.sh runs it under a virtual display).
+add_executable(station_screenshot_tour screenshot_tour.cpp)
+target_link_libraries(station_screenshot_tour PRIVATE tankside::gui tankside_warnings ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS station_screenshot_tour MODULES ${VTK_LIBRARIES})
