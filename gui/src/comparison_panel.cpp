@@ -87,14 +87,15 @@ ComparisonPanel::ComparisonPanel(const core::ParameterRegistry& registry, QWidge
   run_->setToolTip(tr("Runs the open log twice in the background, once with each set, from its first true pose"));
   cancel_ = new QPushButton(tr("Cancel"), this);
   clear_ = new QPushButton(tr("Clear"), this);
-  show_ = new QCheckBox(tr("Show on map and plots"), this);
+  show_ = new QCheckBox(tr("Show"), this);
+  show_->setToolTip(tr("Show both runs on the map and the plots"));
   show_->setChecked(true);
   buttons->addWidget(run_);
   buttons->addWidget(cancel_);
   buttons->addWidget(clear_);
+  buttons->addWidget(show_);
   buttons->addStretch(1);
   layout->addLayout(buttons);
-  layout->addWidget(show_);
   connect(run_, &QPushButton::clicked, this, [this] { run(); });
   connect(cancel_, &QPushButton::clicked, this, &ComparisonPanel::cancel);
   connect(clear_, &QPushButton::clicked, this, &ComparisonPanel::clear);
@@ -112,8 +113,15 @@ ComparisonPanel::ComparisonPanel(const core::ParameterRegistry& registry, QWidge
   for (const core::ComparisonMetric& m : core::comparisonMetrics()) rows << QString::fromLatin1(m.label);
   table_->setVerticalHeaderLabels(rows);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
-  table_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->setWordWrap(false);
+  table_->verticalHeader()->setMinimumSectionSize(18);
+  table_->verticalHeader()->setDefaultSectionSize(20);
+  // Whole numbers rather than elided ones: a narrow dock scrolls sideways.
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->verticalHeader()->setSectionResizeMode(QHeaderView::Fixed);
+  // Most of the dock's height goes to the metrics.
+  table_->setMinimumHeight(table_->verticalHeader()->defaultSectionSize() * 5);
   layout->addWidget(table_, 1);
 
   differences_ = new QLabel(this);
@@ -294,9 +302,8 @@ void ComparisonPanel::finish() {
   for (const core::ComparisonResult& r : results_) {
     for (const std::string& n : r.notes) notes << QStringLiteral("%1: %2").arg(QString::fromStdString(r.label), QString::fromStdString(n));
   }
-  setStatus(notes.isEmpty() ? tr("Both runs done, from the log's first true pose (as `tankside-cli compare "
-                                 "--init-from-truth`).")
-                            : notes.join("\n"));
+  setStatus(notes.isEmpty() ? tr("Done, both from the log's first true pose.") : notes.join("\n"));
+  status_->setToolTip(tr("As `tankside-cli compare --init-from-truth` runs them: the same figures"));
   updateEnabled();
   emit resultsChanged();
 }

@@ -87,14 +87,15 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
                                       StationViews{forward_camera_, downward_camera_, map_, timeline_}, this);
   connect(controller_, &StationController::problem, this, &MainWindow::showMessage);
   connect(controller_, &StationController::refusalsChanged, parameters_, &ParameterPanel::showPipelineRefusals);
+  // The pictures drawn now: the state's own, or (a log sought back) those read back from the
+  // log for it.
   frozen_laser_->setFrameSource([this]() -> std::optional<std::pair<core::ForwardFrame, core::CameraModel>> {
-    const core::StationStatePtr state = controller_->shownState();
-    if (!state || !state->forward) return std::nullopt;
-    return std::pair{*state->forward, controller_->forwardCamera()};
+    const std::shared_ptr<const core::ForwardFrame> frame = controller_->drawnForward();
+    if (!frame) return std::nullopt;
+    return std::pair{*frame, controller_->forwardCamera()};
   });
   frozen_vo_->setFrameSource([this]() -> std::shared_ptr<const core::DownwardFrame> {
-    const core::StationStatePtr state = controller_->shownState();
-    return state ? state->downward : nullptr;
+    return controller_->drawnDownward();
   });
   connect(controller_, &StationController::summaryChanged, this, [this](const QString& s) { source_label_->setText(s); });
   live_ = new LiveVehicleViews(*this, *controller_, registry_, logger_, centre_layout);
@@ -109,8 +110,12 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
   compare_ = new ComparisonPanel(registry_, this);
   compare_->setObjectName("comparison_panel");
   QDockWidget* compare = addViewDock(tr("Compare"), "dock_compare", compare_, Qt::RightDockWidgetArea);
-  if (auto* params = findChild<QDockWidget*>("dock_parameters")) tabifyDockWidget(params, compare);
-  if (auto* params = findChild<QDockWidget*>("dock_parameters")) params->raise();
+  // Beside the pilot: a review compares, a live session pilots (each comes to the front with
+  // its source).
+  if (auto* pilot = findChild<QDockWidget*>("dock_pilot")) {
+    tabifyDockWidget(pilot, compare);
+    pilot->raise();
+  }
   connect(compare_, &ComparisonPanel::resultsChanged, review_,
           [this] { review_->setComparisonTracks(compare_->overlayTracks()); });
   connect(controller_, &StationController::sourceChanged, compare_, [this] {
@@ -172,6 +177,7 @@ bool MainWindow::connectVehicle(const QString& endpoint) {
     return false;
   }
   setWindowTitle(QStringLiteral("Tankside %1 - vehicle at %2").arg(QLatin1String(core::kVersion), endpoint));
+  if (auto* pilot = findChild<QDockWidget*>("dock_pilot"); pilot != nullptr && pilot->isVisible()) pilot->raise();
   return true;
 }
 
@@ -184,6 +190,9 @@ bool MainWindow::openLog(const QString& path) {
     return false;
   }
   addRecentFile(QFileInfo(path).absoluteFilePath());
+  if (auto* compare = findChild<QDockWidget*>("dock_compare"); compare != nullptr && compare->isVisible()) {
+    compare->raise();
+  }
   setWindowTitle(QStringLiteral("Tankside %1 - %2").arg(QLatin1String(core::kVersion), QFileInfo(path).fileName()));
   return true;
 }

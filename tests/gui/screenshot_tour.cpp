@@ -101,7 +101,14 @@ int main(int argc, char** argv) {
   station.scrub(first + static_cast<std::int64_t>(0.6 * static_cast<double>(last - first)));
   station.tickNow();
   // The pictures of a state sought back are read back from the log.
-  waitUntil([&] { return station.drawnForward() != nullptr && station.drawnDownward() != nullptr; }, 10000);
+  waitUntil(
+      [&] {
+        station.tickNow();
+        const auto shown = station.shownState();
+        return shown && shown->forward_stamp && station.drawnForward() != nullptr &&
+               station.drawnForward()->header.capture == *shown->forward_stamp && station.drawnDownward() != nullptr;
+      },
+      10000);
   settle(500);
 
   registry.setFromText("laser.method", "paper");
@@ -133,8 +140,12 @@ int main(int argc, char** argv) {
     std::cerr << "station_screenshot_tour: the comparison did not run: " << compare.statusText().toStdString() << "\n";
     return 1;
   }
-  raiseDock(window, "dock_compare");
-  raiseDock(window, "dock_frozen_laser");
+  // Room for the whole table, as a reviewer would drag it.
+  if (QDockWidget* compare_dock = raiseDock(window, "dock_compare")) {
+    if (auto* parameters = window.findChild<QDockWidget*>("dock_parameters")) {
+      window.resizeDocks({parameters, compare_dock}, {150, 600}, Qt::Vertical);
+    }
+  }
   window.plotPanel()->showPlot("position_error");
   window.review()->refreshPlots();
   station.tickNow();
