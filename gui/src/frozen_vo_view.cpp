@@ -9,6 +9,7 @@
 #include <QPainter>
 #include <QPushButton>
 #include <QVBoxLayout>
+#include <opencv2/core.hpp>
 
 #include "gui_thread_relay.h"
 #include "image_conversion.h"
@@ -22,15 +23,22 @@ const QColor kTemplateColour(60, 220, 255);
 const QColor kMatchColour(90, 255, 120);
 const QColor kRefusedColour(255, 180, 60);
 
-// The correlation surface (-1..1) as a colour ramp: dark blue low, through green, to yellow high.
-QImage surfaceImage(const cv::Mat& surface) {
+// The correlation surface as a colour ramp over its own range (dark blue at its least,
+// through green, to yellow at its peak): on a fine texture most of the surface is near 0 and
+// an absolute -1..1 ramp shows one flat colour; `range` gets the least and largest values.
+QImage surfaceImage(const cv::Mat& surface, std::pair<double, double>& range) {
   if (surface.empty() || surface.type() != CV_32F) return {};
+  double least = 0.0;
+  double most = 0.0;
+  cv::minMaxLoc(surface, &least, &most);
+  range = {least, most};
+  const double span = most - least > 1e-9 ? most - least : 1.0;
   QImage out(surface.cols, surface.rows, QImage::Format_RGB32);
   for (int y = 0; y < surface.rows; ++y) {
     const float* row = surface.ptr<float>(y);
     auto* line = reinterpret_cast<QRgb*>(out.scanLine(y));
     for (int x = 0; x < surface.cols; ++x) {
-      const double t = std::clamp((static_cast<double>(row[x]) + 1.0) / 2.0, 0.0, 1.0);
+      const double t = std::clamp((static_cast<double>(row[x]) - least) / span, 0.0, 1.0);
       line[x] = qRgb(static_cast<int>(255 * t * t), static_cast<int>(255 * std::sqrt(t) * 0.9),
                      static_cast<int>(120 * (1.0 - t)));
     }
@@ -55,7 +63,8 @@ void FrozenVoCanvas::setContent(const QImage& previous, const QImage& current, c
   previous_ = previous;
   current_ = current;
   result_ = result;
-  surface_ = result != nullptr && result->error.empty() ? surfaceImage(result->diagnostics.surface) : QImage();
+  surface_ = result != nullptr && result->error.empty() ? surfaceImage(result->diagnostics.surface, surface_range_)
+                                                        : QImage();
   update();
 }
 
@@ -71,9 +80,12 @@ void FrozenVoCanvas::paintEvent(QPaintEvent*) {
   const int third = width() / 3;
   const QRect areas[3] = {QRect(0, 18, third - 4, height() - 18), QRect(third, 18, third - 4, height() - 18),
                           QRect(2 * third, 18, width() - 2 * third, height() - 18)};
-  const char* titles[3] = {"previous: template", "current: match", "correlation (eq. 12)"};
+  const QString titles[3] = {
+      tr("previous: template"), tr("current: match"),
+      surface_.isNull() ? tr("correlation (eq. 12)")
+                        : tr("correlation %1 .. %2").arg(surface_range_.first, 0, 'f', 2).arg(surface_range_.second, 0, 'f', 2)};
   p.setPen(QColor(230, 235, 240));
-  for (int i = 0; i < 3; ++i) p.drawText(QRect(areas[i].left(), 0, areas[i].width(), 18), Qt::AlignCenter, tr(titles[i]));
+  for (int i = 0; i < 3; ++i) p.drawText(QRect(areas[i].left(), 0, areas[i].width(), 18), Qt::AlignCenter, titles[i]);
   const QRect a = fit(previous_.size(), areas[0]);
   const QRect b = fit(current_.size(), areas[1]);
   p.drawImage(a, previous_);

@@ -13,6 +13,8 @@
 #include <memory>
 #include <optional>
 
+#include <utility>
+
 #include <QImage>
 #include <QTimer>
 #include <QWidget>
@@ -41,6 +43,7 @@ class FrozenVoCanvas : public QWidget {
   QImage previous_;
   QImage current_;
   QImage surface_;
+  std::pair<double, double> surface_range_{0.0, 0.0};  // the surface's least and largest values
   const core::VoPreviewResult* result_ = nullptr;
 };
 
