@@ -56,15 +56,15 @@ bool PipelineWorker::stopping() const {
 
 void PipelineWorker::runToEnd(const EventObserver& on_event) { loop(true, on_event); }
 
-void PipelineWorker::start() {
+void PipelineWorker::start(EventObserver on_event) {
   if (thread_.joinable()) return;
   {
     const std::lock_guard lock(mutex_);
     stop_ = false;
   }
-  thread_ = std::thread([this] {
+  thread_ = std::thread([this, on_event = std::move(on_event)] {
     try {
-      loop(false, {});
+      loop(false, on_event);
     } catch (const std::exception& e) {
       const std::lock_guard lock(mutex_);
       error_ = std::string("the pipeline stopped: ") + e.what();

@@ -105,7 +105,10 @@ void SimulatedTrialSource::run() {
         const double elapsed_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
         const Stamp target = Stamp::fromSeconds(std::min(elapsed_s * options_.speed, trial.end().seconds()));
         // One event at a time up to the wall clock, so that a stop is heard between frames.
-        while (trial.now() < target) {
+        // At the trial's end every event left goes out too: those captured at the very end
+        // share now() with the target, and without them the lap would never finish.
+        const bool at_end = target >= trial.end();
+        while (trial.now() < target || (at_end && !trial.finished())) {
           {
             const std::lock_guard lock(mutex_);
             if (stop_) return;

@@ -1,7 +1,12 @@
 #include "tankside/core/pipeline/pipeline_worker.h"
 
 #include <algorithm>
+#include <condition_variable>
+#include <mutex>
+#include <sstream>
 #include <thread>
+#include <type_traits>
+#include <variant>
 
 #include <gtest/gtest.h>
 
@@ -29,21 +34,55 @@ StationStatePtr waitFor(const PipelineWorker& worker, F done) {
   return nullptr;
 }
 
-TEST(PipelineWorker, PublishesFrameCoherentStatesFromTheSimulatedTrial) {
-  ParameterRegistry registry;
-  defineCoreParameters(registry);
-  const Scenario scenario = test::bundledScenario("paper-room");
+SimOptions cleanSim(double duration_s) {
   SimOptions sim = SimOptions::clean();
-  sim.duration_s = 3.0;
+  sim.duration_s = duration_s;
+  return sim;
+}
+
+SimulatedTrialSourceOptions pulledOptions() {
   SimulatedTrialSourceOptions pulled;
   pulled.real_time = false;
-  SimulatedTrialSource source(scenario, sim, pulled);
-  SensorPipelineOptions options = sensorPipelineOptionsFrom(registry);
-  options.perception.forward_camera = sim.forward.camera();
+  return pulled;
+}
+
+// The paper's room as one pulled trial (clean sensors, nothing dropped), and the core parameters.
+struct PulledTrial {
+  Scenario scenario = test::bundledScenario("paper-room");
+  SimOptions sim;
+  SimulatedTrialSource source;
+  ParameterRegistry registry;
+  explicit PulledTrial(double duration_s) : sim(cleanSim(duration_s)), source(scenario, sim, pulledOptions()) {
+    defineCoreParameters(registry);
+  }
+};
+
+struct HeadlessRun {
+  Pose2 final_pose;
+  std::uint64_t events = 0;
+};
+
+// The log run as tankside-cli slam runs it: headless, unpaced, on the calling thread.
+HeadlessRun headlessRun(const std::string& path, const SensorPipelineOptions& options, const Pose2& start) {
+  MissionLogSourceOptions unpaced;
+  unpaced.paced = false;
+  auto source = MissionLogSource::open(path, unpaced);
+  PipelineWorkerOptions headless;
+  headless.publish = false;
+  PipelineWorker cli(*source, options, start, headless);
+  cli.runToEnd();
+  return {cli.pipeline().runner().filter().pose(), cli.pipeline().steps()};
+}
+
+TEST(PipelineWorker, PublishesFrameCoherentStatesFromTheSimulatedTrial) {
+  PulledTrial trial(3.0);
+  SimulatedTrialSource& source = trial.source;
+  SensorPipelineOptions options = sensorPipelineOptionsFrom(trial.registry);
+  options.perception.forward_camera = trial.sim.forward.camera();
   StateHistory history;
   PipelineWorkerOptions worker_options;
   worker_options.queue_capacity = 10000;
-  PipelineWorker worker(source, options, scenario.start, worker_options, &registry, &history);
+  PipelineWorker worker(source, options, trial.scenario.start, worker_options, &trial.registry, &history);
   worker.start();
   ASSERT_TRUE(waitFor(worker, [&](const StationState&) { return source.status().ended; }));
   worker.stop();
@@ -76,18 +115,166 @@ TEST(PipelineWorker, PublishesFrameCoherentStatesFromTheSimulatedTrial) {
   EXPECT_TRUE(linked);
 }
 
-TEST(PipelineWorker, TheQueueOfStatesIsBoundedAndCountsWhatNoOneTook) {
-  const Scenario scenario = test::bundledScenario("paper-room");
-  SimOptions sim = SimOptions::clean();
-  sim.duration_s = 1.0;
-  SimulatedTrialSourceOptions pulled;
-  pulled.real_time = false;
-  SimulatedTrialSource source(scenario, sim, pulled);
+// One line per event: its kind, capture stamp, sequence and payload, so that two lists are
+// equal only when the same events came in the same order.
+std::string fingerprint(const SensorEvent& event) {
+  std::ostringstream out;
+  out.precision(17);
+  const EventHeader& h = headerOf(event);
+  out << eventKindName(event) << ' ' << h.capture.nanoseconds() << ' ' << h.sequence;
+  std::visit(
+      [&out](const auto& e) {
+        using T = std::decay_t<decltype(e)>;
+        if constexpr (std::is_same_v<T, HeadingMeasurement>) {
+          out << ' ' << e.heading_rad << ' ' << e.sigma_rad;
+        } else if constexpr (std::is_same_v<T, VelocityOdometry>) {
+          out << ' ' << e.forward_mps << ' ' << e.yaw_rate_radps;
+        } else if constexpr (std::is_same_v<T, PoseDeltaOdometry>) {
+          out << ' ' << e.previous_from_current.x() << ' ' << e.previous_from_current.y() << ' '
+              << e.previous_from_current.theta();
+        } else if constexpr (std::is_same_v<T, TranslationOdometry>) {
+          out << ' ' << e.delta_m.x() << ' ' << e.delta_m.y();
+        } else if constexpr (std::is_same_v<T, LandmarkSightings>) {
+          for (const LandmarkSighting& l : e.sightings) out << ' ' << l.range_m << ' ' << l.bearing_rad;
+        } else if constexpr (std::is_same_v<T, GroundTruthPose>) {
+          out << ' ' << e.world_from_body.x() << ' ' << e.world_from_body.y() << ' ' << e.world_from_body.theta();
+        } else if constexpr (std::is_same_v<T, GroundTruthLandmark>) {
+          out << ' ' << e.id << ' ' << e.position_m.x() << ' ' << e.position_m.y();
+        } else if constexpr (std::is_same_v<T, RangeScanEvent>) {
+          out << ' ' << e.scan.readings.size();
+        } else if constexpr (std::is_same_v<T, PilotCommand>) {
+          out << ' ' << e.surge << ' ' << e.sway << ' ' << e.yaw_rate;
+        }
+      },
+      event);
+  return out.str();
+}
+
+bool isFrame(const SensorEvent& event) {
+  return std::holds_alternative<ForwardFrame>(event) || std::holds_alternative<DownwardFrame>(event);
+}
+
+// Every non-frame event of `source` pulled directly, up to its end or its first restart.
+std::vector<std::string> nonFrameEventsOf(EventSource& source) {
+  std::vector<std::string> events;
+  for (;;) {
+    SourceItem item = source.next(std::chrono::milliseconds(1000));
+    if (item.kind == SourceItem::Kind::kEnd || item.kind == SourceItem::Kind::kRestart) break;
+    if (item.kind == SourceItem::Kind::kEvent && !isFrame(*item.event)) events.push_back(fingerprint(*item.event));
+  }
+  return events;
+}
+
+// What the worker's thread handed to the pipeline, as it did: the non-frame events and how
+// many events the pipeline had processed when the observer saw each.
+struct ObservedEvents {
+  std::mutex mutex;
+  std::condition_variable arrived;
+  std::vector<std::string> non_frame;    // guarded by mutex
+  std::uint64_t out_of_step = 0;         // guarded by mutex: the pipeline's count disagreed
+  std::uint64_t seen = 0;                // guarded by mutex
+
+  PipelineWorker::EventObserver observer() {
+    return [this](const SensorEvent& event, const SensorPipeline& pipeline) {
+      const std::lock_guard lock(mutex);
+      ++seen;
+      if (pipeline.steps() != seen) ++out_of_step;
+      if (!isFrame(event)) non_frame.push_back(fingerprint(event));
+      arrived.notify_all();
+    };
+  }
+  // Waits until `count` non-frame events arrived; the minute is a bound for a broken worker,
+  // not a pace the test relies on.
+  bool waitForNonFrame(std::size_t count) {
+    std::unique_lock lock(mutex);
+    return arrived.wait_for(lock, std::chrono::minutes(1), [&] { return non_frame.size() >= count; });
+  }
+};
+
+// Waits until a recorded source has handed out its end: the worker pulls it only after it
+// processed every event before it.
+bool waitForEnd(const EventSource& source) {
+  for (int i = 0; i < 6000; ++i) {
+    if (source.status().ended) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
+TEST(PipelineWorker, EveryNonFrameEventOfAPulledTrialReachesThePipelineInOrder) {
+  PulledTrial reference(1.0);
+  const std::vector<std::string> expected = nonFrameEventsOf(reference.source);
+  ASSERT_GT(expected.size(), 100u);
+
+  PulledTrial trial(1.0);
+  SimulatedTrialSource& source = trial.source;
+  PipelineWorker worker(source, sensorPipelineOptionsFrom(trial.registry), trial.scenario.start, {}, &trial.registry);
+  ObservedEvents observed;
+  worker.start(observed.observer());
+  ASSERT_TRUE(waitForEnd(source)) << worker.error();
+  worker.stop();
+  const std::lock_guard lock(observed.mutex);
+  EXPECT_EQ(observed.non_frame, expected);
+  EXPECT_EQ(observed.out_of_step, 0u);
+  EXPECT_EQ(worker.pipeline().steps(), observed.seen);
+}
+
+TEST(PipelineWorker, EveryNonFrameEventOfALiveTrialReachesThePipelineInOrderWhileFramesAreDropped) {
+  // The demo's way: the trial runs at its own pace on its own thread and a frame that waited
+  // too long is replaced; headings, truth and the rest must all come through, in order, the
+  // same as a pulled trial of the same seed gives them.
+  PulledTrial reference(1.0);
+  const std::vector<std::string> expected = nonFrameEventsOf(reference.source);
+  ASSERT_GT(expected.size(), 100u);
+
+  SimulatedTrialSourceOptions live;
+  live.real_time = true;
+  live.speed = 4.0;
+  SimulatedTrialSource source(reference.scenario, reference.sim, live);
+  PipelineWorker worker(source, sensorPipelineOptionsFrom(reference.registry), reference.scenario.start, {},
+                        &reference.registry);
+  ObservedEvents observed;
+  worker.start(observed.observer());
+  const bool all = observed.waitForNonFrame(expected.size());
+  worker.stop();
+  const std::lock_guard lock(observed.mutex);
+  ASSERT_TRUE(all) << worker.error() << "; " << observed.non_frame.size() << " of " << expected.size() << " arrived";
+  // The next lap may have begun meanwhile: the first lap's events are compared.
+  ASSERT_GE(observed.non_frame.size(), expected.size());
+  const std::vector<std::string> first_lap(observed.non_frame.begin(),
+                                           observed.non_frame.begin() + static_cast<std::ptrdiff_t>(expected.size()));
+  EXPECT_EQ(first_lap, expected);
+  EXPECT_EQ(source.status().queue_overflows, 0u);
+}
+
+TEST(PipelineWorker, EveryNonFrameEventOfAMissionLogReachesThePipelineInOrder) {
+  const std::string path = test::simulatedMissionLog("every-event", 3.0, 17);
+  MissionLogSourceOptions unpaced;
+  unpaced.paced = false;
+  auto reference_source = MissionLogSource::open(path, unpaced);
+  const std::vector<std::string> expected = nonFrameEventsOf(*reference_source);
+  ASSERT_GT(expected.size(), 100u);
+
+  auto source = MissionLogSource::open(path, unpaced);
   ParameterRegistry registry;
   defineCoreParameters(registry);
+  PipelineWorker worker(*source, sensorPipelineOptionsFrom(registry), source->describe().initial_pose.value(), {},
+                        &registry);
+  ObservedEvents observed;
+  worker.start(observed.observer());
+  ASSERT_TRUE(waitForEnd(*source)) << worker.error();
+  worker.stop();
+  const std::lock_guard lock(observed.mutex);
+  EXPECT_EQ(observed.non_frame, expected);
+  EXPECT_EQ(observed.out_of_step, 0u);
+}
+
+TEST(PipelineWorker, TheQueueOfStatesIsBoundedAndCountsWhatNoOneTook) {
+  PulledTrial trial(1.0);
+  SimulatedTrialSource& source = trial.source;
   PipelineWorkerOptions worker_options;
   worker_options.queue_capacity = 5;
-  PipelineWorker worker(source, sensorPipelineOptionsFrom(registry), scenario.start, worker_options);
+  PipelineWorker worker(source, sensorPipelineOptionsFrom(trial.registry), trial.scenario.start, worker_options);
   worker.start();
   ASSERT_TRUE(waitFor(worker, [&](const StationState&) { return source.status().ended; }));
   worker.stop();
@@ -99,15 +286,9 @@ TEST(PipelineWorker, TheQueueOfStatesIsBoundedAndCountsWhatNoOneTook) {
 }
 
 TEST(PipelineWorker, ARefusedFilterSettingLeavesLiveLaserEditsWorking) {
-  ParameterRegistry registry;
-  defineCoreParameters(registry);
-  const Scenario scenario = test::bundledScenario("paper-room");
-  SimOptions sim = SimOptions::clean();
-  sim.duration_s = 60.0;
-  SimulatedTrialSourceOptions pulled;
-  pulled.real_time = false;
-  SimulatedTrialSource source(scenario, sim, pulled);
-  PipelineWorker worker(source, sensorPipelineOptionsFrom(registry), scenario.start, {}, &registry);
+  PulledTrial trial(60.0);
+  ParameterRegistry& registry = trial.registry;
+  PipelineWorker worker(trial.source, sensorPipelineOptionsFrom(registry), trial.scenario.start, {}, &registry);
   worker.start();
   ASSERT_TRUE(waitFor(worker, [](const StationState& s) { return s.snapshot->diagnostics.valid_segments > 15; }));
   // Each value alone is in range, the pair is not: the filter refuses it.
@@ -143,19 +324,14 @@ TEST(PipelineWorker, ASeekReRunsFromACheckpointToTheNumbersOfAnUninterruptedRun)
   defineCoreParameters(registry);
   SensorPipelineOptions options = sensorPipelineOptionsFrom(registry);
 
-  // Headless, as tankside-cli slam runs it.
-  MissionLogSourceOptions unpaced;
-  unpaced.paced = false;
-  auto headless_source = MissionLogSource::open(path, unpaced);
-  const Pose2 start = headless_source->describe().initial_pose.value();
-  PipelineWorkerOptions headless;
-  headless.publish = false;
-  PipelineWorker cli(*headless_source, options, start, headless);
-  cli.runToEnd();
-  const Pose2 final_pose = cli.pipeline().runner().filter().pose();
-  const std::uint64_t events = cli.pipeline().steps();
+  const Pose2 start = MissionLogSource::open(path)->describe().initial_pose.value();
+  const HeadlessRun cli = headlessRun(path, options, start);
+  const Pose2& final_pose = cli.final_pose;
+  const std::uint64_t events = cli.events;
 
   // The station's way: on a thread, into a history with a checkpoint every second.
+  MissionLogSourceOptions unpaced;
+  unpaced.paced = false;
   auto source = MissionLogSource::open(path, unpaced);
   StateHistory history;
   PipelineWorkerOptions station;
@@ -205,22 +381,6 @@ struct HeldReplay {
     return false;
   }
 };
-
-struct HeadlessRun {
-  Pose2 final_pose;
-  std::uint64_t events = 0;
-};
-
-HeadlessRun headlessRun(const std::string& path, const SensorPipelineOptions& options, const Pose2& start) {
-  MissionLogSourceOptions unpaced;
-  unpaced.paced = false;
-  auto source = MissionLogSource::open(path, unpaced);
-  PipelineWorkerOptions headless;
-  headless.publish = false;
-  PipelineWorker cli(*source, options, start, headless);
-  cli.runToEnd();
-  return {cli.pipeline().runner().filter().pose(), cli.pipeline().steps()};
-}
 
 TEST(PipelineWorker, ARunToATimeHoldsThereAndCarriesOnToTheNumbersOfAnUninterruptedRun) {
   const std::string path = test::simulatedMissionLog("run-to", 6.0, 13);

@@ -82,8 +82,8 @@ class PipelineWorker {
   // The pipeline as the last event left it (after runToEnd(), or once stopped).
   const SensorPipeline& pipeline() const { return *pipeline_; }
 
-  // The same loop on the worker's own thread.
-  void start();
+  // The same loop on the worker's own thread, `on_event` (on that thread) after each event.
+  void start(EventObserver on_event = {});
   void stop();
 
   // Any thread.
