@@ -152,6 +152,7 @@ add_library(tankside_cli_app STATIC
   cli/recover_command.cpp
   cli/report_command.cpp
   cli/slam_command.cpp
+  cli/slam_run.cpp
   cli/slam_run.h
   cli/compare_command.cpp
   cli/laser_command.cpp

@@ -3,7 +3,6 @@
 // by side (JSON, or Markdown with --table). The runs are `slam`'s own (slam_run.h).
 #include <cmath>
 #include <iomanip>
-#include <limits>
 #include <ostream>
 #include <sstream>
 
@@ -12,8 +11,6 @@
 #include "command_line.h"
 #include "input_files.h"
 #include "log_problems.h"
-#include "number_arguments.h"
-#include "parameter_arguments.h"
 #include "slam_run.h"
 #include "subcommands.h"
 #include "tankside/core/model/input_file.h"
@@ -85,14 +82,11 @@ std::string cell(const nlohmann::json& v) {
 }  // namespace
 
 int runCompareCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::vector<OptionSpec> options = parameterOptions();
+  std::vector<OptionSpec> options = logRunOptions();
   options.push_back({"--params-b", true, true});
   options.push_back({"--set-b", true, true});
   options.push_back({"--filter", true, false});
   options.push_back({"--filter-b", true, false});
-  options.push_back({"--known-ids", false, false});
-  options.push_back({"--init-from-truth", false, false});
-  options.push_back({"--seed", true, false});
   options.push_back({"--table", false, false});
   CommandLine command_line("compare", options);
   command_line.parse(args);
@@ -102,7 +96,7 @@ int runCompareCommand(const std::vector<std::string>& args, std::ostream& out, s
   }
   command_line.requirePositionals(1, 1, "one LOG file");
   const std::string input = command_line.positionals().front();
-  static_cast<void>(wholeNumberOption(command_line, "compare", "--seed", 0, 0, std::numeric_limits<long>::max()));
+  checkSeedOption(command_line, "compare");
 
   const std::optional<std::string> seed = command_line.value("--seed");
   const std::optional<std::string> filter = command_line.value("--filter");

@@ -1,5 +1,4 @@
 #include <filesystem>
-#include <limits>
 #include <memory>
 #include <ostream>
 #include <stdexcept>
@@ -9,8 +8,6 @@
 #include "command_line.h"
 #include "input_files.h"
 #include "log_problems.h"
-#include "number_arguments.h"
-#include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/model/input_file.h"
 #include "tankside/core/model/output_file.h"
@@ -24,6 +21,7 @@
 #include "tankside/core/review/mission_report.h"
 #include "tankside/core/review/review_run.h"
 #include "tankside/core/version.h"
+#include "slam_run.h"
 #include "trajectory_output.h"
 
 namespace tankside::cli {
@@ -50,12 +48,9 @@ std::string countText(std::uint64_t n) { return std::to_string(n); }
 }  // namespace
 
 int runReportCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::vector<OptionSpec> options = parameterOptions();
+  std::vector<OptionSpec> options = logRunOptions();
   options.push_back({"--out", true, false});
   options.push_back({"--filter", true, true});
-  options.push_back({"--known-ids", false, false});
-  options.push_back({"--init-from-truth", false, false});
-  options.push_back({"--seed", true, false});
   CommandLine command_line("report", options);
   command_line.parse(args);
   if (command_line.helpRequested()) {
@@ -73,15 +68,13 @@ int runReportCommand(const std::vector<std::string>& args, std::ostream& out, st
       throw UsageError("report: --filter '" + f + "' is not ekf, fastslam or deadreckon");
     }
   }
-  static_cast<void>(wholeNumberOption(command_line, "report", "--seed", 0, 0, std::numeric_limits<long>::max()));
+  checkSeedOption(command_line, "report");
   // The output is checked before the run: a clash with an input must not cost the whole run.
   const std::vector<std::filesystem::path> inputs = inputFiles(command_line);
   core::refuseOverwritingInputs(*out_path, inputs, "out");
 
   core::ParameterRegistry registry;
-  core::defineCoreParameters(registry);
-  applyParameterArguments(command_line, registry);
-  if (const auto seed = command_line.value("--seed")) registry.setFromText("fastslam.seed", *seed);
+  applyLogRunArguments(command_line, registry);
   // Each filter exactly as `slam --filter F` would set it up.
   std::vector<core::SlamRunOptions> filters;
   for (const auto& f : filter_names) {
@@ -90,32 +83,18 @@ int runReportCommand(const std::vector<std::string>& args, std::ostream& out, st
   }
   registry.setFromText("slam.filter", filter_names.front());
 
-  core::MissionLogSourceOptions unpaced;
-  unpaced.paced = false;
-  const std::unique_ptr<core::MissionLogSource> source = core::MissionLogSource::open(input, unpaced);
-  const core::SourceDescription description = source->describe();
-  std::vector<std::string> notes;
-  core::Pose2 start;
-  if (command_line.has("--init-from-truth")) {
-    if (description.initial_pose) {
-      start = *description.initial_pose;
-    } else {
-      notes.push_back("--init-from-truth: the log has no truth; started at the origin");
-    }
-  }
   // The one wiring `slam` and `eval` use: one perception pass feeding every filter.
-  core::SensorPipelineOptions pipeline_options = core::sensorPipelineOptionsFrom(registry);
+  LogRunSetUp set_up = setUpLogRun(input, registry, command_line.has("--init-from-truth"));
+  const std::unique_ptr<core::MissionLogSource>& source = set_up.source;
+  const core::SourceDescription& description = set_up.description;
+  std::vector<std::string> notes = std::move(set_up.notes);
+  core::SensorPipelineOptions& pipeline_options = set_up.pipeline;
   pipeline_options.slam = filters.front();
   pipeline_options.more_filters.assign(filters.begin() + 1, filters.end());
   pipeline_options.known_ids = command_line.has("--known-ids");
-  if (description.forward_camera) {
-    pipeline_options.perception.forward_camera = *description.forward_camera;
-  } else if (source->isMissionLog()) {
-    notes.push_back("the log has no forward camera calibration: the simulated vehicle's camera is assumed");
-  }
   core::PipelineWorkerOptions headless;
   headless.publish = false;
-  core::PipelineWorker worker(*source, pipeline_options, start, headless);
+  core::PipelineWorker worker(*source, pipeline_options, set_up.start, headless);
   core::ReviewRun run;
   std::uint64_t events = 0;
   worker.runToEnd([&](const core::SensorEvent& event, const core::SensorPipeline& pipeline) {
@@ -124,11 +103,7 @@ int runReportCommand(const std::vector<std::string>& args, std::ostream& out, st
   });
   const core::SensorPipeline& pipeline = worker.pipeline();
   const std::vector<std::string> problems = source->status().problems;
-  if (!problems.empty()) {
-    notes.push_back(std::to_string(problems.size()) +
-                    " problems in the log, listed in \"problems\"; what they touched was skipped");
-  }
-  for (const auto& n : pipeline.perception().notes()) notes.push_back(n);
+  addRunNotes(problems, pipeline, notes);
   const core::ReviewData data = run.data(pipeline);
   if (data.truth.empty()) notes.push_back("the log has no truth: accuracy metrics are null and no error plots are drawn");
 

@@ -1,6 +1,5 @@
 #include <chrono>
 #include <fstream>
-#include <limits>
 #include <filesystem>
 #include <sstream>
 #include <ostream>
@@ -8,10 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "command_line.h"
-#include "number_arguments.h"
 #include "input_files.h"
 #include "log_problems.h"
-#include "parameter_arguments.h"
 #include "subcommands.h"
 #include "tankside/core/eval/trajectory_metrics.h"
 #include "tankside/core/pipeline/core_parameters.h"
@@ -66,31 +63,16 @@ SlamRun runSlamOnLog(const std::string& input, const core::ParameterRegistry& re
   for (const auto& [option, path] : {std::pair{"trajectory", request.trajectory}, std::pair{"map", request.map}}) {
     if (path) core::refuseOverwritingInputs(*path, inputs, option);
   }
-  core::MissionLogSourceOptions unpaced;
-  unpaced.paced = false;
-  const std::unique_ptr<core::MissionLogSource> source = core::MissionLogSource::open(input, unpaced);
-  const core::SourceDescription description = source->describe();
-  nlohmann::json notes = nlohmann::json::array();
-  core::Pose2 start;
-  if (request.init_from_truth) {
-    if (description.initial_pose) {
-      start = *description.initial_pose;
-    } else {
-      notes.push_back("--init-from-truth: the log has no truth; started at the origin");
-    }
-  }
-  core::SensorPipelineOptions pipeline_options = core::sensorPipelineOptionsFrom(registry);
+  LogRunSetUp set_up = setUpLogRun(input, registry, request.init_from_truth);
+  const std::unique_ptr<core::MissionLogSource>& source = set_up.source;
+  std::vector<std::string> notes = std::move(set_up.notes);
+  core::SensorPipelineOptions& pipeline_options = set_up.pipeline;
   pipeline_options.slam = run_options;
   pipeline_options.known_ids = request.known_ids;
-  if (description.forward_camera) {
-    pipeline_options.perception.forward_camera = *description.forward_camera;
-  } else if (source->isMissionLog()) {
-    notes.push_back("the log has no forward camera calibration: the simulated vehicle's camera is assumed");
-  }
 
   core::PipelineWorkerOptions headless;
   headless.publish = false;
-  core::PipelineWorker worker(*source, pipeline_options, start, headless);
+  core::PipelineWorker worker(*source, pipeline_options, set_up.start, headless);
   const auto wall_start = std::chrono::steady_clock::now();
   worker.runToEnd([&](const core::SensorEvent&, const core::SensorPipeline&) { ++outcome.events; });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -98,11 +80,7 @@ SlamRun runSlamOnLog(const std::string& input, const core::ParameterRegistry& re
   const core::SlamRunner& runner = pipeline.runner();
   outcome.problems = source->status().problems;
   const std::vector<std::string>& problems = outcome.problems;
-  if (!problems.empty()) {
-    notes.push_back(std::to_string(problems.size()) +
-                    " problems in the log, listed in \"problems\"; what they touched was skipped");
-  }
-  for (const auto& n : pipeline.perception().notes()) notes.push_back(n);
+  addRunNotes(problems, pipeline, notes);
 
   const auto& counts = runner.counts();
   if (counts.predictions == 0) notes.push_back("the log has no odometry: the pose never moved");
@@ -179,11 +157,8 @@ SlamRun runSlamOnLog(const std::string& input, const core::ParameterRegistry& re
 }
 
 int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::vector<OptionSpec> options = parameterOptions();
+  std::vector<OptionSpec> options = logRunOptions();
   options.push_back({"--filter", true, false});
-  options.push_back({"--known-ids", false, false});
-  options.push_back({"--init-from-truth", false, false});
-  options.push_back({"--seed", true, false});
   options.push_back({"--trajectory", true, false});
   options.push_back({"--map", true, false});
   CommandLine command_line("slam", options);
@@ -195,13 +170,11 @@ int runSlamCommand(const std::vector<std::string>& args, std::ostream& out, std:
   command_line.requirePositionals(1, 1, "one INPUT file");
   const std::string input = command_line.positionals().front();
   if (!command_line.has("--filter")) throw UsageError("slam: --filter ekf|fastslam|deadreckon is required");
-  static_cast<void>(wholeNumberOption(command_line, "slam", "--seed", 0, 0, std::numeric_limits<long>::max()));
+  checkSeedOption(command_line, "slam");
 
   core::ParameterRegistry registry;
-  core::defineCoreParameters(registry);
-  applyParameterArguments(command_line, registry);
+  applyLogRunArguments(command_line, registry);
   registry.setFromText("slam.filter", *command_line.value("--filter"));
-  if (const auto seed = command_line.value("--seed")) registry.setFromText("fastslam.seed", *seed);
   SlamRunRequest request;
   request.inputs = inputFiles(command_line);
   request.known_ids = command_line.has("--known-ids");
