@@ -25,6 +25,7 @@
 #include "record_control.h"
 #include "station_controller.h"
 #include "station_parameters.h"
+#include "station_window_test.h"
 #include "tankside/core/log/mcap_reader.h"
 #include "tankside/core/log/mission_topics.h"
 #include "tankside/core/pipeline/core_parameters.h"
@@ -32,6 +33,7 @@
 #include "tankside/net/link_protocol.h"
 #include "tankside/net/vehicle_link.h"
 #include "tankside/operator.pb.h"
+#include "telemetry_checks.h"
 #include "test_output.h"
 
 namespace tankside::gui {
@@ -64,19 +66,12 @@ std::unique_ptr<ChildProcess> simVehicle(int port, const fs::path& dir, const st
   return std::make_unique<ChildProcess>(tankside::testing::tanksideCliPath(), args, dir / tag);
 }
 
-class LiveVehicleTest : public ::testing::Test {
+class LiveVehicleTest : public testing::StationWindowTest {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(settings_.isValid());
-    core::defineCoreParameters(registry_);
-    defineStationParameters(registry_);
+    StationWindowTest::SetUp();
     net::defineLinkParameters(registry_);
   }
-  QString settingsPath() const { return settings_.filePath("layout.ini"); }
-
-  QTemporaryDir settings_;
-  core::ParameterRegistry registry_;
-  core::Logger logger_;
 };
 
 TEST_F(LiveVehicleTest, ConnectDrawsTheVehicleRecordsAndShowsLinkLossAndRecovery) {
@@ -366,13 +361,8 @@ TEST_F(LiveVehicleTest, KeysPilotTheVehicleAndLosingTheFocusZeroesItsThrustAtOnc
     const auto t = watcher.link().telemetry();
     return t && t->surge() == 0.0 && t->yaw_rate() == 0.0;
   }, 5000));
-  std::optional<link::Telemetry> first_zero;
-  for (const auto& t : watcher.telemetrySince(dropped_ns)) {
-    if (t.surge() == 0.0 && t.sway() == 0.0 && t.yaw_rate() == 0.0) {
-      first_zero = t;
-      break;
-    }
-  }
+  const std::optional<link::Telemetry> first_zero =
+      tankside::testing::firstZeroThrustSince(watcher.telemetrySince(dropped_ns), dropped_ns);
   ASSERT_TRUE(first_zero);
   EXPECT_EQ(first_zero->control(), "pilot");
   const double zero_after_s = static_cast<double>(first_zero->timestamp_ns() - dropped_ns) * 1e-9;

@@ -1,7 +1,12 @@
 #include "main_window.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <map>
+#include <vector>
+
+#include <Eigen/Cholesky>
 
 #include <QDockWidget>
 #include <QLineEdit>
@@ -14,6 +19,9 @@
 #include "parameter_panel.h"
 #include "station_parameters.h"
 #include "camera_view.h"
+#include "station_controller.h"
+#include "station_window_test.h"
+#include "tankside/core/model/angle.h"
 #include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
@@ -56,19 +64,7 @@ int linesCrossedByMiddleRow(const QImage& image, QRgb background) {
   return runs;
 }
 
-class MainWindowTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    ASSERT_TRUE(dir_.isValid());
-    core::defineCoreParameters(registry_);
-    defineStationParameters(registry_);
-  }
-  QString settingsPath() const { return dir_.filePath("layout.ini"); }
-
-  QTemporaryDir dir_;
-  core::ParameterRegistry registry_;
-  core::Logger logger_;
-};
+using MainWindowTest = testing::StationWindowTest;
 
 TEST_F(MainWindowTest, MapViewRendersAMetricGrid) {
   MainWindow window(registry_, logger_, settingsPath());
@@ -202,6 +198,80 @@ TEST_F(MainWindowTest, RunsThePipelineOnTheDemoAndDrawsItsEstimate) {
            window.forwardCamera()->overlayCount() >= 20;
   }, 60000)) << "track " << window.mapView()->estimateTrackLength() << ", landmarks "
              << window.mapView()->drawnLandmarks() << ", overlay " << window.forwardCamera()->overlayCount();
+}
+
+
+// What the station drew of one state: the estimate, its covariance and the simulator's truth.
+struct DrawnEstimate {
+  double t_s = 0.0;
+  double position_error_m = 0.0;
+  double heading_error_rad = 0.0;
+  double position_nees = 0.0;  // the position error against the filter's own 2x2 covariance
+};
+
+TEST_F(MainWindowTest, TheDemosEstimateStaysNearTheSimulatorsTruthWithinItsOwnUncertainty) {
+  // The demo as a newcomer sees it (default noise, the registry's fixed sim.seed), at twice
+  // real time: every state the station draws is compared with the truth the simulator put in it.
+  registry_.set("sim.floor.texel_m", 0.002);
+  MainWindow window(registry_, logger_, settingsPath());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  std::vector<DrawnEstimate> drawn;
+  int drawn_unlike_shown = 0;
+  QObject::connect(window.controller(), &StationController::stateDrawn, &window,
+                   [&](const core::StationStatePtr& state) {
+                     if (!state || !state->snapshot || !state->snapshot->truth) return;
+                     const core::Snapshot& s = *state->snapshot;
+                     const Eigen::Vector2d e = s.world_from_body.translation() - s.truth->translation();
+                     const Eigen::Matrix2d p = s.pose_covariance.topLeftCorner<2, 2>();
+                     DrawnEstimate d;
+                     d.t_s = state->stamp.seconds();
+                     d.position_error_m = e.norm();
+                     d.heading_error_rad = std::abs(core::wrapAngle(s.world_from_body.theta() - s.truth->theta()));
+                     d.position_nees = e.dot(p.ldlt().solve(e));
+                     drawn.push_back(d);
+                     // The map draws this very estimate.
+                     const auto on_map = window.mapView()->drawnEstimate();
+                     if (!on_map || (on_map->translation() - s.world_from_body.translation()).norm() > 1e-9) {
+                       ++drawn_unlike_shown;
+                     }
+                   });
+  ASSERT_TRUE(window.startDemo(core::loadScenarioFile(TANKSIDE_SOURCE_DIR "/resources/scenarios/paper-room.yaml"),
+                               core::simOptionsFrom(registry_), 2.0));
+  constexpr double kWatched_s = 12.0;
+  ASSERT_TRUE(waitFor([&] { return !drawn.empty() && drawn.back().t_s >= kWatched_s; }, 90000))
+      << drawn.size() << " states drawn, the last at " << (drawn.empty() ? 0.0 : drawn.back().t_s) << " s";
+  ASSERT_GT(drawn.size(), 20u);
+  EXPECT_EQ(drawn_unlike_shown, 0);
+
+  double max_error_m = 0.0;
+  double max_heading_error_rad = 0.0;
+  double nees_sum = 0.0;
+  int beyond = 0;
+  for (const DrawnEstimate& d : drawn) {
+    max_error_m = std::max(max_error_m, d.position_error_m);
+    max_heading_error_rad = std::max(max_heading_error_rad, d.heading_error_rad);
+    nees_sum += d.position_nees;
+    // 13.8 is the chi-square 99.9 % point for 2 degrees of freedom: a consistent filter's
+    // error lies beyond it once in a thousand states.
+    beyond += d.position_nees > 13.8 ? 1 : 0;
+  }
+  const double nees_mean = nees_sum / static_cast<double>(drawn.size());
+  std::printf("demo: %zu states to %.1f s, max position error %.3f m, max heading error %.3f rad, "
+              "mean position NEES %.2f, %d beyond the 99.9 %% bound\n",
+              drawn.size(), drawn.back().t_s, max_error_m, max_heading_error_rad, nees_mean, beyond);
+  // Measured in two runs on a loaded 2-core machine (124 and 97 states drawn to 12 s): max
+  // position error 0.062 and 0.063 m, max heading error 0.001 rad, mean position NEES 10.0
+  // and 14.4 with 15 and 21 states beyond the 99.9 % point. The errors get a bound of about
+  // twice what was measured, room for the frames a loaded machine drops but not for a filter
+  // that steers by a wrong heading: a 0.3 rad compass bias taken as the heading of the
+  // control (slam.compass_use=control) gave 0.23 m, 0.36 rad and a NEES of 43, and failed
+  // every bound here. The NEES says the demo's filter is overconfident in these first
+  // seconds (a consistent one gives 2): the bound of 30 holds it to that.
+  EXPECT_LT(max_error_m, 0.15);
+  EXPECT_LT(max_heading_error_rad, 0.05);
+  EXPECT_LT(nees_mean, 30.0);
+  EXPECT_LT(beyond, static_cast<int>(drawn.size()) / 2);
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "responsiveness_probe.h"
 #include "station_controller.h"
 #include "station_parameters.h"
+#include "station_window_test.h"
 #include "tankside/core/eval/trajectory_metrics.h"
 #include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/sim/scenario_loader.h"
@@ -31,19 +32,7 @@ namespace {
 
 using testing::waitFor;
 
-class StationTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    ASSERT_TRUE(dir_.isValid());
-    core::defineCoreParameters(registry_);
-    defineStationParameters(registry_);
-  }
-  QString settingsPath() const { return dir_.filePath("layout.ini"); }
-
-  QTemporaryDir dir_;
-  core::ParameterRegistry registry_;
-  core::Logger logger_;
-};
+using StationTest = testing::StationWindowTest;
 
 TEST_F(StationTest, OpensALogRunsItWholeAndSeeksBackWithoutReRunning) {
   const std::string log = core::test::simulatedMissionLog("station-seek", 8.0, 5);

@@ -22,6 +22,7 @@
 #include "review_controller.h"
 #include "station_controller.h"
 #include "station_parameters.h"
+#include "station_window_test.h"
 #include "tankside/core/eval/trajectory_metrics.h"
 #include "tankside/core/pipeline/core_parameters.h"
 
@@ -61,17 +62,7 @@ const core::TimeSeries* series(const PlotView* view, const std::string& label) {
   return nullptr;
 }
 
-class StationReviewTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    ASSERT_TRUE(dir_.isValid());
-    core::defineCoreParameters(registry_);
-    defineStationParameters(registry_);
-  }
-  QTemporaryDir dir_;
-  core::ParameterRegistry registry_;
-  core::Logger logger_;
-};
+using StationReviewTest = testing::StationWindowTest;
 
 TEST_F(StationReviewTest, PlotsHoldTheRunWithTheCursorAndEveryViewFollowsASeekBack) {
   const std::string log = core::test::simulatedMissionLog("station-review", 8.0, 7);

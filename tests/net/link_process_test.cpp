@@ -17,6 +17,7 @@
 #include "tankside/operator.pb.h"
 #include "tankside/net/vehicle_link.h"
 #include "tankside/net/vehicle_link_source.h"
+#include "telemetry_checks.h"
 #include "test_output.h"
 
 namespace tankside::net {
@@ -194,12 +195,7 @@ TEST(LinkProcesses, KilledPilotStationMeansZeroThrustWithinTheFailsafeBound) {
   std::optional<link::Telemetry> first_zero;
   {
     std::lock_guard lock(mutex);
-    for (const auto& t : telemetry) {
-      if (t.timestamp_ns() >= killed_ns && t.surge() == 0.0 && t.sway() == 0.0 && t.yaw_rate() == 0.0) {
-        first_zero = t;
-        break;
-      }
-    }
+    first_zero = tankside::testing::firstZeroThrustSince(telemetry, killed_ns);
   }
   ASSERT_TRUE(first_zero);
   EXPECT_EQ(first_zero->control(), "failsafe");
