@@ -41,6 +41,10 @@ add_library(tankside_gui STATIC
   src/station_controller.cpp
   src/station_controller.h
   src/station_parameters.cpp
+  src/text_layout.cpp
+  src/text_layout.h
+  src/time_text.cpp
+  src/time_text.h
   src/timeline.cpp
   src/timeline.h
   src/plot_panel.cpp

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <QColor>
+#include <QFontMetricsF>
 #include <QElapsedTimer>
 #include <QImage>
 #include <QPointF>
@@ -62,6 +63,14 @@ class CameraView : public QWidget {
   QImage renderImage(int width_px) const;
   bool hasFrame() const { return !image_.isNull(); }
   core::Stamp frameStamp() const { return capture_; }
+  // The stamps in the caption count from `origin` (time_text.h).
+  void setTimeOrigin(core::Stamp origin);
+  // The caption line over the picture ("Forward camera  t = 12.345 s  overlay t = ...").
+  QString captionText() const;
+  // Where each overlay rectangle's label is drawn on a canvas of `canvas` size (the view's
+  // own size by default), one entry per rectangle of overlayRects(): clear of each other and
+  // inside the picture; nullopt for a rectangle without a label, or one with no room left.
+  std::vector<std::optional<QRectF>> overlayLabelRects(const QSize& canvas = {}) const;
   // A frame is stale when none newer arrived within this many milliseconds while frames are
   // expected.
   void setStaleAfterMs(int ms) { stale_after_ms_ = ms; }
@@ -76,10 +85,13 @@ class CameraView : public QWidget {
  private:
   // Draws into `p` over a canvas of `canvas` size: the picture fitted, its overlays, caption.
   void draw(QPainter& p, const QSize& canvas) const;
+  QRect pictureRect(const QSize& canvas) const;
+  std::vector<std::optional<QRectF>> labelRects(const QRect& target, const QFontMetricsF& metrics) const;
 
   QString title_;
   QImage image_;
   core::Stamp capture_;
+  core::Stamp time_origin_;
   QElapsedTimer received_;
   int stale_after_ms_ = 1000;
   bool expecting_frames_ = true;

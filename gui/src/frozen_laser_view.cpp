@@ -1,17 +1,23 @@
 #include "frozen_laser_view.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <QCheckBox>
+#include <QEvent>
 #include <QHBoxLayout>
+#include <QHelpEvent>
 #include <QLabel>
 #include <QPainter>
 #include <QPainterPath>
 #include <QPushButton>
+#include <QToolTip>
 #include <QVBoxLayout>
 
 #include "gui_thread_relay.h"
 #include "image_conversion.h"
+#include "text_layout.h"
+#include "time_text.h"
 #include "tankside/core/laser/laser_parameters.h"
 
 namespace tankside::gui {
@@ -44,6 +50,69 @@ void FrozenLaserCanvas::setLayers(Layers layers) {
   update();
 }
 
+QRect FrozenLaserCanvas::pictureRect() const {
+  const QSize fitted = image_.size().scaled(size(), Qt::KeepAspectRatio);
+  return {QPoint((width() - fitted.width()) / 2, (height() - fitted.height()) / 2), fitted};
+}
+
+QFont FrozenLaserCanvas::labelFont() const {
+  QFont small = font();
+  small.setPointSizeF(std::max(6.0, small.pointSizeF() * 0.8));
+  return small;
+}
+
+std::vector<std::optional<QRectF>> FrozenLaserCanvas::depthLabelRects() const {
+  if (image_.isNull() || result_ == nullptr || !result_->error.empty()) return {};
+  const QRect target = pictureRect();
+  const double sx = static_cast<double>(target.width()) / image_.width();
+  const double sy = static_cast<double>(target.height()) / image_.height();
+  const QFontMetricsF metrics(labelFont());
+  const double h = metrics.height();
+  // Upright text in rows below the segment's label point (and, where those are full, above
+  // it): neighbours take alternate rows, and a label with no free row is left to its tooltip.
+  std::vector<LabelCandidates> labels;
+  for (const auto& s : result_->overlay.segments) {
+    const QPointF at(target.left() + (s.label_at.u + 0.5) * sx, target.top() + (s.label_at.v + 0.5) * sy);
+    const QSizeF size(metrics.horizontalAdvance(QString::fromStdString(s.label)) + 4.0, h);
+    LabelCandidates c;
+    for (int row = 0; row < 4; ++row) c.places.emplace_back(QPointF(at.x() - size.width() / 2, at.y() + row * h), size);
+    for (int row = 1; row <= 2; ++row) {
+      c.places.emplace_back(QPointF(at.x() - size.width() / 2, at.y() - row * h), size);
+    }
+    labels.push_back(std::move(c));
+  }
+  // The caption's row at the top stays clear.
+  return placeLabels(labels, QRectF(target).adjusted(0, 22, 0, 0));
+}
+
+QString FrozenLaserCanvas::segmentTextAt(const QPoint& at) const {
+  if (image_.isNull() || result_ == nullptr || !result_->error.empty() || result_->overlay.segments.empty()) return {};
+  const QRect target = pictureRect();
+  if (!target.contains(at)) return {};
+  const double sx = static_cast<double>(target.width()) / image_.width();
+  const auto& segments = result_->overlay.segments;
+  const auto nearest = std::min_element(segments.begin(), segments.end(), [&](const auto& a, const auto& b) {
+    return std::abs(target.left() + (a.label_at.u + 0.5) * sx - at.x()) <
+           std::abs(target.left() + (b.label_at.u + 0.5) * sx - at.x());
+  });
+  return tr("segment %1: %2").arg(nearest->index).arg(QString::fromStdString(nearest->label));
+}
+
+bool FrozenLaserCanvas::event(QEvent* e) {
+  if (e->type() == QEvent::ToolTip) {
+    auto* help = static_cast<QHelpEvent*>(e);
+    const QString text = segmentTextAt(help->pos());
+    if (text.isEmpty()) {
+      QToolTip::hideText();
+      e->ignore();
+    } else {
+      QToolTip::showText(help->globalPos(), text, this);
+    }
+    return true;
+  }
+  return QWidget::event(e);
+}
+
 void FrozenLaserCanvas::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), QColor(18, 20, 24));
@@ -55,8 +124,7 @@ void FrozenLaserCanvas::paintEvent(QPaintEvent*) {
     emit painted();
     return;
   }
-  const QSize fitted = image_.size().scaled(size(), Qt::KeepAspectRatio);
-  const QRect target(QPoint((width() - fitted.width()) / 2, (height() - fitted.height()) / 2), fitted);
+  const QRect target = pictureRect();
   p.setRenderHint(QPainter::SmoothPixmapTransform);
   p.drawImage(target, image_);
   const double sx = static_cast<double>(target.width()) / image_.width();
@@ -99,19 +167,14 @@ void FrozenLaserCanvas::paintEvent(QPaintEvent*) {
       p.setBrush(Qt::NoBrush);
     }
     if (layers_.labels) {
-      QFont small = font();
-      small.setPointSizeF(std::max(6.0, small.pointSizeF() * 0.75));
-      p.setFont(small);
-      for (const auto& s : g.segments) {
+      p.setFont(labelFont());
+      const std::vector<std::optional<QRectF>> placed = depthLabelRects();
+      for (std::size_t i = 0; i < g.segments.size() && i < placed.size(); ++i) {
+        if (!placed[i]) continue;
+        const auto& s = g.segments[i];
+        p.fillRect(*placed[i], QColor(0, 0, 0, 120));
         p.setPen(s.validity == core::SegmentValidity::kValid ? kValidColour : kRefusedColour);
-        const QPointF centre = at(s.label_at);
-        // Alternate rows so that neighbouring segments' labels do not overlap.
-        const QPointF shifted(centre.x(), centre.y() + ((s.index % 2) != 0 ? 12.0 : 0.0));
-        p.save();
-        p.translate(shifted);
-        p.rotate(-60.0);
-        p.drawText(QPointF(0, 0), QString::fromStdString(s.label));
-        p.restore();
+        p.drawText(*placed[i], Qt::AlignCenter, QString::fromStdString(s.label));
       }
       p.setFont(font());
     }
@@ -206,6 +269,11 @@ void FrozenLaserView::freeze(const core::ForwardFrame& frame, const core::Camera
   runNow();
 }
 
+void FrozenLaserView::setTimeOrigin(core::Stamp origin) {
+  time_origin_ = origin;
+  if (preview_) refreshCanvas();
+}
+
 void FrozenLaserView::release() {
   preview_.reset();
   image_ = QImage();
@@ -236,8 +304,8 @@ void FrozenLaserView::refreshCanvas() {
     status_->setText(tr("Nothing frozen."));
     return;
   }
-  QString caption = tr("frozen t=%1  laser.method=%2  %3/%4 segments valid  rangefinder %5 ms")
-                        .arg(QString::fromStdString(stamp_.toString()).left(12))
+  QString caption = tr("frozen t = %1  laser.method=%2  %3/%4 segments valid  rangefinder %5 ms")
+                        .arg(timeText(stamp_, time_origin_))
                         .arg(QString::fromUtf8(core::laserMethodName(result_.options.method)))
                         .arg(result_.scan.validCount())
                         .arg(result_.scan.segments.size())

@@ -14,8 +14,10 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <QImage>
+#include <QRectF>
 #include <QWidget>
 
 #include "tankside/core/camera/camera_model.h"
@@ -44,14 +46,23 @@ class FrozenLaserCanvas : public QWidget {
   };
   void setLayers(Layers layers);
   std::uint64_t paints() const { return paints_; }
+  // Where each segment's depth (or reason) label is drawn, one entry per segment of the
+  // result: no two overlap and none leaves the picture; nullopt where there was no room, for
+  // a label that the segment's tooltip still gives (as it gives every segment's).
+  std::vector<std::optional<QRectF>> depthLabelRects() const;
+  // The tooltip at `at` (canvas pixels): the segment under it and its depth or reason.
+  QString segmentTextAt(const QPoint& at) const;
 
  signals:
   void painted();
 
  protected:
   void paintEvent(QPaintEvent* event) override;
+  bool event(QEvent* event) override;
 
  private:
+  QRect pictureRect() const;
+  QFont labelFont() const;
   QImage image_;
   const core::LaserPreviewResult* result_ = nullptr;
   QString caption_;
@@ -75,6 +86,8 @@ class FrozenLaserView : public QWidget {
   void freeze(const core::ForwardFrame& frame, const core::CameraModel& camera);
   void release();
   bool isFrozen() const { return preview_ != nullptr; }
+  // The caption's stamp counts from `origin` (time_text.h).
+  void setTimeOrigin(core::Stamp origin);
   core::Stamp frozenStamp() const { return stamp_; }
 
   // The last run on the frozen frame (empty scan before the first).
@@ -104,6 +117,7 @@ class FrozenLaserView : public QWidget {
   core::LaserPreviewResult result_;
   QImage image_;
   core::Stamp stamp_;
+  core::Stamp time_origin_;
   std::uint64_t runs_ = 0;
   double last_run_ms_ = 0.0;
   bool run_posted_ = false;

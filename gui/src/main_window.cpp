@@ -1,5 +1,8 @@
 #include "main_window.h"
 
+#include <memory>
+#include <optional>
+
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -86,6 +89,19 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
                                       StationViews{forward_camera_, downward_camera_, map_, timeline_}, this);
   connect(controller_, &StationController::problem, this, &MainWindow::showMessage);
   connect(controller_, &StationController::refusalsChanged, parameters_, &ParameterPanel::showPipelineRefusals);
+  // The timeline and the captions count from the start of what is shown: a log's first stamp,
+  // the trial's zero, or a live link's first state (its vehicle stamps with the wall clock).
+  auto time_origin = std::make_shared<std::optional<core::Stamp>>();
+  connect(controller_, &StationController::sourceChanged, this, [time_origin] { time_origin->reset(); });
+  connect(controller_, &StationController::stateDrawn, this, [this, time_origin](const core::StationStatePtr& state) {
+    if (time_origin->has_value() || !state) return;
+    *time_origin = controller_->description().first_stamp.value_or(
+        controller_->history().firstStamp().value_or(state->stamp));
+    timeline_->setTimeOrigin(**time_origin);
+    forward_camera_->setTimeOrigin(**time_origin);
+    downward_camera_->setTimeOrigin(**time_origin);
+    frozen_laser_->setTimeOrigin(**time_origin);
+  });
   frozen_laser_->setFrameSource([this]() -> std::optional<std::pair<core::ForwardFrame, core::CameraModel>> {
     const core::StationStatePtr state = controller_->shownState();
     if (!state || !state->forward) return std::nullopt;
@@ -314,7 +330,11 @@ void MainWindow::createStatusBar() {
   });
 }
 
-void MainWindow::showStatusProblem(const QString& text) { problem_label_->setText(text); }
+void MainWindow::showStatusProblem(const QString& text) {
+  // The status bar has room for a line: the whole text is in the tooltip (and the log).
+  problem_label_->setText(text);
+  problem_label_->setToolTip(text);
+}
 
 void MainWindow::applyDisplayParameters() { map_->setDisplayOptions(mapDisplayOptionsFrom(registry_)); }
 

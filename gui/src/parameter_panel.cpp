@@ -1,7 +1,10 @@
 #include "parameter_panel.h"
 
+#include <algorithm>
+
 #include <QCheckBox>
 #include <QComboBox>
+#include <QEvent>
 #include <QFileDialog>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -12,6 +15,7 @@
 #include <QVBoxLayout>
 
 #include "gui_thread_relay.h"
+#include "text_layout.h"
 #include "tankside/core/params/preset_file.h"
 
 namespace tankside::gui {
@@ -59,6 +63,8 @@ ParameterPanel::ParameterPanel(core::ParameterRegistry& registry, QWidget* paren
   tree_->header()->setSectionResizeMode(kUnitColumn, QHeaderView::ResizeToContents);
   tree_->setAlternatingRowColors(true);
   tree_->setWordWrap(true);
+  // A refusal's reason is broken into lines for the width the tree has, again when it changes.
+  tree_->viewport()->installEventFilter(this);
   tree_->setContextMenuPolicy(Qt::CustomContextMenu);
   connect(tree_, &QTreeWidget::customContextMenuRequested, this, &ParameterPanel::showContextMenu);
   layout->addWidget(tree_, 1);
@@ -195,7 +201,32 @@ void ParameterPanel::setFilter(const QString& text) {
 
 QString ParameterPanel::refusalShown(const std::string& name) const {
   const auto it = reason_rows_.find(name);
-  return it == reason_rows_.end() ? QString() : it->second->text(kNameColumn);
+  return it == reason_rows_.end() ? QString() : it->second->toolTip(kNameColumn);
+}
+
+QTreeWidgetItem* ParameterPanel::refusalRowFor(const std::string& name) const {
+  const auto it = reason_rows_.find(name);
+  return it == reason_rows_.end() ? nullptr : it->second;
+}
+
+int ParameterPanel::reasonWidthPx() const {
+  // A reason row sits two levels below a group: its text starts three indentations in (the
+  // root's decoration is one), and the item keeps a few pixels of margin each side.
+  return std::max(60, tree_->viewport()->width() - 3 * tree_->indentation() - 12);
+}
+
+void ParameterPanel::wrapReasons() {
+  const QFontMetricsF metrics(tree_->font());
+  for (const auto& [name, row] : reason_rows_) {
+    const QString text = row->toolTip(kNameColumn);
+    const QString wrapped = wrapText(text, metrics, reasonWidthPx()).join(QLatin1Char('\n'));
+    if (row->text(kNameColumn) != wrapped) row->setText(kNameColumn, wrapped);
+  }
+}
+
+bool ParameterPanel::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == tree_->viewport() && event->type() == QEvent::Resize) wrapReasons();
+  return QWidget::eventFilter(watched, event);
 }
 
 bool ParameterPanel::highlightedAsChanged(const std::string& name) const {
@@ -278,8 +309,8 @@ void ParameterPanel::showRefusal(const std::string& name, const std::string& rea
     item->setExpanded(true);
   }
   const QString text = QString::fromStdString(reason);
-  row->setText(kNameColumn, text);
   row->setToolTip(kNameColumn, text);
+  wrapReasons();
   editor->setStyleSheet(kRefusedStyle);
   editor->setToolTip(text);
 }

@@ -43,8 +43,12 @@ class ParameterPanel : public QWidget {
   // Shows only the parameters whose name or description contains `text`.
   void setFilter(const QString& text);
 
-  // The reason shown beside a parameter's field (empty when it is not refused).
+  // The reason shown beside a parameter's field (empty when it is not refused), whole; and
+  // the row that shows it, broken into lines that fit the panel's width (null when none).
   QString refusalShown(const std::string& name) const;
+  QTreeWidgetItem* refusalRowFor(const std::string& name) const;
+  // The width a reason row's lines must fit in (pixels), for the panel's width now.
+  int reasonWidthPx() const;
   // Whether the row shows the value as differing from its default.
   bool highlightedAsChanged(const std::string& name) const;
 
@@ -75,6 +79,9 @@ class ParameterPanel : public QWidget {
   void clearRefusal(const std::string& name);
   // Shows the refusal that applies now (the edit's, else the pipeline's) or none.
   void settleRefusal(const std::string& name);
+  // Breaks every reason row's text again for the tree's width now.
+  void wrapReasons();
+  bool eventFilter(QObject* watched, QEvent* event) override;
   void showContextMenu(const QPoint& at);
   void loadPreset();
   void savePreset();

@@ -12,14 +12,14 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
+#include "time_text.h"
+
 namespace tankside::gui {
 
 namespace {
 
 constexpr double kRates[] = {0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 10.0};
 constexpr int kMargin = 8;
-
-QString timeText(core::Stamp t) { return QString::number(t.seconds(), 'f', 2) + " s"; }
 
 }  // namespace
 
@@ -167,11 +167,11 @@ Timeline::Timeline(QWidget* parent) : QWidget(parent) {
   connect(rate_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
           [this](int i) { emit rateChanged(rate_->itemData(i).toDouble()); });
   connect(bar_, &TimelineBar::scrubbed, this, [this](core::Stamp t) {
-    time_->setText(timeText(t));
+    showTime(t, false);
     emit scrubbed(t);
   });
   connect(bar_, &TimelineBar::released, this, [this](core::Stamp t) {
-    time_->setText(timeText(t));
+    showTime(t, false);
     emit seekRequested(t);
   });
   connect(loop_in_, &QPushButton::clicked, this, [this] {
@@ -208,9 +208,20 @@ void Timeline::setProcessed(std::optional<core::Stamp> upto) {
 void Timeline::setCursor(core::Stamp t) {
   if (bar_->dragging) return;
   bar_->cursor = t;
-  time_->setText(timeText(t) + (bar_->last ? " / " + timeText(*bar_->last) : QString()));
+  showTime(t, true);
   bar_->update();
 }
+
+void Timeline::showTime(core::Stamp t, bool with_end) {
+  time_->setText(timeText(t, origin_) + (with_end && bar_->last ? " / " + timeText(*bar_->last, origin_) : QString()));
+}
+
+void Timeline::setTimeOrigin(core::Stamp origin) {
+  origin_ = origin;
+  showTime(bar_->cursor, !bar_->dragging);
+}
+
+QString Timeline::timeLabelText() const { return time_->text(); }
 
 void Timeline::setPlaying(bool playing) { play_->setText(playing ? tr("Pause") : tr("Play")); }
 

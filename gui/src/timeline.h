@@ -39,6 +39,9 @@ class Timeline : public QWidget {
   // Up to where the pipeline has run (a log; live: the newest state).
   void setProcessed(std::optional<core::Stamp> upto);
   void setCursor(core::Stamp t);
+  // The times written beside the bar count from `origin` (time_text.h).
+  void setTimeOrigin(core::Stamp origin);
+  QString timeLabelText() const;
   void setPlaying(bool playing);
   // Live sources: no rate, step or loop; "Live" returns the cursor to the newest state.
   void setLive(bool live);
@@ -89,6 +92,8 @@ class Timeline : public QWidget {
   QPushButton* run_on_ = nullptr;
   QPushButton* rerun_ = nullptr;
   std::optional<core::Stamp> loop_in_time_;
+  core::Stamp origin_;
+  void showTime(core::Stamp t, bool with_end);
 };
 
 // The bar itself: click or drag to seek.

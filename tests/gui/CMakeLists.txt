@@ -5,6 +5,7 @@ add_executable(gui_test
   parameter_panel_test.cpp
   log_panel_test.cpp
   camera_view_test.cpp
+  overlay_text_test.cpp
   station_controller_test.cpp
   live_vehicle_test.cpp
   review_views_test.cpp

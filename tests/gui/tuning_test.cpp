@@ -23,6 +23,7 @@
 #include "parameter_panel.h"
 #include "station_controller.h"
 #include "station_parameters.h"
+#include "station_window_test.h"
 #include "tankside/core/laser/laser_parameters.h"
 #include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/sim/scenario_loader.h"
@@ -158,17 +159,12 @@ TEST_F(TuningPanelTest, PresetsRoundTrip) {
   EXPECT_DOUBLE_EQ(registry_.real("laser.threshold"), 61.0);
 }
 
-class TuningStationTest : public ::testing::Test {
+class TuningStationTest : public testing::StationWindowTest {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(dir_.isValid());
-    core::defineCoreParameters(registry_);
-    defineStationParameters(registry_);
+    StationWindowTest::SetUp();
     registry_.set("sim.floor.texel_m", 0.002);  // a coarser floor keeps the set-up quick
   }
-  QTemporaryDir dir_;
-  core::ParameterRegistry registry_;
-  core::Logger logger_;
 };
 
 std::size_t validSegments(const core::StationStatePtr& state) {
@@ -208,15 +204,26 @@ TEST_F(TuningStationTest, AFilterRefusalIsShownAtTheFieldAndLaserEditsGoOnWorkin
   EXPECT_TRUE(waitFor([&] { return panel.refusalShown("fastslam.gate_probability").isEmpty(); }, 20000));
 }
 
-TEST(FrozenLaserViewTest, ALaserEditReRunsTheRangefinderOnTheFrozenFrame) {
+// The paper method's parameters and a wall 3 m ahead as the forward camera sees it, its laser
+// lines well below saturation: the frame the frozen laser view tests hold.
+struct FrozenWall {
   core::ParameterRegistry registry;
-  core::defineCoreParameters(registry);
-  registry.setFromText("laser.method", "paper");
-  const core::ForwardCameraOptions camera_options;
-  const core::CameraModel camera = camera_options.camera();
+  core::ForwardCameraOptions camera_options;
+  core::CameraModel camera = camera_options.camera();
   core::ForwardFrame frame;
-  frame.image_bgr = core::testing::renderWall(camera_options, 3.0).image;  // lines well below saturation
-  frame.header.capture = core::Stamp::fromNanoseconds(2'500'000'000);
+  FrozenWall() {
+    core::defineCoreParameters(registry);
+    registry.setFromText("laser.method", "paper");
+    frame.image_bgr = core::testing::renderWall(camera_options, 3.0).image;
+    frame.header.capture = core::Stamp::fromNanoseconds(2'500'000'000);
+  }
+};
+
+TEST(FrozenLaserViewTest, ALaserEditReRunsTheRangefinderOnTheFrozenFrame) {
+  FrozenWall wall;
+  core::ParameterRegistry& registry = wall.registry;
+  const core::CameraModel& camera = wall.camera;
+  const core::ForwardFrame& frame = wall.frame;
 
   FrozenLaserView view(registry);
   view.resize(820, 640);
@@ -272,6 +279,51 @@ TEST(FrozenLaserViewTest, ALaserEditReRunsTheRangefinderOnTheFrozenFrame) {
   registry.set("laser.min_depth_m", 9.0);
   ASSERT_TRUE(waitFor([&] { return view.runs() == 4u; }));
   EXPECT_NE(view.result().error.find("laser.min_depth_m"), std::string::npos) << view.result().error;
+}
+
+TEST(FrozenLaserViewTest, DepthLabelsDoNotOverlapAndEverySegmentSaysItsDepthOnHover) {
+  FrozenWall wall;
+  const core::ForwardFrame& frame = wall.frame;
+  FrozenLaserView view(wall.registry);
+  view.show();
+  for (const QSize size : {QSize(820, 640), QSize(420, 380), QSize(1200, 700)}) {
+    view.resize(size);
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+    view.freeze(frame, wall.camera);
+    QTest::qWait(30);
+    ASSERT_TRUE(view.result().error.empty()) << view.result().error;
+    const FrozenLaserCanvas* canvas = view.canvas();
+    const std::vector<std::optional<QRectF>> labels = canvas->depthLabelRects();
+    const auto& segments = view.result().overlay.segments;
+    ASSERT_EQ(labels.size(), segments.size());
+    ASSERT_EQ(segments.size(), 23u);
+    std::size_t drawn = 0;
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      if (!labels[i]) continue;
+      ++drawn;
+      EXPECT_TRUE(QRectF(canvas->rect()).contains(*labels[i])) << i;
+      for (std::size_t j = i + 1; j < labels.size(); ++j) {
+        if (!labels[j]) continue;
+        const QRectF common = labels[i]->intersected(*labels[j]);
+        EXPECT_FALSE(common.width() > 0.0 && common.height() > 0.0) << i << " and " << j << " at " << size.width();
+      }
+    }
+    // Most labels find room; every segment's depth is in its tooltip wherever it has none.
+    EXPECT_GE(drawn, segments.size() * 2 / 3) << size.width();
+    for (const auto& s : segments) {
+      // The point below the segment's label anchor, as the pointer would be.
+      const QSize fitted = frame.image_bgr.cols > 0
+                               ? QSize(frame.image_bgr.cols, frame.image_bgr.rows).scaled(canvas->size(), Qt::KeepAspectRatio)
+                               : QSize();
+      const double sx = static_cast<double>(fitted.width()) / frame.image_bgr.cols;
+      const double sy = static_cast<double>(fitted.height()) / frame.image_bgr.rows;
+      const QPoint at(static_cast<int>((canvas->width() - fitted.width()) / 2 + (s.label_at.u + 0.5) * sx),
+                      static_cast<int>((canvas->height() - fitted.height()) / 2 + (s.label_at.v + 0.5) * sy));
+      EXPECT_EQ(canvas->segmentTextAt(at).toStdString(),
+                "segment " + std::to_string(s.index) + ": " + s.label);
+    }
+  }
+  view.grab().save(QStringLiteral(TANKSIDE_BINARY_DIR "/gui_test_frozen_laser_labels.png"));
 }
 
 TEST(FrozenVoViewTest, AVoEditReRunsTheMatchOnTheFrozenPair) {
