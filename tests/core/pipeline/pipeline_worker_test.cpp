@@ -382,15 +382,26 @@ struct HeldReplay {
   }
 };
 
-TEST(PipelineWorker, ARunToATimeHoldsThereAndCarriesOnToTheNumbersOfAnUninterruptedRun) {
-  const std::string path = test::simulatedMissionLog("run-to", 6.0, 13);
-  ParameterRegistry registry;
-  defineCoreParameters(registry);
-  const SensorPipelineOptions options = sensorPipelineOptionsFrom(registry);
-  const Pose2 start = MissionLogSource::open(path)->describe().initial_pose.value();
-  const HeadlessRun cli = headlessRun(path, options, start);
+// A 6 s simulated mission log with the default options, its start and its headless run: what
+// a held replay of it is compared with.
+struct LoggedTrial {
+  std::string path;
+  SensorPipelineOptions options;
+  Pose2 start;
+  HeadlessRun cli;
+  explicit LoggedTrial(const std::string& name) : path(test::simulatedMissionLog(name, 6.0, 13)) {
+    ParameterRegistry registry;
+    defineCoreParameters(registry);
+    options = sensorPipelineOptionsFrom(registry);
+    start = MissionLogSource::open(path)->describe().initial_pose.value();
+    cli = headlessRun(path, options, start);
+  }
+};
 
-  HeldReplay replay(path, options, start);
+TEST(PipelineWorker, ARunToATimeHoldsThereAndCarriesOnToTheNumbersOfAnUninterruptedRun) {
+  const LoggedTrial trial("run-to");
+  const HeadlessRun& cli = trial.cli;
+  HeldReplay replay(trial.path, trial.options, trial.start);
   std::this_thread::sleep_for(100ms);
   EXPECT_EQ(replay.worker->counters().events, 0u);  // held: nothing runs until asked
   replay.worker->runTo(Stamp::fromSeconds(3.0));
@@ -420,14 +431,9 @@ TEST(PipelineWorker, ARunToATimeHoldsThereAndCarriesOnToTheNumbersOfAnUninterrup
 }
 
 TEST(PipelineWorker, ACancelledRunStopsWhereItIsAndLosesNothing) {
-  const std::string path = test::simulatedMissionLog("run-cancel", 6.0, 13);
-  ParameterRegistry registry;
-  defineCoreParameters(registry);
-  const SensorPipelineOptions options = sensorPipelineOptionsFrom(registry);
-  const Pose2 start = MissionLogSource::open(path)->describe().initial_pose.value();
-  const HeadlessRun cli = headlessRun(path, options, start);
-
-  HeldReplay replay(path, options, start);
+  const LoggedTrial trial("run-cancel");
+  const HeadlessRun& cli = trial.cli;
+  HeldReplay replay(trial.path, trial.options, trial.start);
   replay.worker->runTo();
   ASSERT_TRUE(waitFor(*replay.worker, [](const StationState& s) { return s.stamp.seconds() > 1.0; }));
   replay.worker->cancelRun();
