@@ -16,10 +16,12 @@
 #include "main_window.h"
 #include "map_view.h"
 #include "plot_panel.h"
+#include "plot_series.h"
 #include "plot_view.h"
 #include "review_controller.h"
 #include "station_controller.h"
 #include "station_parameters.h"
+#include "station_window_test.h"
 #include "tankside/core/pipeline/core_parameters.h"
 
 namespace tankside::gui {
@@ -28,27 +30,14 @@ namespace {
 using testing::waitFor;
 
 const core::TimeSeries* series(const PlotView* view, const std::string& label) {
-  for (const core::TimeSeries& s : view->plot().series) {
-    if (s.label == label) return &s;
-  }
-  return nullptr;
+  return testing::plotSeries(view, label);
 }
 
-class ComparisonTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    ASSERT_TRUE(dir_.isValid());
-    core::defineCoreParameters(registry_);
-    defineStationParameters(registry_);
-  }
-  QTemporaryDir dir_;
-  core::ParameterRegistry registry_;
-  core::Logger logger_;
-};
+class ComparisonTest : public testing::StationWindowTest {};
 
 TEST_F(ComparisonTest, ABOnTheOpenLogHoldsCompareFiguresAndDrawsOverTheRun) {
   const std::string log = core::test::simulatedMissionLog("station-compare", 6.0, 11);
-  MainWindow window(registry_, logger_, dir_.filePath("layout.ini"));
+  MainWindow window(registry_, logger_, settingsPath());
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
   ASSERT_TRUE(window.openLog(QString::fromStdString(log))) << window.messageText().toStdString();
@@ -114,7 +103,7 @@ TEST_F(ComparisonTest, ABOnTheOpenLogHoldsCompareFiguresAndDrawsOverTheRun) {
 
 TEST_F(ComparisonTest, ARerunShowsOverTheRunBeforeIt) {
   const std::string log = core::test::simulatedMissionLog("station-rerun", 5.0, 12);
-  MainWindow window(registry_, logger_, dir_.filePath("layout.ini"));
+  MainWindow window(registry_, logger_, settingsPath());
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
   ASSERT_TRUE(window.openLog(QString::fromStdString(log))) << window.messageText().toStdString();
@@ -157,7 +146,7 @@ TEST_F(ComparisonTest, ARerunShowsOverTheRunBeforeIt) {
 }
 
 TEST_F(ComparisonTest, WithoutALogTheDockSaysWhyItCannotRun) {
-  MainWindow window(registry_, logger_, dir_.filePath("layout.ini"));
+  MainWindow window(registry_, logger_, settingsPath());
   ComparisonPanel& panel = *window.comparisonPanel();
   EXPECT_FALSE(panel.run());
   EXPECT_NE(panel.statusText().indexOf("No mission log"), -1) << panel.statusText().toStdString();

@@ -18,6 +18,7 @@
 #include "main_window.h"
 #include "map_view.h"
 #include "plot_panel.h"
+#include "plot_series.h"
 #include "plot_view.h"
 #include "review_controller.h"
 #include "station_controller.h"
@@ -56,10 +57,7 @@ std::size_t distinctStates(const core::StateHistory& history) {
 }
 
 const core::TimeSeries* series(const PlotView* view, const std::string& label) {
-  for (const core::TimeSeries& s : view->plot().series) {
-    if (s.label == label) return &s;
-  }
-  return nullptr;
+  return testing::plotSeries(view, label);
 }
 
 using StationReviewTest = testing::StationWindowTest;
