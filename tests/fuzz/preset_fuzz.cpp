@@ -13,11 +13,10 @@
 #include "tankside/core/params/preset_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const tankside::core::ParameterRegistry registry = [] {
-    tankside::core::ParameterRegistry r;
-    tankside::core::defineCoreParameters(r);
-    return r;
-  }();
+  // The registry cannot be copied or moved: defined in place, once.
+  static tankside::core::ParameterRegistry registry;
+  static const bool defined = (tankside::core::defineCoreParameters(registry), true);
+  (void)defined;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
     tankside::core::parsePreset(registry, text, "fuzz.yaml");

@@ -2,10 +2,12 @@
 
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <system_error>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "tankside/core/model/input_file.h"
@@ -83,6 +85,56 @@ class PresetParser {
   std::vector<std::pair<std::string, ParameterValue>> values_;
 };
 
+// Where each document of a YAML stream starts, without building any node. yaml-cpp 0.7's
+// LoadAll loops for ever on a token that cannot start a value (a ',' outside [ ] or { }): it
+// ends an empty document without consuming it and starts the next one at the same place.
+// Every document here must start past the previous one, so the walk is linear in the file.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  struct Start {
+    std::size_t pos = 0;
+    int line = 0;
+  };
+  void OnDocumentStart(const YAML::Mark& mark) override { last_ = {static_cast<std::size_t>(mark.pos), mark.line}; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+  const Start& last() const { return last_; }
+
+ private:
+  Start last_;
+};
+
+// Throws through `parser` unless `text` is at most one YAML document that the parser gets
+// through; YAML::Exception is left to the caller.
+void checkOneDocument(const std::string& text, const PresetParser& parser) {
+  std::istringstream in(text);
+  YAML::Parser yaml(in);
+  DocumentStarts starts;
+  std::size_t documents = 0;
+  std::optional<DocumentStarts::Start> previous;
+  int second_line = 0;
+  while (yaml.HandleNextDocument(starts)) {
+    if (previous && starts.last().pos <= previous->pos) {
+      parser.fail(starts.last().line + 1,
+                  "YAML syntax: a token that cannot start a value (a ',' outside [ ] or { }?)");
+    }
+    previous = starts.last();
+    if (++documents == 2) second_line = starts.last().line + 1;
+  }
+  if (documents > 1) {
+    parser.fail(second_line, "a second YAML document ('---'): a preset is one document, " +
+                                 std::to_string(documents) + " found");
+  }
+}
+
 std::string quoteText(const std::string& text) {
   std::string out = "\"";
   for (const char c : text) {
@@ -115,13 +167,9 @@ std::vector<std::pair<std::string, ParameterValue>> parsePreset(const ParameterR
   PresetParser parser(registry, source_name);
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(std::string(text));
-    if (documents.size() > 1) {
-      parser.fail(documents[1].Mark().line + 1,
-                  "a second YAML document ('---'): a preset is one document, " +
-                      std::to_string(documents.size()) + " found");
-    }
-    if (!documents.empty()) root = documents.front();
+    const std::string copy(text);
+    checkOneDocument(copy, parser);
+    root = YAML::Load(copy);
   } catch (const YAML::Exception& e) {
     parser.fail(e.mark.line + 1, "YAML syntax: " + excerpt(e.msg, 120));
   }

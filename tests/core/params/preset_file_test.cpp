@@ -144,7 +144,24 @@ TEST_F(PresetFile, AliasesThatMultiplyTheWalkAreCut) {
 
 TEST_F(PresetFile, ASecondDocumentIsRefused) {
   const std::string m = expectError("laser.segments: 5\n---\nlaser.segments: 9\n");
-  EXPECT_NE(m.find("trial.yaml:3: a second YAML document"), std::string::npos) << m;
+  EXPECT_NE(m.find("trial.yaml:2: a second YAML document"), std::string::npos) << m;  // the "---"
+}
+
+// Found by preset_fuzz: a ',' that no list or mapping holds made yaml-cpp's LoadAll start one
+// empty document after another at the same place, for ever and with growing memory.
+TEST_F(PresetFile, AStrayCommaIsASyntaxErrorNotAHang) {
+  for (const std::string text : {std::string(","), std::string("  ,\n"), std::string("# c\n, b\n"),
+                                 std::string("# about the parser\n, dotted keys\nlaser:\n  segments: 4\n")}) {
+    const std::string m = expectError(text);
+    EXPECT_NE(m.find("YAML syntax: a token that cannot start a value"), std::string::npos) << m;
+    EXPECT_LT(m.size(), 200u) << m;
+  }
+  const std::string m = expectError("# c\n, b\n");
+  EXPECT_EQ(m.rfind("trial.yaml:2: ", 0), 0u) << m;
+  // Two whole documents are still counted as such.
+  const std::string two = expectError("laser.segments: 5\n---\nlaser.segments: 6\n");
+  EXPECT_NE(two.find("trial.yaml:2: a second YAML document ('---'): a preset is one document, 2 found"),
+            std::string::npos) << two;
 }
 
 TEST_F(PresetFile, ADirectoryOrAFifoIsNoPreset) {
