@@ -151,13 +151,16 @@ TEST_F(PresetFile, ASecondDocumentIsRefused) {
 // empty document after another at the same place, for ever and with growing memory.
 TEST_F(PresetFile, AStrayCommaIsASyntaxErrorNotAHang) {
   for (const std::string text : {std::string(","), std::string("  ,\n"), std::string("# c\n, b\n"),
-                                 std::string("# about the parser\n, dotted keys\nlaser:\n  segments: 4\n")}) {
+                                 std::string("# about the parser\n, dotted keys\nlaser:\n  segments: 4\n"),
+                                 std::string("!!binary ,")}) {
     const std::string m = expectError(text);
     EXPECT_NE(m.find("YAML syntax: a token that cannot start a value"), std::string::npos) << m;
     EXPECT_LT(m.size(), 200u) << m;
   }
   const std::string m = expectError("# c\n, b\n");
   EXPECT_EQ(m.rfind("trial.yaml:2: ", 0), 0u) << m;
+  // An alias of an anchor left behind by the same stuck document is refused too.
+  EXPECT_NE(expectError("&a *a").find("YAML syntax: the referenced anchor is not defined"), std::string::npos);
   // Two whole documents are still counted as such.
   const std::string two = expectError("laser.segments: 5\n---\nlaser.segments: 6\n");
   EXPECT_NE(two.find("trial.yaml:2: a second YAML document ('---'): a preset is one document, 2 found"),
