@@ -15,12 +15,15 @@ namespace tankside::core {
 
 namespace {
 
+// The largest magnitude of any number in a scenario (see ScenarioParser::number).
+constexpr double kMaxScenarioMagnitude = 1e6;
+
 class ScenarioParser {
  public:
   explicit ScenarioParser(std::string_view source) : source_(source) {}
 
   [[noreturn]] void fail(int line, const std::string& reason) const {
-    throw ScenarioError(std::string(source_) + ":" + std::to_string(line) + ": " + reason);
+    throw ScenarioError(std::string(source_) + ":" + std::to_string(line) + ": " + excerpt(reason, 180));
   }
   [[noreturn]] void fail(const YAML::Node& node, const std::string& reason) const {
     fail(node.Mark().line + 1, reason);
@@ -49,10 +52,15 @@ class ScenarioParser {
     try {
       value = std::stod(text, &used);
     } catch (const std::exception&) {
-      fail(node, what + ": '" + text + "' is not a number");
+      fail(node, what + ": '" + excerpt(text) + "' is not a number");
     }
-    if (used != text.size()) fail(node, what + ": '" + text + "' is not a number");
+    if (used != text.size()) fail(node, what + ": '" + excerpt(text) + "' is not a number");
     if (!std::isfinite(value)) fail(node, what + ": must be finite");
+    // Metres, radians, m/s and seconds alike: a tank is no kilometre wide and no trial lasts
+    // weeks, and far beyond this the geometry's products overflow and its checks mislead.
+    if (std::abs(value) > kMaxScenarioMagnitude) {
+      fail(node, what + ": " + excerpt(text) + " is beyond the limit of 1e6");
+    }
     return value;
   }
 

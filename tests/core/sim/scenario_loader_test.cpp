@@ -121,6 +121,23 @@ TEST(ScenarioLoader, RefusesBadNumbersAndYamlSyntax) {
   EXPECT_NE(refusal("- just\n- a list\n").find("a scenario is a mapping"), std::string::npos);
 }
 
+// A coordinate of 1e308 was blamed on a crossing of edges; a heading of 1e300 rad, a speed of
+// 1e308 m/s and a duration of 1e308 s were taken.
+TEST(ScenarioLoader, RefusesNumbersBeyondTheStatedLimitNamingTheField) {
+  const std::string walls = "walls: [[0, 0], [4, 0], [4, 3], [0, 3], [0, 0]]\n";
+  const std::string far = refusal("walls: [[0, 0], [1e308, 0], [4, 3], [0, 0]]\n");
+  EXPECT_NE(far.find("tank.yaml:1: walls vertex 2 x: 1e308 is beyond the limit of 1e6"), std::string::npos) << far;
+  const std::string turn = refusal(walls + "start: {x_m: 1.0, y_m: 1.0, theta_rad: 1e300}\n");
+  EXPECT_NE(turn.find("start theta_rad: 1e300 is beyond the limit of 1e6"), std::string::npos) << turn;
+  const std::string fast = refusal(walls + "start: {x_m: 1.0, y_m: 1.0}\n"
+                                   "route: {cruise_speed_mps: 1e308, waypoints: [[2.0, 1.0]]}\n");
+  EXPECT_NE(fast.find("route cruise_speed_mps: 1e308 is beyond the limit"), std::string::npos) << fast;
+  const std::string slow = refusal(walls + kRoute + "duration_s: 1e308\n");
+  EXPECT_NE(slow.find("duration_s: 1e308 is beyond the limit"), std::string::npos) << slow;
+  const std::string token = refusal(walls + "start: {x_m: " + std::string(100000, '7') + "x, y_m: 1.0}\n");
+  EXPECT_LT(token.size(), 200u) << token.substr(0, 300);
+}
+
 TEST(ScenarioLoader, RefusesPillarsOutsideOrOverlapping) {
   const std::string outside = refusal(std::string("walls: [[0, 0], [6, 0], [6, 6], [0, 6], [0, 0]]\n"
                                                   "pillars:\n"
