@@ -150,7 +150,7 @@ TEST_F(PresetFile, ASecondDocumentIsRefused) {
 // Found by preset_fuzz: a ',' that no list or mapping holds made yaml-cpp's LoadAll start one
 // empty document after another at the same place, for ever and with growing memory.
 TEST_F(PresetFile, AStrayCommaIsASyntaxErrorNotAHang) {
-  for (const std::string text : {std::string(","), std::string("  ,\n"), std::string("# c\n, b\n"),
+  for (const std::string& text : {std::string(","), std::string("  ,\n"), std::string("# c\n, b\n"),
                                  std::string("# about the parser\n, dotted keys\nlaser:\n  segments: 4\n"),
                                  std::string("!!binary ,")}) {
     const std::string m = expectError(text);
