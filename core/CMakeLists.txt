@@ -96,6 +96,7 @@ add_library(tankside_core
   src/laser/line_pair_search.cpp
   src/laser/two_group_partition.cpp
   src/laser/undistorted_column_sampler.cpp
+  src/sim/camera_controls.cpp
   src/sim/checkerboard_renderer.cpp
   src/sim/compass_model.cpp
   src/sim/downward_camera_renderer.cpp

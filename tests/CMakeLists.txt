@@ -90,7 +90,7 @@ tankside_add_test(core_sim_test
           core/sim/vehicle_model_test.cpp core/sim/vehicle_disturbance_test.cpp core/sim/compass_model_test.cpp
           core/sim/procedural_texture_test.cpp
           core/sim/forward_camera_renderer_test.cpp core/sim/downward_camera_renderer_test.cpp
-          core/sim/simulated_trial_test.cpp core/sim/sim_parameters_test.cpp
+          core/sim/simulated_trial_test.cpp core/sim/sim_parameters_test.cpp core/sim/camera_controls_test.cpp
   LIBS tankside::core opencv_imgproc LABELS core)
 
 tankside_add_test(core_sim_cli_test
@@ -148,7 +148,7 @@ target_include_directories(net_test PRIVATE support)
 add_executable(link_test_peer net/link_test_peer.cpp)
 target_link_libraries(link_test_peer PRIVATE tankside::net cppzmq nlohmann_json::nlohmann_json tankside_warnings)
 tankside_add_test(net_process_test
-  SOURCES net/link_process_test.cpp net/bridge_process_test.cpp
+  SOURCES net/link_process_test.cpp net/bridge_process_test.cpp net/vehicle_settings_process_test.cpp
   LIBS tankside::net nlohmann_json::nlohmann_json opencv_videoio opencv_imgproc LABELS net)
 target_include_directories(net_process_test PRIVATE support)
 add_dependencies(net_process_test tankside-cli link_test_peer)

@@ -1,4 +1,5 @@
 #include <chrono>
+#include <mutex>
 #include <cmath>
 #include <ostream>
 #include <thread>
@@ -15,6 +16,7 @@
 #include "tankside/core/log/mission_topics.h"
 #include "tankside/core/logging/logger.h"
 #include "tankside/core/pipeline/core_parameters.h"
+#include "tankside/core/sim/camera_controls.h"
 #include "tankside/core/sim/scenario_loader.h"
 #include "tankside/core/sim/sim_parameters.h"
 #include "tankside/core/sim/simulated_trial.h"
@@ -108,8 +110,20 @@ int runSimVehicle(const CommandLine& command_line, std::ostream& out, std::ostre
                               c.SerializeAsString());
   }
   server.setDescription(simDescription(scenario, sim_options), calibrations);
-  server.setSettingHandler([](const std::string& name, const std::string& value) -> std::string {
-    return "the simulated vehicle has no setting '" + name + "' (value '" + value + "')";
+  // A setting arrives on the server's request thread and is taken up by the loop below
+  // before it renders anything more: every frame captured after the reply's applied time
+  // shows it (the simulator never renders ahead of real time).
+  std::mutex controls_mutex;
+  core::CameraControls requested_controls;  // guarded by controls_mutex
+  server.setSettingHandler([&](const std::string& name, const std::string& value) -> std::string {
+    std::lock_guard lock(controls_mutex);
+    const std::string why = core::applyVehicleSetting(requested_controls, name, value);
+    if (why.empty()) {
+      core::processLogger().info("vehicle", "setting " + name + " = " + value);
+    } else {
+      core::processLogger().warning("vehicle", "setting refused: " + why);
+    }
+    return why.empty() ? why : "the simulated vehicle refuses it: " + why;
   });
 
   core::log::ImageEncoding encoding;
@@ -141,6 +155,12 @@ int runSimVehicle(const CommandLine& command_line, std::ostream& out, std::ostre
       }
       const double lap_s = std::chrono::duration<double>(Clock::now() - lap_start).count();
       const core::Stamp target = core::Stamp::fromSeconds(std::min(lap_s, trial.end().seconds()));
+      {
+        // Read after the target: a setting applied before the target's time is in force
+        // for every frame up to it.
+        std::lock_guard lock(controls_mutex);
+        if (!(requested_controls == trial.cameraControls())) trial.setCameraControls(requested_controls);
+      }
       for (core::TrialEvent& e : trial.runUntil(target)) {
         core::EventHeader& header = core::headerOf(e.event);
         header.capture = core::Stamp::fromNanoseconds(epoch_ns + header.capture.nanoseconds());

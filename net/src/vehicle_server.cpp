@@ -149,12 +149,17 @@ struct VehicleServer::Impl {
       }
       case link::Request::kSetting: {
         reply.set_kind("setting");
-        if (!setting_handler) {
+        if (!control.holder().empty() && control.holder() != station) {
+          // Only the pilot changes what the vehicle senses while someone pilots it.
+          decision = {false, "the pilot role is held by '" + control.holder() + "', not '" + station +
+                                 "': only the pilot changes settings"};
+        } else if (!setting_handler) {
           decision = {false, "this vehicle has no settings"};
         } else {
           const std::string why = setting_handler(request.setting().name(), request.setting().value());
           decision = {why.empty(), why};
         }
+        ++counters[decision.accepted ? "settings_accepted" : "settings_refused"];
         break;
       }
       case link::Request::kRole: {

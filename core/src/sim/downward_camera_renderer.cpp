@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tankside/core/model/angle.h"
+#include "tankside/core/sim/camera_controls.h"
 
 namespace tankside::core {
 
@@ -182,6 +183,7 @@ cv::Mat DownwardCameraRenderer::render(const Pose2& world_from_body,
     exposure_gain_ = std::clamp(exposure_gain_, 0.25, 4.0);
     frame_gain *= applied;
   }
+  frame_gain *= exposure_;
   // The veil is the lamp's light too: it flickers and is exposed with the floor.
   const float offset = static_cast<float>(veil_dn * frame_gain / transmission);
 
@@ -214,6 +216,13 @@ cv::Mat DownwardCameraRenderer::render(const Pose2& world_from_body,
   }
   noise_.apply(image, random_);
   return image;
+}
+
+void DownwardCameraRenderer::setExposure(double relative) {
+  CameraControls check;
+  check.downward_exposure = relative;
+  check.check();
+  exposure_ = relative;
 }
 
 }  // namespace tankside::core

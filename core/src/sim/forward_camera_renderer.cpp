@@ -11,6 +11,7 @@
 
 #include "tankside/core/camera/normalised_coordinate_map.h"
 #include "tankside/core/model/angle.h"
+#include "tankside/core/sim/camera_controls.h"
 #include "tankside/core/sim/procedural_texture.h"
 
 namespace tankside::core {
@@ -336,6 +337,7 @@ void ForwardCameraRenderer::renderLasers(cv::Mat& image) {
   for (int u = 0; u < image.cols; ++u) {
     for (int k = 0; k < 2; ++k) {
       line_rows_[k][u] = -1;
+      if (!laser_on_[k]) continue;
       // Signed distance in undistorted pixels from the line, positive below it. It grows
       // with v down a column, so the line's row is found by bisection.
       auto offset = [&](int v, bool* valid) {
@@ -404,8 +406,21 @@ cv::Mat ForwardCameraRenderer::render(const Pose2& world_from_body) {
              0, cv::INTER_LINEAR);
   renderLasers(image);
   renderGlints(image);
+  if (exposure_ != 1.0) image.convertTo(image, -1, exposure_);  // saturates at 0 and 255
   noise_.apply(image, random_);
   return image;
+}
+
+void ForwardCameraRenderer::setLaserOn(int laser, bool on) {
+  if (laser != 0 && laser != 1) throw std::invalid_argument("laser index " + std::to_string(laser) + " is not 0 or 1");
+  laser_on_[laser] = on;
+}
+
+void ForwardCameraRenderer::setExposure(double relative) {
+  CameraControls check;
+  check.forward_exposure = relative;
+  check.check();
+  exposure_ = relative;
 }
 
 std::vector<double> ForwardCameraRenderer::trueDepths(const Pose2& world_from_body) const {

@@ -106,6 +106,17 @@ ThrustCommand SimulatedTrial::commandFor(const VehicleState& state) {
   return {pilot_command_.surge, pilot_command_.sway, pilot_command_.yaw_rate};
 }
 
+void SimulatedTrial::setCameraControls(const CameraControls& controls) {
+  controls.check();
+  if (renderers_->forward) {
+    renderers_->forward->setLaserOn(0, controls.upper_laser_on);
+    renderers_->forward->setLaserOn(1, controls.lower_laser_on);
+    renderers_->forward->setExposure(controls.forward_exposure);
+  }
+  if (renderers_->downward) renderers_->downward->setExposure(controls.downward_exposure);
+  camera_controls_ = controls;
+}
+
 void SimulatedTrial::setPilotCommand(const PilotCommand& command) {
   options_.control = SimControl::kPilot;
   pilot_command_ = command;

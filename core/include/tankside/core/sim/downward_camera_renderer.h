@@ -96,6 +96,12 @@ class DownwardCameraRenderer {
   // The true metres per pixel at this attitude.
   double metresPerPixel(const DownwardView& view) const;
 
+  // The exposure relative to the nominal one (camera_controls.h), from the next frame on: it
+  // scales the image on top of the auto-exposure's gain (which does not undo it), clipped at
+  // 255. Throws std::invalid_argument outside CameraControls' range.
+  void setExposure(double relative);
+  double exposure() const { return exposure_; }
+
   const DownwardCameraOptions& options() const { return options_; }
 
  private:
@@ -110,6 +116,7 @@ class DownwardCameraRenderer {
   cv::Mat vignette_;  // CV_32FC1 gain per pixel
   SimRandom effects_random_;    // snow and flicker, apart from the noise's stream
   double exposure_gain_ = 1.0;  // the auto-exposure's current gain
+  double exposure_ = 1.0;       // the setting's, on top
   double target_mean_dn_ = -1.0;  // what it aims at: the first frame's mean brightness
 };
 

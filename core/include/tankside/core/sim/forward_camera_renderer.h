@@ -85,6 +85,15 @@ class ForwardCameraRenderer {
   // glints), so frames depend on the order they are rendered in, as a real camera's do.
   cv::Mat render(const Pose2& world_from_body);
 
+  // Runtime controls (camera_controls.h), from the next frame on: a laser that is off draws
+  // no line and no glint; the exposure (1 = nominal) scales the light collected, before the
+  // sensor's noise, clipped at 255. Throws std::invalid_argument for a bad laser index or an
+  // exposure outside CameraControls' range.
+  void setLaserOn(int laser, bool on);  // 0: upper, 1: lower
+  void setExposure(double relative);
+  bool laserOn(int laser) const { return laser_on_[laser == 0 ? 0 : 1]; }
+  double exposure() const { return exposure_; }
+
   // The true wall depth along the optical axis for every undistorted column u (normalised
   // x = (u - cx) / fx), NaN where the laser reaches no wall within max_range_m (no line).
   std::vector<double> trueDepths(const Pose2& world_from_body) const;
@@ -135,6 +144,8 @@ class ForwardCameraRenderer {
   double grid_dx_ = 0.0;
   std::vector<Column> columns_;
   std::vector<int> line_rows_[2];  // per image column and laser, -1 when no line
+  bool laser_on_[2] = {true, true};
+  double exposure_ = 1.0;
 };
 
 }  // namespace tankside::core

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "tankside/core/model/sensor_event.h"
+#include "tankside/core/sim/camera_controls.h"
 #include "tankside/core/sim/frame_truth.h"
 #include "tankside/core/sim/scenario.h"
 #include "tankside/core/sim/sim_options.h"
@@ -55,6 +56,10 @@ class SimulatedTrial {
   void setPilotCommand(const PilotCommand& command);
   // The pilot lets go: the vehicle drives the route again from where it is.
   void followRoute() { options_.control = SimControl::kRoute; }
+  // The cameras' runtime controls (lasers on or off, exposure), from the next frame rendered
+  // on. Throws std::invalid_argument for controls that check() refuses.
+  void setCameraControls(const CameraControls& controls);
+  const CameraControls& cameraControls() const { return camera_controls_; }
   // The thrust the vehicle is under (route follower or pilot), held over the current 1 ms step.
   const ThrustCommand& thrust() const { return command_; }
 
@@ -103,6 +108,8 @@ class SimulatedTrial {
   ThrustCommand command_;     // held over the current grid step
   VehicleState event_state_;  // at now_
   double distance_m_ = 0.0;
+
+  CameraControls camera_controls_;
 
   PilotCommand pilot_command_;
   Stamp pilot_command_time_;
