@@ -2,12 +2,14 @@
 // as the station runs a replay: the source held, the pipeline worker running over the whole
 // log at once (the pre-run) into a StateHistory.
 //
-// BM_HistoryOfOneMinute/<checkpoint ms>/<picture window ms>/<filter>: the history after the
-//   pre-run. 5000/2000 is the old station (a checkpoint, a copy of the pipeline, every 5 s of
+// BM_HistoryOfOneMinute/<checkpoint ms>/<picture window ms>/<filter>/<cloud interval ms>: the
+//   history after the pre-run. 5000/2000 is the old station (a checkpoint, a copy of the pipeline, every 5 s of
 //   log; pictures kept for 2 s), 0/500 the station now for a mission log (no checkpoints: a
 //   seek back is a lookup; pictures kept for 0.5 s, older ones read back from the log);
-//   filter 0 is EKF SLAM (the default), 1 FastSLAM (1000 particles in every state). Counters: the history's own count of its bytes
-//   per minute of log (history_bytes_per_min, history_MB_per_min) and by kind (states without
+//   filter 0 is EKF SLAM (the default), 1 FastSLAM (1000 particles); cloud interval 0 keeps
+//   FastSLAM's particle cloud in every state (the station before), 500 one cloud per 0.5 s of
+//   log outside the picture window (the station now; every state keeps its pose). Counters:
+//   the history's own count of its bytes per minute of log (history_bytes_per_min, history_MB_per_min) and by kind (states without
 //   pictures, pictures of the picture window, track, checkpoints, in MB), the process's
 //   resident memory growth over the run, the states and checkpoints kept.
 // BM_SeekThroughCheckpoint/5000: the old station's seek (the baseline): a paused replay
@@ -59,7 +61,8 @@ struct Replay {
   std::unique_ptr<StateHistory> history;
   std::unique_ptr<PipelineWorker> worker;
 
-  explicit Replay(double checkpoint_s, double picture_window_s = 0.5, const std::string& filter = "ekf") {
+  explicit Replay(double checkpoint_s, double picture_window_s = 0.5, const std::string& filter = "ekf",
+                  double cloud_interval_s = StateHistoryOptions().cloud_interval_s) {
     defineCoreParameters(registry);
     registry.applyAssignment("slam.filter=" + filter);
     MissionLogSourceOptions options;
@@ -67,6 +70,7 @@ struct Replay {
     source = MissionLogSource::open(minuteLog(), options);
     StateHistoryOptions history_options;
     history_options.picture_window_s = picture_window_s;
+    history_options.cloud_interval_s = cloud_interval_s;
     history = std::make_unique<StateHistory>(history_options);
     PipelineWorkerOptions worker_options;
     worker_options.checkpoint_interval_s = checkpoint_s;
@@ -96,7 +100,7 @@ void BM_HistoryOfOneMinute(benchmark::State& state) {
   for (auto _ : state) {
     const double before_mb = residentMb();
     Replay replay(static_cast<double>(state.range(0)) / 1000.0, static_cast<double>(state.range(1)) / 1000.0,
-                  state.range(2) == 0 ? "ekf" : "fastslam");
+                  state.range(2) == 0 ? "ekf" : "fastslam", static_cast<double>(state.range(3)) / 1000.0);
     replay.waitForEnd();
     state.SetLabel(state.range(2) == 0 ? "ekf" : "fastslam");
     const double minutes = replay.history->lastStamp()->seconds() / 60.0;
@@ -113,9 +117,10 @@ void BM_HistoryOfOneMinute(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_HistoryOfOneMinute)
-    ->Args({5000, 2000, 0})
-    ->Args({0, 500, 0})
-    ->Args({0, 500, 1})
+    ->Args({5000, 2000, 0, 500})
+    ->Args({0, 500, 0, 500})
+    ->Args({0, 500, 1, 0})
+    ->Args({0, 500, 1, 500})
     ->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 void BM_SeekThroughCheckpoint(benchmark::State& state) {

@@ -1,6 +1,7 @@
 #include "tankside/core/pipeline/state_history.h"
 
 #include <algorithm>
+#include <iterator>
 
 namespace tankside::core {
 
@@ -43,12 +44,24 @@ std::size_t newPictureBytes(const StationState& state, const StationState* previ
   return bytes;
 }
 
-// A state without its pictures (its overlay, estimate and counters stay).
-StationStatePtr lightened(const StationState& state) {
+// A state without its pictures (its overlay, estimate and counters stay), and without its
+// particle cloud unless `keep_cloud`.
+StationStatePtr lightened(const StationState& state, bool keep_cloud) {
   auto light = std::make_shared<StationState>(state);
   light->forward.reset();
   light->downward.reset();
+  if (!keep_cloud && state.snapshot && !state.snapshot->particles.empty()) {
+    auto snapshot = std::make_shared<Snapshot>(*state.snapshot);
+    std::vector<ParticleState>().swap(snapshot->particles);  // frees the cloud's memory, not only its size
+    light->snapshot = std::move(snapshot);
+    light->cloud_thinned = true;
+  }
   return light;
+}
+
+std::int64_t cloudInterval(Stamp t, std::int64_t interval_ns) {
+  const std::int64_t ns = t.nanoseconds();
+  return ns >= 0 ? ns / interval_ns : (ns - interval_ns + 1) / interval_ns;
 }
 
 }  // namespace
@@ -121,12 +134,19 @@ void StateHistory::recountLocked() {
 
 void StateHistory::keepWithinBoundsLocked() {
   bool changed = false;
-  const auto lightenNext = [this] {
+  const auto interval_ns = static_cast<std::int64_t>(options_.cloud_interval_s * 1e9);
+  const auto lightenNext = [this, interval_ns] {
     Entry& e = entries_[light_upto_];
     if (!e.light) {
-      e.state = lightened(*e.state);
+      // The first state of each cloud interval keeps its cloud.
+      const bool keep_cloud =
+          interval_ns <= 0 || light_upto_ == 0 ||
+          cloudInterval(entries_[light_upto_ - 1].state->stamp, interval_ns) != cloudInterval(e.state->stamp, interval_ns);
+      e.state = lightened(*e.state, keep_cloud);
       e.light = true;
-      bytes_ -= e.picture_bytes;
+      bytes_ -= e.picture_bytes + e.bytes;
+      e.bytes = stateBytes(*e.state, false);
+      bytes_ += e.bytes;
       e.picture_bytes = 0;
     }
     ++light_upto_;
@@ -229,6 +249,29 @@ StationStatePtr StateHistory::at(Stamp t) const {
   const auto after = std::upper_bound(entries_.begin(), entries_.end(), t,
                                       [](Stamp s, const Entry& e) { return s < e.state->stamp; });
   return after == entries_.begin() ? entries_.front().state : (after - 1)->state;
+}
+
+SnapshotPtr StateHistory::cloudAt(Stamp t) const {
+  const std::lock_guard lock(mutex_);
+  if (entries_.empty()) return nullptr;
+  const auto reach_ns = static_cast<std::int64_t>(2.0 * std::max(options_.cloud_interval_s, 0.0) * 1e9);
+  const auto hasCloud = [](const Entry& e) { return e.state->snapshot && !e.state->snapshot->particles.empty(); };
+  const auto after = std::upper_bound(entries_.begin(), entries_.end(), t,
+                                      [](Stamp s, const Entry& e) { return s < e.state->stamp; });
+  // The nearest kept cloud on either side, looking no further than reach_ns.
+  auto before = after;
+  while (before != entries_.begin() && t - std::prev(before)->state->stamp <= reach_ns) {
+    --before;
+    if (hasCloud(*before)) break;
+  }
+  const bool found_before = before != after && hasCloud(*before);
+  auto later = after;
+  while (later != entries_.end() && later->state->stamp - t <= reach_ns && !hasCloud(*later)) ++later;
+  const bool found_later = later != entries_.end() && later->state->stamp - t <= reach_ns && hasCloud(*later);
+  if (found_before && (!found_later || t - before->state->stamp <= later->state->stamp - t)) {
+    return before->state->snapshot;
+  }
+  return found_later ? later->state->snapshot : nullptr;
 }
 
 StationStatePtr StateHistory::after(Stamp t) const {

@@ -76,6 +76,52 @@ TEST(StateHistory, StaysWithinItsBudget) {
   EXPECT_EQ(history.track(Stamp::fromSeconds(99.0)).size(), 2000u);  // the track stays whole
 }
 
+TEST(StateHistory, KeepsOneParticleCloudPerIntervalAndEveryPose) {
+  StateHistoryOptions options;
+  options.picture_window_s = 0.51;
+  options.cloud_interval_s = 0.5;
+  StateHistory history(options);
+  std::shared_ptr<const ForwardFrame> frame;
+  const auto withCloud = [&](double t_s) {
+    auto s = std::make_shared<StationState>(*stateAt(t_s, true, frame));
+    auto snapshot = std::make_shared<Snapshot>(*s->snapshot);
+    snapshot->filter = "fastslam";
+    snapshot->pose_covariance = Eigen::Matrix3d::Identity() * t_s;
+    snapshot->particles.assign(1000, ParticleState{Pose2(t_s, 1.0, 0.0), 1e-3});
+    s->snapshot = snapshot;
+    return StationStatePtr(s);
+  };
+  for (int i = 0; i < 300; ++i) history.add(withCloud(i / 30.0));  // 10 s at 30 states a second
+  std::size_t clouds = 0;
+  for (int i = 0; i < 300; ++i) {
+    const StationStatePtr s = history.at(Stamp::fromSeconds(i / 30.0));
+    ASSERT_TRUE(s && s->snapshot);
+    // Every state keeps its own pose and covariance.
+    EXPECT_DOUBLE_EQ(s->snapshot->world_from_body.x(), i / 30.0);
+    EXPECT_DOUBLE_EQ(s->snapshot->pose_covariance(0, 0), i / 30.0);
+    EXPECT_EQ(s->cloud_thinned, s->snapshot->particles.empty());
+    if (!s->snapshot->particles.empty()) ++clouds;
+  }
+  // Outside the picture window (the newest 0.51 s, 16 states): one cloud per 0.5 s interval.
+  EXPECT_EQ(clouds, 16u + 19u);
+  // A thinned state is drawn with the nearest kept cloud: the one at 4.0 s for 4.1 s, the
+  // one at 4.5 s (first state of its interval) for 4.4 s.
+  const SnapshotPtr near_4_1 = history.cloudAt(Stamp::fromSeconds(4.1));
+  ASSERT_TRUE(near_4_1);
+  EXPECT_NEAR(near_4_1->particles.front().world_from_body.x(), 4.0, 1e-9);
+  const SnapshotPtr near_4_4 = history.cloudAt(Stamp::fromSeconds(4.4));
+  ASSERT_TRUE(near_4_4);
+  EXPECT_NEAR(near_4_4->particles.front().world_from_body.x(), 4.5, 1e-9);
+  // The thinned states are counted without their clouds: about 35 clouds of 32 kB, not 300.
+  EXPECT_LT(history.usage().states, 40u * 1000u * sizeof(ParticleState) + 300u * 2000u);
+
+  // Without particles (EKF SLAM) there is no cloud to draw.
+  StateHistory ekf(options);
+  for (int i = 0; i < 60; ++i) ekf.add(stateAt(i / 30.0, true, frame));
+  EXPECT_FALSE(ekf.cloudAt(Stamp::fromSeconds(0.5)));
+  EXPECT_FALSE(ekf.at(Stamp::fromSeconds(0.1))->cloud_thinned);
+}
+
 TEST(StateHistory, KeepsCheckpointsInTimeOrder) {
   StateHistoryOptions options;
   options.max_checkpoints = 8;

@@ -13,7 +13,8 @@
 // the window (30 MB for 0.5 s of both cameras).
 //
 // Bounded: pictures are kept only for the newest picture_window_s of log time (older states
-// keep their overlay, estimate and counters, not the camera images); past max_bytes, older
+// keep their overlay, estimate and counters, not the camera images, and FastSLAM's particle
+// cloud only in one state per cloud_interval_s); past max_bytes, older
 // pictures go first, then every other state without pictures (the track stays whole); past
 // max_checkpoints, every other checkpoint. bytes() is the history's own count of what it
 // holds.
@@ -37,6 +38,10 @@ struct StateHistoryOptions {
   // Both cameras' full-size pictures at 30 Hz take tens of MB per second of log.
   double picture_window_s = 2.0;
   std::size_t max_checkpoints = 720;
+  // FastSLAM's particle clouds: a state that lets its pictures go keeps its cloud only when
+  // it is the first state of its interval of log time (one cloud per interval); every state
+  // keeps its pose, covariance, landmarks and metrics. 0: every state keeps its cloud.
+  double cloud_interval_s = 0.5;
 };
 
 class StateHistory {
@@ -68,6 +73,9 @@ class StateHistory {
 
   // The last state at or before `t` (the first one when `t` is earlier); null when empty.
   StationStatePtr at(Stamp t) const;
+  // The snapshot of the kept particle cloud nearest in time to `t` (at most two cloud
+  // intervals away, either side); null when there is none (EKF SLAM has no particles).
+  SnapshotPtr cloudAt(Stamp t) const;
   // The first state later than `t`; null when there is none (the next step of a replay).
   StationStatePtr after(Stamp t) const;
   StationStatePtr newest() const;

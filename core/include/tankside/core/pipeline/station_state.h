@@ -53,6 +53,9 @@ struct StationState {
   // The parameters those refusals name (dotted name -> the module's reason): where the panel
   // shows them.
   std::map<std::string, std::string> refused_parameters;
+  // The history let this state's particle cloud go (its pose, covariance, landmarks and
+  // metrics stay): StateHistory::cloudAt() gives the nearest cloud it kept.
+  bool cloud_thinned = false;
   // Published while re-running from a checkpoint towards a seek's target (not live).
   bool catching_up = false;
   // When the worker published it (steady clock), for the station's age-of-state probe.
