@@ -60,6 +60,7 @@ add_library(tankside_core
   src/log/mcap_record_encoder.cpp
   src/log/mcap_writer.cpp
   src/log/logged_calibration.cpp
+  src/log/logged_tank_outline.cpp
   src/pipeline/core_parameters.cpp
   src/pipeline/mission_log_source.cpp
   src/pipeline/perception_stage.cpp

@@ -47,6 +47,7 @@ tankside_add_test(core_scanmatch_test
 tankside_add_test(core_mcap_test
   SOURCES core/log/mcap_round_trip_test.cpp core/log/mcap_damage_test.cpp
           core/log/mission_log_test.cpp core/log/mcap_hostile_input_test.cpp core/log/parameter_change_log_test.cpp
+          core/log/logged_tank_outline_test.cpp
   LIBS tankside::core LABELS core)
 
 tankside_add_test(core_slam_test
@@ -139,7 +140,7 @@ target_include_directories(cli_hostile_input_test PRIVATE support)
 
 tankside_add_test(net_test
   SOURCES net/endpoint_test.cpp net/wire_message_test.cpp net/link_state_test.cpp net/nmea_heading_test.cpp
-          net/curve_keys_test.cpp net/line_reader_test.cpp net/pilot_input_test.cpp
+          net/curve_keys_test.cpp net/line_reader_test.cpp net/pilot_input_test.cpp net/tank_outline_wire_test.cpp
   LIBS tankside::net LABELS net)
 target_include_directories(net_test PRIVATE support)
 

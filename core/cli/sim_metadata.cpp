@@ -34,6 +34,9 @@ core::log::MissionMetadata missionMetadata(const core::Scenario& scenario, const
   m.calibrations.push_back(calibration("downward_camera", w.width_px, w.height_px, w.focal_px, w.focal_px,
                                        (w.width_px - 1) / 2.0, (w.height_px - 1) / 2.0, {0.0, 0.0, 0.0, 0.0, 0.0}));
   for (const auto& [name, value] : registry.values()) m.parameters[name] = core::formatParameterValue(value);
+  m.tank_name = scenario.name;
+  m.tank_outline_m.push_back(scenario.walls_m);
+  for (const auto& pillar : scenario.pillars_m) m.tank_outline_m.emplace_back(pillar.begin(), pillar.end());
   return m;
 }
 

@@ -9,6 +9,7 @@ set(TANKSIDE_PROTO_FILES
   tankside/sensors.proto
   tankside/estimates.proto
   tankside/operator.proto
+  tankside/tank.proto
 )
 set(_tankside_proto_out ${CMAKE_BINARY_DIR}/generated/proto)
 file(MAKE_DIRECTORY ${_tankside_proto_out})

@@ -152,6 +152,7 @@ class MapView::Internals {
   std::size_t corner_count = 0;
   std::size_t association_count = 0;
   std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> tank_bounds;  // min, max corners
+  std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> content_bounds;  // without a tank: what to frame
   MapDisplayOptions options;
 
   // The cloud coloured by normalised weight, dim blue (least) to bright yellow (most), with
@@ -489,8 +490,25 @@ void MapView::setDisplayOptions(const MapDisplayOptions& options) {
 
 const MapDisplayOptions& MapView::displayOptions() const { return internals_->options; }
 
+void MapView::setContentExtent(const std::optional<Extent>& extent) {
+  internals_->content_bounds.reset();
+  if (extent) internals_->content_bounds.emplace(extent->min_m, extent->max_m);
+}
+
+MapView::Extent MapView::framedExtent() const {
+  vtkCamera* camera = internals_->renderer->GetActiveCamera();
+  double focal[3] = {0.0, 0.0, 0.0};
+  camera->GetFocalPoint(focal);
+  const double half_height = camera->GetParallelScale();
+  const double aspect = height() > 0 ? static_cast<double>(width()) / height() : 1.0;
+  const Eigen::Vector2d half(half_height * aspect, half_height);
+  const Eigen::Vector2d centre(focal[0], focal[1]);
+  return {centre - half, centre + half};
+}
+
 void MapView::fitView() {
-  if (const auto& b = internals_->tank_bounds) {
+  const auto& b = internals_->tank_bounds ? internals_->tank_bounds : internals_->content_bounds;
+  if (b) {
     const Eigen::Vector2d size = b->second - b->first;
     // The parallel scale is half the view's height in metres: the tank's half height, or its
     // half width over the view's aspect when the view is narrower than the tank, plus a margin.

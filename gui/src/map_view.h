@@ -76,8 +76,17 @@ class MapView : public QWidget {
   std::size_t drawnCorners() const;
   std::size_t drawnAssociations() const;
 
-  // Frames the tank when one is set, else the whole grid.
+  // What fitView() frames when no tank is set (a log without its tank's outline: the extent
+  // of its tracks and landmarks); nullopt: the whole grid. World frame, metres.
+  struct Extent {
+    Eigen::Vector2d min_m = Eigen::Vector2d::Zero();
+    Eigen::Vector2d max_m = Eigen::Vector2d::Zero();
+  };
+  void setContentExtent(const std::optional<Extent>& extent);
+  // Frames the tank when one is set, else the content extent, else the whole grid.
   void fitView();
+  // The part of the world the view shows now (its camera's frame).
+  Extent framedExtent() const;
 
   // Renders now and returns what the view shows, as the user sees it.
   QImage grabRendered();

@@ -243,8 +243,11 @@ void StationController::start(std::unique_ptr<core::EventSource> source, const c
   recall_wanted_ = {};
   recalled_.reset();
   recalled_new_ = false;
+  content_framed_until_.reset();
+  content_framed_final_ = false;
   anchorPlayback();
   if (views_.map != nullptr) {
+    views_.map->setContentExtent(std::nullopt);
     views_.map->clearEstimate();
     views_.map->setTrack({});
     views_.map->setTank(description.outline_m);
@@ -434,6 +437,9 @@ void StationController::tick() {
     state = history_->at(cursor_);
   }
   if (state && (state != shown_ || recalled_new_ || history_->revision() != drawn_history_revision_)) draw(state);
+  if (!description_.live && description_.outline_m.empty()) {
+    frameContent(status.ended && !worker_->runProgress().running && !catching_up);
+  }
   if (description_.live && following_ && state && !paused_ && !status.ended && !catching_up) {
     probe_->recordDrawnAge(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - state->published).count());
@@ -524,6 +530,34 @@ void StationController::tickReplay(const core::SourceStatus& status) {
   if (!run.running) worker_->runTo(t + kPlayAheadNs);
 }
 
+void StationController::frameContent(bool run_finished) {
+  if (views_.map == nullptr || content_framed_final_) return;
+  const std::optional<core::Stamp> last = history_->lastStamp();
+  if (!last || last == content_framed_until_) return;
+  // While the pipeline runs, at most twice a second: the whole track is read each time.
+  const auto now = std::chrono::steady_clock::now();
+  if (!run_finished && content_framed_until_ && now - content_framed_at_ < std::chrono::milliseconds(500)) return;
+  std::optional<MapView::Extent> extent;
+  const auto include = [&extent](const Eigen::Vector2d& p) {
+    if (!extent) extent = MapView::Extent{p, p};
+    extent->min_m = extent->min_m.cwiseMin(p);
+    extent->max_m = extent->max_m.cwiseMax(p);
+  };
+  for (const core::StateHistory::TrackPoint& p : history_->track(*last)) {
+    include(p.estimate.translation());
+    if (p.truth) include(p.truth->translation());
+  }
+  if (const core::StationStatePtr newest = history_->newest(); newest && newest->snapshot) {
+    for (const core::LandmarkEstimate& l : newest->snapshot->landmarks) include(l.position_m);
+  }
+  if (!extent) return;
+  content_framed_until_ = last;
+  content_framed_at_ = now;
+  content_framed_final_ = run_finished;
+  views_.map->setContentExtent(extent);
+  views_.map->fitView();
+}
+
 void StationController::draw(const core::StationStatePtr& state) {
   shown_ = state;
   recalled_new_ = false;
@@ -531,7 +565,15 @@ void StationController::draw(const core::StationStatePtr& state) {
   drawPictures(*state);
   if (views_.map != nullptr && state->snapshot) {
     const core::Snapshot& snapshot = *state->snapshot;
-    views_.map->setEstimate(snapshot);
+    const core::SnapshotPtr cloud = state->cloud_thinned ? history_->cloudAt(state->stamp) : nullptr;
+    if (cloud) {
+      // The history kept the particle cloud of a nearby state only: draw that one.
+      core::Snapshot with_cloud = snapshot;
+      with_cloud.particles = cloud->particles;
+      views_.map->setEstimate(with_cloud);
+    } else {
+      views_.map->setEstimate(snapshot);
+    }
     const std::vector<core::StateHistory::TrackPoint> track = history_->track(state->stamp);
     std::vector<Eigen::Vector2d> estimated;
     std::vector<Eigen::Vector2d> truth;

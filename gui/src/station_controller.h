@@ -136,6 +136,9 @@ class StationController : public QObject {
   void draw(const core::StationStatePtr& state);
   void drawPictures(const core::StationState& state);
   void anchorPlayback();
+  // Without the tank's outline, a replay's map frames the extent of its tracks and landmarks
+  // (as far as the pipeline ran), never the whole grid.
+  void frameContent(bool run_finished);
   void startPendingLink();
   void dropLink();
 
@@ -184,6 +187,9 @@ class StationController : public QObject {
   core::PictureRequest recall_wanted_;
   std::optional<core::RecalledPictures> recalled_;
   bool recalled_new_ = false;
+  std::optional<core::Stamp> content_framed_until_;  // frameContent()'s last look
+  std::chrono::steady_clock::time_point content_framed_at_{};
+  bool content_framed_final_ = false;
 };
 
 }  // namespace tankside::gui

@@ -9,6 +9,7 @@ add_executable(gui_test
   live_vehicle_test.cpp
   review_views_test.cpp
   station_review_test.cpp
+  map_framing_test.cpp
   tuning_test.cpp
 )
 target_link_libraries(gui_test PRIVATE tankside::gui tankside_cli_app nlohmann_json::nlohmann_json Qt5::Test opencv_imgproc

@@ -11,6 +11,7 @@
 #include "tankside/core/version.h"
 #include "tankside/estimates.pb.h"
 #include "tankside/operator.pb.h"
+#include "tankside/tank.pb.h"
 
 namespace tankside::core::log {
 
@@ -146,6 +147,21 @@ void MissionRecorder::writeFileStart(std::uint64_t log_time_ns) {
     const std::string data = c.SerializeAsString();
     writer_->writeMessage(channelFor(topic, *foxglove::CameraCalibration::descriptor()), 0,
                           log_time_ns, log_time_ns, data.data(), data.size());
+  }
+  if (!metadata_.tank_outline_m.empty()) {
+    tankside::TankOutline outline;
+    outline.set_name(metadata_.tank_name);
+    for (const auto& polygon : metadata_.tank_outline_m) {
+      tankside::TankPolygon* p = outline.add_polygons();
+      for (const Eigen::Vector2d& v : polygon) {
+        tankside::Pose2* vertex = p->add_vertices();
+        vertex->set_x_m(v.x());
+        vertex->set_y_m(v.y());
+      }
+    }
+    const std::string data = outline.SerializeAsString();
+    writer_->writeMessage(channelFor(kTankOutlineTopic, *tankside::TankOutline::descriptor()), 0, log_time_ns,
+                          log_time_ns, data.data(), data.size());
   }
 }
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tankside/core/log/logged_calibration.h"
+#include "tankside/core/log/logged_tank_outline.h"
 #include "tankside/core/log/mission_reader.h"
 #include "tankside/core/log/mission_topics.h"
 #include "tankside/core/log/rblog_reader.h"
@@ -66,6 +67,7 @@ std::unique_ptr<MissionLogSource> MissionLogSource::open(const std::string& path
   const log::McapReader& reader = *source->mcap_;
   for (const log::McapProblem& p : reader.problems()) source->index_problems_.push_back(p.toString());
   d.forward_camera = log::readLoggedCalibration(reader, log::kForwardCalibrationTopic, &source->opening_problems_);
+  d.outline_m = log::readLoggedTankOutline(reader, &source->opening_problems_);
   log::McapReadOptions truth_only;
   truth_only.topics = {log::kTruthPoseTopic};
   log::readSensorEvents(reader, truth_only, [&](SensorEvent&& e) {

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_app.h"
+#include "tankside/core/log/logged_tank_outline.h"
+#include "tankside/core/sim/scenario_loader.h"
 
 namespace tankside::cli {
 namespace {
@@ -128,8 +130,15 @@ TEST(CliSim, RecordsAMissionLogThatInfoReadsBack) {
   const auto log = nlohmann::json::parse(info.out);
   EXPECT_TRUE(log.at("summary_present").get<bool>());
   EXPECT_TRUE(log.at("problems").empty());
-  // Every event, plus the two calibration messages each file starts with.
-  EXPECT_EQ(log.at("messages").get<int>(), recorded + 2);
+  // Every event, plus the two calibration messages and the tank's outline each file starts with.
+  EXPECT_EQ(log.at("messages").get<int>(), recorded + 3);
+  std::vector<std::string> problems;
+  const auto outline = core::log::readLoggedTankOutline(core::log::McapReader::open(path), &problems);
+  EXPECT_TRUE(problems.empty());
+  const core::Scenario scenario =
+      core::loadScenarioFile(core::resolveScenario("paper-room", core::bundledScenarioDirectories()));
+  ASSERT_EQ(outline.size(), 1u + scenario.pillars_m.size());
+  EXPECT_EQ(outline.front(), scenario.walls_m);
 
   // The same seed records the same bytes.
   const std::string again = (dir / "again.mcap").string();

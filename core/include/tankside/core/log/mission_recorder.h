@@ -3,7 +3,8 @@
 // (parameter changes, bookmarks, link statistics) into MCAP files with protobuf messages.
 //
 // Each file starts with metadata records (software version, vehicle description, camera
-// calibrations, the parameter set in force) and the calibrations as messages too, so every
+// calibrations, the parameter set in force) and the calibrations (and the tank's outline,
+// when known) as messages too, so every
 // file of a split mission stands on its own. Log time is the station's receive time; the
 // capture time travels in each message. A free-disk-space guard ends the file cleanly, with
 // a warning, before the disk fills; after that every record is refused with the reason.
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <google/protobuf/message.h>
 
 #include "foxglove/CameraCalibration.pb.h"
@@ -31,6 +33,10 @@ struct MissionMetadata {
   StringMap vehicle;  // free-form description: "name", "cameras", "laser_baseline_m", ...
   std::vector<foxglove::CameraCalibration> calibrations;  // frame_id names the camera
   std::map<std::string, std::string> parameters;          // dotted name -> value text
+  // The tank, when the recorder knows it: closed polygons in the world frame (metres), the
+  // outer wall first, then each pillar; written on /tank/outline at the start of each file.
+  std::vector<std::vector<Eigen::Vector2d>> tank_outline_m;
+  std::string tank_name;
 };
 
 struct MissionRecorderOptions {

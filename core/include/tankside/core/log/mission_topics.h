@@ -27,6 +27,11 @@ inline constexpr const char* kSlamEstimateTopic = "/slam/estimate";
 inline constexpr const char* kParameterChangeTopic = "/station/parameter_change";
 inline constexpr const char* kBookmarkTopic = "/station/bookmark";
 inline constexpr const char* kLinkStatisticsTopic = "/station/link_statistics";
+// The tank's outline (tankside.TankOutline), once at the start of each file.
+inline constexpr const char* kTankOutlineTopic = "/tank/outline";
+// The vehicle's description as a live link delivered it (tankside.link.VehicleDescription,
+// net/PROTOCOL.md), copied by the recorder of the link; its outline reads as a TankOutline.
+inline constexpr const char* kVehicleDescriptionTopic = "/vehicle/description";
 
 // Frame ids of the camera messages (foxglove.CompressedImage.frame_id).
 inline constexpr const char* kForwardCameraFrame = "forward_camera";
