@@ -95,6 +95,20 @@ void PilotController::releaseRole() {
   emit changed();
 }
 
+void PilotController::sendSetting(const QString& name, const QString& value) {
+  net::VehicleLink* link = link_();
+  setting_accepted_.reset();
+  if (link == nullptr) {
+    setting_answer_ = tr("no vehicle link: settings need a live vehicle");
+    emit changed();
+    return;
+  }
+  pending_setting_ = name + " = " + value;
+  pending_setting_request_ = link->sendSetting(name.toStdString(), value.toStdString());
+  setting_answer_ = tr("%1: asking the vehicle...").arg(pending_setting_);
+  emit changed();
+}
+
 void PilotController::stopNow() {
   input_.stop(net::PilotStop::kStopKey);
   pollAndSend();
@@ -194,6 +208,14 @@ void PilotController::pollAndSend() {
         role_answer_ = ack->accepted ? tr("the vehicle answered: done (%1 ms)").arg(ack->round_trip_ns * 1e-6, 0, 'f', 1)
                                      : tr("refused: %1").arg(QString::fromStdString(ack->reason));
         pending_role_request_ = 0;
+      } else if (ack->kind == "setting" && ack->request_id == pending_setting_request_) {
+        setting_accepted_ = ack->accepted;
+        setting_answer_ = ack->accepted ? tr("%1: applied by the vehicle (round trip %2 ms)")
+                                              .arg(pending_setting_)
+                                              .arg(ack->round_trip_ns * 1e-6, 0, 'f', 1)
+                                        : tr("%1: REFUSED: %2").arg(pending_setting_, QString::fromStdString(ack->reason));
+        pending_setting_request_ = 0;
+        emit changed();
       }
     }
   }

@@ -41,6 +41,9 @@ class PilotController : public QObject {
   void takeRole();
   void releaseRole();
   void stopNow();  // the stop key or button
+  // Sends a vehicle setting (net/PROTOCOL.md, "Vehicle settings"); the vehicle's answer
+  // (applied, or refused and why) comes back in lastSettingAnswer().
+  void sendSetting(const QString& name, const QString& value);
 
   // This station holds the pilot role, as the vehicle last said.
   bool holdsRole() const { return holds_role_; }
@@ -48,6 +51,9 @@ class PilotController : public QObject {
   std::optional<net::SetPoint> lastSent() const { return last_sent_; }
   std::uint64_t sent() const { return sent_; }
   QString lastRoleAnswer() const { return role_answer_; }
+  QString lastSettingAnswer() const { return setting_answer_; }
+  // The last setting answered: accepted (true), refused (false), or none / still pending.
+  std::optional<bool> lastSettingAccepted() const { return setting_accepted_; }
   const GamepadInput& gamepad() const { return *gamepad_; }
   // Options refused by the input (a preset with bad pilot.* values); empty when in force.
   QString optionsProblem() const { return options_problem_; }
@@ -79,6 +85,10 @@ class PilotController : public QObject {
   std::uint64_t sent_ = 0;
   QString role_answer_;
   std::uint64_t pending_role_request_ = 0;
+  std::uint64_t pending_setting_request_ = 0;
+  QString pending_setting_;  // "name = value" of the request awaited
+  QString setting_answer_;
+  std::optional<bool> setting_accepted_;
   std::uint64_t options_revision_ = 0;
   QString options_problem_;
   std::int64_t last_changed_ns_ = 0;

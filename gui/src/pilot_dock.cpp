@@ -1,5 +1,8 @@
 #include "pilot_dock.h"
 
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
@@ -68,7 +71,41 @@ PilotDock::PilotDock(PilotController& pilot, StationController& station, QWidget
   layout->addWidget(gamepad_);
   layout->addWidget(stop_);
   layout->addWidget(keys);
+
+  // Vehicle settings: sent when changed, each answered by the vehicle (applied or why not).
+  auto* settings = new QGroupBox(tr("Vehicle settings"), this);
+  auto* settings_layout = new QVBoxLayout(settings);
+  lasers_ = new QCheckBox(tr("Lasers on"), settings);
+  lasers_->setObjectName("pilot_lasers");
+  lasers_->setChecked(true);
+  lasers_->setFocusPolicy(Qt::NoFocus);
+  lasers_->setToolTip(tr("Both laser-line generators (setting 'lasers')"));
+  auto* exposure_row = new QHBoxLayout;
+  exposure_row->addWidget(new QLabel(tr("Forward exposure"), settings));
+  exposure_ = new QDoubleSpinBox(settings);
+  exposure_->setObjectName("pilot_exposure");
+  exposure_->setRange(0.05, 20.0);
+  exposure_->setDecimals(2);
+  exposure_->setSingleStep(0.25);
+  exposure_->setValue(1.0);
+  exposure_->setSuffix(tr(" x"));
+  exposure_->setToolTip(tr("Relative to the camera's nominal exposure (setting 'forward_camera.exposure')"));
+  exposure_apply_ = new QPushButton(tr("Set"), settings);
+  exposure_apply_->setObjectName("pilot_exposure_set");
+  exposure_apply_->setFocusPolicy(Qt::NoFocus);
+  exposure_row->addWidget(exposure_, 1);
+  exposure_row->addWidget(exposure_apply_);
+  setting_ = wrapped(settings, "pilot_setting");
+  settings_layout->addWidget(lasers_);
+  settings_layout->addLayout(exposure_row);
+  settings_layout->addWidget(setting_);
+  layout->addWidget(settings);
   layout->addStretch(1);
+  connect(lasers_, &QCheckBox::toggled, this,
+          [this](bool on) { pilot_.sendSetting(QStringLiteral("lasers"), on ? QStringLiteral("on") : QStringLiteral("off")); });
+  connect(exposure_apply_, &QPushButton::clicked, this, [this] {
+    pilot_.sendSetting(QStringLiteral("forward_camera.exposure"), QString::number(exposure_->value(), 'g', 6));
+  });
   connect(take_, &QPushButton::clicked, &pilot_, &PilotController::takeRole);
   connect(release_, &QPushButton::clicked, &pilot_, &PilotController::releaseRole);
   connect(stop_, &QPushButton::clicked, &pilot_, &PilotController::stopNow);
@@ -82,17 +119,23 @@ QString PilotDock::commandText() const { return command_->text(); }
 QString PilotDock::ackText() const { return ack_->text(); }
 QString PilotDock::vehicleText() const { return vehicle_->text(); }
 QString PilotDock::enableText() const { return enable_->text(); }
+QString PilotDock::settingText() const { return setting_->text(); }
 
 void PilotDock::refresh() {
   net::VehicleLink* link = station_.vehicleLink();
   gamepad_->setText(tr("Gamepad: %1").arg(pilot_.gamepad().description()));
   answer_->setText(pilot_.lastRoleAnswer());
   answer_->setVisible(!pilot_.lastRoleAnswer().isEmpty());
+  setting_->setText(pilot_.lastSettingAnswer());
+  setting_->setVisible(!pilot_.lastSettingAnswer().isEmpty());
+  const std::optional<bool> accepted = pilot_.lastSettingAccepted();
+  setting_->setStyleSheet(!accepted ? "" : *accepted ? "color: #3fbf5f;" : "color: #e05050; font-weight: bold;");
   if (link == nullptr) {
     role_->setText(tr("No vehicle link: piloting needs a live vehicle (tankside --connect HOST:PORT)."));
     for (QLabel* l : {enable_, command_, ack_, vehicle_}) l->clear();
     take_->setEnabled(false);
     release_->setEnabled(false);
+    for (QWidget* w : std::initializer_list<QWidget*>{lasers_, exposure_, exposure_apply_}) w->setEnabled(false);
     return;
   }
   const net::LinkHealth h = link->health();
@@ -109,6 +152,9 @@ void PilotDock::refresh() {
   role_->setToolTip(tr("This station is '%1'").arg(me));
   take_->setEnabled(h.connected && !h.pilot_role_held);
   release_->setEnabled(h.pilot_role_held);
+  // Settings are the pilot's while someone pilots (the vehicle refuses anyone else's).
+  const bool may_set = h.connected && (h.pilot_role_held || h.pilot_station.empty());
+  for (QWidget* w : std::initializer_list<QWidget*>{lasers_, exposure_, exposure_apply_}) w->setEnabled(may_set);
 
   const net::PilotInput& input = pilot_.input();
   if (!pilot_.holdsRole()) {

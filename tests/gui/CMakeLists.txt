@@ -10,6 +10,7 @@ add_executable(gui_test
   review_views_test.cpp
   station_review_test.cpp
   map_framing_test.cpp
+  vehicle_settings_dock_test.cpp
   tuning_test.cpp
 )
 target_link_libraries(gui_test PRIVATE tankside::gui tankside_cli_app nlohmann_json::nlohmann_json Qt5::Test opencv_imgproc
