@@ -8,9 +8,10 @@
 //
 // What a state costs (bench_state_history, a simulated minute): about 4 kB without its
 // pictures with EKF SLAM (the rangefinder's segments, the scan, the landmarks, the notes),
-// about 36 kB with FastSLAM's 1000 particles; each 640x480 picture 0.9 MB. At 30 states a
-// second that is 7.3 MB (EKF) or 65 MB (FastSLAM) per minute of log, besides the pictures of
-// the window (30 MB for 0.5 s of both cameras).
+// about 36 kB with FastSLAM's 1000 particles, 4 kB once its cloud is let go; each 640x480
+// picture 0.9 MB. At 30 states a second that is 7.3 MB (EKF) or 12 MB (FastSLAM, one cloud
+// kept per 0.5 s; 65 MB with every cloud) per minute of log, besides the pictures of the
+// window (30 MB for 0.5 s of both cameras).
 //
 // Bounded: pictures are kept only for the newest picture_window_s of log time (older states
 // keep their overlay, estimate and counters, not the camera images, and FastSLAM's particle
