@@ -60,6 +60,7 @@ add_library(tankside_core
   src/log/mcap_record_encoder.cpp
   src/log/mcap_writer.cpp
   src/log/logged_calibration.cpp
+  src/log/logged_tank_outline.cpp
   src/pipeline/core_parameters.cpp
   src/pipeline/mission_log_source.cpp
   src/pipeline/perception_stage.cpp
@@ -97,6 +98,7 @@ add_library(tankside_core
   src/laser/line_pair_search.cpp
   src/laser/two_group_partition.cpp
   src/laser/undistorted_column_sampler.cpp
+  src/sim/camera_controls.cpp
   src/sim/checkerboard_renderer.cpp
   src/sim/compass_model.cpp
   src/sim/downward_camera_renderer.cpp

@@ -10,6 +10,8 @@ add_executable(gui_test
   live_vehicle_test.cpp
   review_views_test.cpp
   station_review_test.cpp
+  map_framing_test.cpp
+  vehicle_settings_dock_test.cpp
   tuning_test.cpp
   comparison_test.cpp
   pilot_controller_test.cpp
