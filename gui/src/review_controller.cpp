@@ -182,7 +182,8 @@ void ReviewController::keepEarlierRun() {
   refreshPlots();
   earlier_tracks_.clear();
   for (const core::FilterTrack& track : recorder_.data().tracks) {
-    if (track.filter == "deadreckon" || track.rows.empty()) continue;  // the same perception: the same track
+    // The filter's track only: the dead reckoning shown is the new run's.
+    if (track.filter == "deadreckon" || track.rows.empty()) continue;
     core::FilterTrack earlier = track;
     earlier.filter = "earlier:" + track.filter;
     earlier_tracks_.push_back(std::move(earlier));
