@@ -477,10 +477,27 @@ TEST(LinkProcesses, PacedSetPointsAreAcknowledgedCountedAndRefusedWithoutTheRole
   VehicleLink link(stationAt(port, "paced"));
   link.start();
   ASSERT_TRUE(eventually([&] { return link.health().connected; }, 20s)) << vehicle->err();
-  // Without the role: refused, counted, the reason kept and handed out.
-  link.sendPilotSetPoint({0.3, 0.0, 0.0});
-  ASSERT_TRUE(eventually([&] { return link.health().set_points_refused == 1; }, 10s));
+  // Without the role: refused, counted, the reason kept and handed out. A set-point is never
+  // sent late: one sent while the request channel still connects is dropped (requests_unsent),
+  // so this sends as a pilot does, a few times a second, until the vehicle's refusal is back.
+  ASSERT_TRUE(eventually(
+      [&] {
+        if (link.health().set_points_refused > 0) return true;
+        link.sendPilotSetPoint({0.3, 0.0, 0.0});
+        return eventually([&] { return link.health().set_points_refused > 0; }, 250ms);
+      },
+      10s));
+  // Every one that went out is answered, a refusal still on its way too.
+  ASSERT_TRUE(eventually(
+      [&] {
+        const LinkHealth now = link.health();
+        return now.set_points_refused == now.set_points_sent;
+      },
+      5s));
   LinkHealth h = link.health();
+  const std::uint64_t refused_sent = h.set_points_sent;
+  const std::uint64_t refused = h.set_points_refused;
+  EXPECT_GE(refused, 1u);
   EXPECT_EQ(h.set_points_accepted, 0u);
   EXPECT_FALSE(h.last_set_point_accepted);
   EXPECT_NE(h.last_set_point_refusal.find("does not hold the pilot role"), std::string::npos)
@@ -508,9 +525,9 @@ TEST(LinkProcesses, PacedSetPointsAreAcknowledgedCountedAndRefusedWithoutTheRole
       10s));
   ASSERT_TRUE(eventually([&] { return link.health().set_points_accepted == sent; }, 5s));
   h = link.health();
-  EXPECT_EQ(h.set_points_sent, sent + 1);  // and the refused one
+  EXPECT_EQ(h.set_points_sent, sent + refused_sent);  // and the refused ones
   EXPECT_EQ(h.set_points_accepted, sent);
-  EXPECT_EQ(h.set_points_refused, 1u);
+  EXPECT_EQ(h.set_points_refused, refused);
   EXPECT_TRUE(h.last_set_point_accepted);
   EXPECT_GT(h.last_set_point_round_trip_ms, 0.0);
   EXPECT_LT(h.last_set_point_ack_age_s, 5.0);
