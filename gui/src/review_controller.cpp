@@ -37,6 +37,17 @@ constexpr std::size_t kMaxOverlayPoints = 1500;
 
 QColor qColour(const std::string& hex) { return QColor(QString::fromStdString(hex)); }
 
+// Every sample `by_s` later (the plots count from the start of what is shown; the data keep
+// the log's clock).
+std::vector<core::Plot> shifted(std::vector<core::Plot> plots, double by_s) {
+  for (core::Plot& plot : plots) {
+    for (core::TimeSeries& s : plot.series) {
+      for (double& t : s.t_s) t += by_s;
+    }
+  }
+  return plots;
+}
+
 }  // namespace
 
 ReviewController::ReviewController(const core::ParameterRegistry& registry, StationController& station,
@@ -56,6 +67,7 @@ void ReviewController::onSourceChanged() {
   const bool log = d.kind == "mission_log" || d.kind == "text_log";
   recorder_.clear();
   earlier_tracks_.clear();
+  plot_origin_s_.reset();
   recorded_any_ = false;
   recorded_revision_ = 0;
   recorded_restarts_ = 0;
@@ -124,7 +136,7 @@ void ReviewController::showState(const core::StationStatePtr& state) {
       views_.downward->setOverlayRects({});
     }
   }
-  if (views_.plots != nullptr) views_.plots->setCursorTime(state->stamp.seconds());
+  if (views_.plots != nullptr) views_.plots->setCursorTime(state->stamp.seconds() - plotOrigin());
 }
 
 void ReviewController::drawReferenceTracks(double until_s) {
@@ -162,6 +174,17 @@ void ReviewController::drawReferenceTracks(double until_s) {
 }
 
 void ReviewController::refreshPlots() { rebuild(true); }
+
+double ReviewController::plotOrigin() {
+  if (!plot_origin_s_) {
+    // A log's first stamp, else (a live link, the demo) the first state kept; fixed once known.
+    const std::optional<core::Stamp> first = station_.description().first_stamp ? station_.description().first_stamp
+                                                                                : station_.history().firstStamp();
+    if (!first) return 0.0;
+    plot_origin_s_ = first->seconds();
+  }
+  return *plot_origin_s_;
+}
 
 core::ReviewData ReviewController::plotData() const {
   core::ReviewData data = recorder_.data();
@@ -204,7 +227,7 @@ void ReviewController::rebuild(bool even_hidden) {
   const bool drawable = views_.plots != nullptr && (even_hidden || views_.plots->isVisible());
   const bool recorded = recorded_any_ && revision == recorded_revision_;
   if (recorded && !(plots_stale_ && drawable)) {
-    if (views_.plots != nullptr && !shown_) views_.plots->setCursorTime(station_.cursor().seconds());
+    if (views_.plots != nullptr && !shown_) views_.plots->setCursorTime(station_.cursor().seconds() - plotOrigin());
     return;
   }
   if (!recorded) {
@@ -229,9 +252,9 @@ void ReviewController::rebuild(bool even_hidden) {
   }
   // A hidden Plots dock costs nothing but the recording (the map's dead-reckoning track).
   if (drawable) {
-    views_.plots->setPlots(core::reviewPlots(plotData()));
+    views_.plots->setPlots(shifted(core::reviewPlots(plotData()), -plotOrigin()));
     views_.plots->setNote(truth_note_);
-    views_.plots->setCursorTime(shown_ ? shown_->stamp.seconds() : station_.cursor().seconds());
+    views_.plots->setCursorTime((shown_ ? shown_->stamp.seconds() : station_.cursor().seconds()) - plotOrigin());
     plots_stale_ = false;
   }
 }
@@ -255,8 +278,10 @@ void ReviewController::exportMapCsv(const std::string& path) const {
 
 void ReviewController::exportPlotCsv(const std::string& path) {
   refreshPlots();
-  // Each plot is already clipped to what its view shows.
-  core::writePlotCsvFile(path, views_.plots != nullptr ? views_.plots->visiblePlots() : std::vector<core::Plot>{},
+  // Each plot is already clipped to what its view shows; the file keeps the log's clock.
+  core::writePlotCsvFile(path,
+                         views_.plots != nullptr ? shifted(views_.plots->visiblePlots(), plotOrigin())
+                                                 : std::vector<core::Plot>{},
                          -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
 }
 

@@ -13,6 +13,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,10 @@ class ReviewController : public QObject {
   const std::vector<core::FilterTrack>& earlierTracks() const { return earlier_tracks_; }
   // The series the plots draw: the station's run, then the earlier run, then the compared ones.
   core::ReviewData plotData() const;
+  // The plots' time axis counts from this log time (s): a log's first stamp, or the first
+  // state of a live link or the demo (whose stamps may be wall-clock epoch seconds). The
+  // plot CSV export keeps the log's clock.
+  double plotOrigin();
 
  signals:
   void problem(const QString& text);  // for the window's message bar
@@ -141,6 +146,7 @@ class ReviewController : public QObject {
   QString truth_note_;
   std::vector<core::FilterTrack> comparison_tracks_;
   std::vector<core::FilterTrack> earlier_tracks_;
+  std::optional<double> plot_origin_s_;
 };
 
 }  // namespace tankside::gui

@@ -22,7 +22,10 @@
 #include "map_view.h"
 #include "pilot_controller.h"
 #include "pilot_dock.h"
+#include "plot_panel.h"
+#include "plot_view.h"
 #include "record_control.h"
+#include "review_controller.h"
 #include "station_controller.h"
 #include "station_parameters.h"
 #include "station_window_test.h"
@@ -126,6 +129,13 @@ TEST_F(LiveVehicleTest, ConnectDrawsTheVehicleRecordsAndShowsLinkLossAndRecovery
     return live.linkHealth()->cell(core::log::kHeadingTopic, LinkHealthPanel::kRate).toDouble() > 10.0;
   }, 10000));
   EXPECT_EQ(live.linkHealth()->cell(core::log::kHeadingTopic, LinkHealthPanel::kMalformed), "0");
+  // The plots count from the link's first state, not in the vehicle's epoch seconds.
+  window.review()->refreshPlots();
+  const PlotView* laser_plot = window.plotPanel()->view("laser_range");
+  ASSERT_TRUE(laser_plot != nullptr && laser_plot->cursorTime());
+  EXPECT_GT(*laser_plot->cursorTime(), 0.0);
+  EXPECT_LT(*laser_plot->cursorTime(), 600.0);
+  EXPECT_GT(window.review()->plotOrigin(), 1e9);  // the vehicle stamps with the wall clock
   EXPECT_TRUE(live.linkHealth()->summaryText().contains("clock offset (vehicle - station)"))
       << live.linkHealth()->summaryText().toStdString();
 

@@ -116,7 +116,8 @@ TEST_F(StationReviewTest, PlotsHoldTheRunWithTheCursorAndEveryViewFollowsASeekBa
     PlotView* view = window.plotPanel()->view(key);
     ASSERT_NE(view, nullptr) << key;
     ASSERT_TRUE(view->cursorTime()) << key;
-    EXPECT_DOUBLE_EQ(*view->cursorTime(), shown->stamp.seconds()) << key;
+    // The plots count from the log's first stamp.
+    EXPECT_DOUBLE_EQ(*view->cursorTime(), shown->stamp.seconds() - review.plotOrigin()) << key;
     const auto [t0, t1] = view->visibleTimeRange();
     EXPECT_LE(t0, *view->cursorTime()) << key;
     EXPECT_GE(t1, *view->cursorTime()) << key;
