@@ -15,6 +15,7 @@
 #include "camera_view.h"
 #include "child_process.h"
 #include "gui_test_support.h"
+#include "light_sim_vehicle.h"
 #include "link_banner.h"
 #include "link_health_panel.h"
 #include "live_vehicle_views.h"
@@ -55,18 +56,8 @@ fs::path dirFor(const std::string& name) {
 
 std::string endpoint(int port) { return "127.0.0.1:" + std::to_string(port); }
 
-// A light, clean simulated vehicle (320x240 cameras, no disturbances), so that it keeps real
-// time beside the station on two cores and moves exactly as commanded.
 std::unique_ptr<ChildProcess> simVehicle(int port, const fs::path& dir, const std::string& tag) {
-  std::vector<std::string> args = {"vehicle", "--sim", "--bind", endpoint(port), "--exit-after", "120"};
-  for (const char* s : {"sim.realism=clean", "sim.floor.texel_m=0.004", "sim.forward.width_px=320",
-                        "sim.forward.height_px=240", "sim.forward.cx_px=160", "sim.forward.cy_px=120",
-                        "sim.forward.fx_px=281", "sim.forward.fy_px=280", "sim.downward.width_px=320",
-                        "sim.downward.height_px=240", "sim.downward.focal_px=200"}) {
-    args.push_back("--set");
-    args.push_back(s);
-  }
-  return std::make_unique<ChildProcess>(tankside::testing::tanksideCliPath(), args, dir / tag);
+  return testing::lightSimVehicle(port, dir, tag);
 }
 
 class LiveVehicleTest : public testing::StationWindowTest {

@@ -10,6 +10,7 @@
 
 #include "child_process.h"
 #include "gui_test_support.h"
+#include "light_sim_vehicle.h"
 #include "live_vehicle_views.h"
 #include "main_window.h"
 #include "pilot_controller.h"
@@ -29,16 +30,7 @@ using tankside::testing::ChildProcess;
 using testing::waitFor;
 
 std::unique_ptr<ChildProcess> lightVehicle(int port, const fs::path& dir) {
-  std::vector<std::string> args = {"vehicle", "--sim", "--bind", "127.0.0.1:" + std::to_string(port),
-                                   "--exit-after", "120"};
-  for (const char* s : {"sim.realism=clean", "sim.floor.texel_m=0.004", "sim.forward.width_px=320",
-                        "sim.forward.height_px=240", "sim.forward.cx_px=160", "sim.forward.cy_px=120",
-                        "sim.forward.fx_px=281", "sim.forward.fy_px=280", "sim.downward.width_px=320",
-                        "sim.downward.height_px=240", "sim.downward.focal_px=200"}) {
-    args.push_back("--set");
-    args.push_back(s);
-  }
-  return std::make_unique<ChildProcess>(tankside::testing::tanksideCliPath(), args, dir / "vehicle");
+  return testing::lightSimVehicle(port, dir, "vehicle");
 }
 
 // Valid segments of the rangefinder in the station's newest state.
