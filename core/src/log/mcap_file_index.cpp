@@ -189,6 +189,44 @@ void resetIndex(McapFileIndex& index) {
   index.statistics = McapStatistics{};
 }
 
+// The largest record read whole: a chunk's compressed records never need more room than the
+// uncompressed limit and the chunk's own header.
+std::uint64_t maxRecordBytes(const McapLimits& limits) { return limits.max_chunk_bytes + (64u << 10); }
+
+// The records whose content the scan parses; the others are only read through.
+bool recordContentIsParsed(std::uint8_t opcode) {
+  switch (static_cast<McapOpcode>(opcode)) {
+    case McapOpcode::kHeader:
+    case McapOpcode::kSchema:
+    case McapOpcode::kChannel:
+    case McapOpcode::kMessage:
+    case McapOpcode::kChunk:
+    case McapOpcode::kMessageIndex:
+    case McapOpcode::kMetadata:
+    case McapOpcode::kDataEnd:
+      return true;
+    default:
+      return false;
+  }
+}
+
+// Reads a record's content in pieces of 1 MiB into the running CRC (or only checks that the
+// file holds it, when CRCs are not verified). False when the file ends inside it.
+bool streamThrough(const ByteSource& source, const RecordFrame& frame, bool update_crc, Crc32& crc) {
+  if (!update_crc) return frame.end() <= source.size();
+  constexpr std::uint64_t kPieceBytes = 1ull << 20;
+  std::vector<std::uint8_t> piece;
+  for (std::uint64_t done = 0; done < frame.content_length;) {
+    const std::uint64_t want = std::min(kPieceBytes, frame.content_length - done);
+    source.read(frame.content_offset + done, want, piece);
+    if (piece.size() != want) return false;
+    crc.update(piece.data(), piece.size());
+    done += want;
+  }
+  return true;
+}
+
+
 }  // namespace
 
 std::string McapProblem::toString() const {
@@ -236,6 +274,13 @@ bool loadIndexFromSummary(const ByteSource& source, const McapLimits& limits,
   }
   // Summary and summary offsets, plus the footer's offset fields that its CRC covers.
   const std::uint64_t crc_end = footer_offset + kRecordPrefixBytes + 16;
+  if (crc_end - footer.summary_start > maxRecordBytes(limits)) {
+    addProblem(index, footer.summary_start,
+               "summary of " + std::to_string(crc_end - footer.summary_start) +
+                   " bytes is beyond the limit of " + std::to_string(maxRecordBytes(limits)) +
+                   "; scanning the file instead");
+    return false;
+  }
   source.read(footer.summary_start, crc_end - footer.summary_start, bytes);
   if (bytes.size() != crc_end - footer.summary_start) return false;
   if (limits.verify_crcs && footer.summary_crc != 0) {
@@ -300,6 +345,30 @@ void scanIndex(const ByteSource& source, const McapLimits& limits, McapFileIndex
       break;
     }
     const std::vector<std::uint8_t> prefix = bytes;
+    if (!recordContentIsParsed(frame.opcode) || frame.content_length > maxRecordBytes(limits)) {
+      data_crc.update(prefix.data(), prefix.size());
+      // An attachment, a summary record or one beyond the limit: its content is never held
+      // whole (a hostile file may declare gigabytes), only read through for the data CRC.
+      if (recordContentIsParsed(frame.opcode)) {
+        addProblem(index, pos,
+                   opcodeName(frame.opcode) + " record of " + std::to_string(frame.content_length) +
+                       " bytes is beyond the limit of " + std::to_string(maxRecordBytes(limits)) +
+                       "; skipped");
+      }
+      if (frame.opcode == static_cast<std::uint8_t>(McapOpcode::kAttachment)) {
+        ++index.statistics.attachment_count;
+      }
+      if (!streamThrough(source, frame, limits.verify_crcs, data_crc)) {
+        addProblem(index, pos, opcodeName(frame.opcode) + " record could not be read whole");
+        cut_short = true;
+        break;
+      }
+      last_was_chunk_or_index = false;
+      index.readable_end = frame.end();
+      pos = frame.end();
+      if (frame.opcode == static_cast<std::uint8_t>(McapOpcode::kFooter)) break;
+      continue;
+    }
     source.read(frame.content_offset, frame.content_length, bytes);
     if (bytes.size() != frame.content_length) {
       addProblem(index, pos, opcodeName(frame.opcode) + " record could not be read whole");
@@ -376,9 +445,6 @@ void scanIndex(const ByteSource& source, const McapLimits& limits, McapFileIndex
         }
         break;
       }
-      case McapOpcode::kAttachment:
-        ++index.statistics.attachment_count;
-        break;
       case McapOpcode::kDataEnd: {
         std::uint32_t crc = 0;
         if ((ok = parseDataEnd(content, crc, why))) {
@@ -419,6 +485,12 @@ void scanIndex(const ByteSource& source, const McapLimits& limits, McapFileIndex
 bool readChunkRecords(const ByteSource& source, std::uint64_t offset, std::uint64_t length,
                       const McapLimits& limits, std::vector<std::uint8_t>& records,
                       McapChunkHeader& header, McapProblem& problem) {
+  const std::uint64_t max_record_bytes = maxRecordBytes(limits);
+  if (length > max_record_bytes) {
+    problem = {offset, "chunk of " + std::to_string(length) + " bytes is beyond the limit of " +
+                           std::to_string(max_record_bytes) + "; skipped"};
+    return false;
+  }
   std::vector<std::uint8_t> bytes;
   source.read(offset, length, bytes);
   RecordFrame frame;

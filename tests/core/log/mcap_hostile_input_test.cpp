@@ -2,6 +2,9 @@
 // crash (tests/fuzz): each must give problems with offsets, never a crash or a huge allocation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
+
 #include "mcap_test_support.h"
 #include "tankside/core/log/mcap_compression.h"
 #include "tankside/core/log/mcap_record_encoder.h"
@@ -47,6 +50,31 @@ Outcome readEverything(const Bytes& bytes) {
   reader.readMetadata(&outcome.problems);
   return outcome;
 }
+
+// A record of any opcode with `content_bytes` bytes of content (the scan does not parse the
+// ones it only reads through).
+void appendRawRecord(Bytes& b, std::uint8_t opcode, std::size_t content_bytes) {
+  b.push_back(opcode);
+  const std::size_t at = b.size();
+  b.resize(at + 8 + content_bytes, 0x5a);
+  putU64(b, at, content_bytes);
+}
+
+// Remembers the largest single read, to show that a record is not held whole.
+class LargestReadSource : public ByteSource {
+ public:
+  explicit LargestReadSource(const Bytes& bytes) : memory_(bytes.data(), bytes.size()) {}
+  std::uint64_t size() const override { return memory_.size(); }
+  void read(std::uint64_t offset, std::uint64_t size, std::vector<std::uint8_t>& out) const override {
+    *largest_ = std::max(*largest_, size);
+    memory_.read(offset, size, out);
+  }
+  std::shared_ptr<std::uint64_t> largest() const { return largest_; }
+
+ private:
+  MemoryByteSource memory_;
+  std::shared_ptr<std::uint64_t> largest_ = std::make_shared<std::uint64_t>(0);
+};
 
 TEST(McapHostileInput, RecordLengthOfAllOnesIsReportedAtItsOffset) {
   Bytes b = startFile();
@@ -274,6 +302,96 @@ TEST(McapHostileInput, AScannedChunkIsNotDecompressedAgainForATopicItDoesNotHold
   EXPECT_EQ(messages, 1u);
   // Only the small chunk is read again: none of the four 1 MB chunks of /big.
   EXPECT_LT(read_bytes - after_scan, 10'000u);
+}
+
+TEST(McapHostileInput, AnAttachmentIsReadThroughInPiecesNotHeldWhole) {
+  // 3 MiB of attachment between a channel and its message, in a file without a summary: the
+  // scan counts it, checks the data CRC through it and reads the message after it, never
+  // reading more than a piece at a time.
+  Bytes b = startFile();
+  appendChannel(b, {1, 0, "/x", "raw", {}});
+  appendRawRecord(b, static_cast<std::uint8_t>(McapOpcode::kAttachment), 3u << 20);
+  appendMessage(b, {1, 0, 10, 10}, "m", 1);
+  appendDataEnd(b, 0);
+  LargestReadSource source(b);
+  const std::shared_ptr<std::uint64_t> largest = source.largest();
+  McapReaderOptions options;
+  options.limits.max_chunk_bytes = 1 << 20;
+  const McapReader reader(std::make_unique<LargestReadSource>(source), options);
+  EXPECT_EQ(reader.statistics().attachment_count, 1u);
+  std::uint64_t messages = 0;
+  reader.readMessages({}, [&](const McapMessageView&) { return ++messages, true; });
+  EXPECT_EQ(messages, 1u);
+  EXPECT_LE(*largest, 1u << 20);
+  EXPECT_EQ(find(reader.problems(), "attachment"), nullptr)
+      << (reader.problems().empty() ? "" : reader.problems().front().toString());
+}
+
+TEST(McapHostileInput, ARecordBeyondTheLimitIsSkippedWithItsSizeAndTheRestRead) {
+  Bytes b = startFile();
+  appendChannel(b, {1, 0, "/x", "raw", {}});
+  const std::size_t at = b.size();
+  const std::string big((1u << 20) + (64u << 10) + 100, 'b');
+  appendMessage(b, {1, 0, 10, 10}, big.data(), big.size());
+  appendMessage(b, {1, 1, 20, 20}, "m", 1);
+  appendDataEnd(b, 0);
+  const Outcome o = readEverything(b);
+  const McapProblem* p = find(o.problems, "message record of 1114234 bytes is beyond the limit of 1114112");
+  ASSERT_NE(p, nullptr) << (o.problems.empty() ? "" : o.problems.front().toString());
+  EXPECT_EQ(p->offset, at);
+  EXPECT_EQ(o.messages, 1u);
+}
+
+TEST(McapHostileInput, ASummaryBeyondTheLimitIsNotReadButTheFileScanned) {
+  // A footer whose summary starts at the first record claims the whole file as its summary.
+  Bytes b = startFile();
+  appendChannel(b, {1, 0, "/x", "raw", {}});
+  appendMessage(b, {1, 0, 10, 10}, "m", 1);
+  appendRawRecord(b, static_cast<std::uint8_t>(McapOpcode::kAttachment), 3u << 20);
+  appendDataEnd(b, 0);
+  McapFooter footer;
+  footer.summary_start = 8;
+  appendFooter(b, footer);
+  appendMagic(b);
+  LargestReadSource source(b);
+  const std::shared_ptr<std::uint64_t> largest = source.largest();
+  McapReaderOptions options;
+  options.limits.max_chunk_bytes = 1 << 20;
+  const McapReader reader(std::make_unique<LargestReadSource>(source), options);
+  EXPECT_NE(find(reader.problems(), "is beyond the limit of 1114112; scanning the file instead"), nullptr)
+      << (reader.problems().empty() ? "" : reader.problems().front().toString());
+  std::uint64_t messages = 0;
+  reader.readMessages({}, [&](const McapMessageView&) { return ++messages, true; });
+  EXPECT_EQ(messages, 1u);
+  EXPECT_LE(*largest, 1u << 20);
+}
+
+TEST(McapHostileInput, AChunkIndexPointingAtAChunkBeyondTheLimitIsNotReadWhole) {
+  // A well-formed log whose one chunk holds 2 MiB, read with a limit of 1 MiB: through its
+  // summary, the chunk is refused by its length before it is read.
+  testing::TempDir dir;
+  McapWriterOptions writer_options;
+  writer_options.compression = McapCompression::kNone;
+  writer_options.chunk_size_bytes = 4u << 20;
+  {
+    McapWriter writer(dir.file("big.mcap"), writer_options);
+    const std::uint16_t schema = writer.addSchema("test.Blob", "", "");
+    const std::uint16_t channel = writer.addChannel("/big", "raw", schema);
+    const std::string payload(2u << 20, 'q');
+    writer.writeMessage(channel, 0, 10, 10, payload.data(), payload.size());
+    writer.close();
+  }
+  const Bytes b = testing::readAll(dir.file("big.mcap"));
+  LargestReadSource source(b);
+  const std::shared_ptr<std::uint64_t> largest = source.largest();
+  McapReaderOptions options;
+  options.limits.max_chunk_bytes = 1 << 20;
+  const McapReader reader(std::make_unique<LargestReadSource>(source), options);
+  ASSERT_TRUE(reader.hasSummary());
+  const McapReadReport report = reader.readMessages({}, [](const McapMessageView&) { return true; });
+  EXPECT_NE(find(report.problems, "bytes is beyond the limit of 1114112; skipped"), nullptr)
+      << (report.problems.empty() ? "" : report.problems.front().toString());
+  EXPECT_LE(*largest, 1114112u);
 }
 
 }  // namespace
