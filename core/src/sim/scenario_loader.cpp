@@ -17,6 +17,10 @@ namespace {
 
 // The largest magnitude of any number in a scenario (see ScenarioParser::number).
 constexpr double kMaxScenarioMagnitude = 1e6;
+// Vertices over the wall and every pillar, and waypoints: a tank drawn by hand has tens; the
+// geometry's checks compare every edge with every other, so this bounds their cost.
+constexpr std::size_t kMaxScenarioVertices = 2000;
+constexpr std::size_t kMaxScenarioWaypoints = 2000;
 
 class ScenarioParser {
  public:
@@ -73,6 +77,11 @@ class ScenarioParser {
   // itself. Returns it without the repeated vertex.
   Polygon2 ring(const YAML::Node& node, const std::string& what) const {
     if (!node.IsSequence()) fail(node, what + ": expected a list of [x, y] vertices");
+    if (node.size() > kMaxScenarioVertices - vertices_used_) {
+      fail(node, what + ": " + std::to_string(node.size()) + " vertices; a scenario holds at most " +
+                     std::to_string(kMaxScenarioVertices) + " over its walls and pillars");
+    }
+    vertices_used_ += node.size();
     Polygon2 vertices;
     for (std::size_t i = 0; i < node.size(); ++i) {
       vertices.push_back(point(node[i], what + " vertex " + std::to_string(i + 1)));
@@ -137,6 +146,10 @@ class ScenarioParser {
       }
       if (const YAML::Node waypoints = route["waypoints"]) {
         if (!waypoints.IsSequence()) fail(waypoints, "route waypoints: expected a list of [x, y]");
+        if (waypoints.size() > kMaxScenarioWaypoints) {
+          fail(waypoints, "route waypoints: " + std::to_string(waypoints.size()) +
+                              " waypoints, beyond the limit of " + std::to_string(kMaxScenarioWaypoints));
+        }
         for (std::size_t i = 0; i < waypoints.size(); ++i) {
           const std::string what = "waypoint " + std::to_string(i + 1);
           s.waypoints_m.push_back(point(waypoints[i], what));
@@ -165,6 +178,7 @@ class ScenarioParser {
 
  private:
   std::string_view source_;
+  mutable std::size_t vertices_used_ = 0;  // by the rings parsed so far
 };
 
 }  // namespace

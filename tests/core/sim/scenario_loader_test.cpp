@@ -1,5 +1,6 @@
 #include "tankside/core/sim/scenario_loader.h"
 
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -136,6 +137,34 @@ TEST(ScenarioLoader, RefusesNumbersBeyondTheStatedLimitNamingTheField) {
   EXPECT_NE(slow.find("duration_s: 1e308 is beyond the limit"), std::string::npos) << slow;
   const std::string token = refusal(walls + "start: {x_m: " + std::string(100000, '7') + "x, y_m: 1.0}\n");
   EXPECT_LT(token.size(), 200u) << token.substr(0, 300);
+}
+
+// A closed ring of `count` distinct vertices on a circle, as a YAML flow list.
+std::string circle(double cx, double cy, double radius, int count) {
+  std::string ring = "[";
+  for (int i = 0; i <= count; ++i) {
+    const double a = 2.0 * M_PI * (i % count) / count;
+    ring += (i ? ", [" : "[") + std::to_string(cx + radius * std::cos(a)) + ", " +
+            std::to_string(cy + radius * std::sin(a)) + "]";
+  }
+  return ring + "]";
+}
+
+// A 7.6 MB wall of 400000 vertices cost 666 MB and 16 s before it was refused as open; closed,
+// its self-intersection check compares every edge with every other.
+TEST(ScenarioLoader, RefusesMoreVerticesOrWaypointsThanTheStatedLimit) {
+  EXPECT_NO_THROW(parseScenario("walls: " + circle(2, 2, 2, 1900) + "\n" + kRoute, "tank.yaml"));
+  const std::string wall = refusal("walls: " + circle(2, 2, 2, 2001) + "\n" + kRoute);
+  EXPECT_NE(wall.find("tank.yaml:1: walls: 2002 vertices; a scenario holds at most 2000 over its walls and pillars"),
+            std::string::npos) << wall;
+  const std::string pillar = refusal("walls: " + circle(2, 2, 2, 1900) + "\npillars:\n  - " +
+                                     circle(3.2, 2, 0.3, 200) + "\n" + kRoute);
+  EXPECT_NE(pillar.find("pillar 1: 201 vertices; a scenario holds at most 2000"), std::string::npos) << pillar;
+  std::string waypoints = "walls: [[0, 0], [4, 0], [4, 3], [0, 3], [0, 0]]\nstart: {x_m: 1.0, y_m: 1.0}\n"
+                          "route:\n  waypoints: [";
+  for (int i = 0; i < 2001; ++i) waypoints += (i ? ", " : "") + std::string(i % 2 ? "[2, 1]" : "[1, 2]");
+  const std::string route = refusal(waypoints + "]\n");
+  EXPECT_NE(route.find("route waypoints: 2001 waypoints, beyond the limit of 2000"), std::string::npos) << route;
 }
 
 TEST(ScenarioLoader, RefusesPillarsOutsideOrOverlapping) {

@@ -19,8 +19,10 @@ class InputFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Whole-file reads of text inputs (presets, calibrations, scenarios) stop here.
-inline constexpr std::uint64_t kMaxTextFileBytes = 16ull << 20;
+// Whole-file reads of text inputs (presets, calibrations, scenarios) stop here. A real one is a
+// few kilobytes; a YAML parser holds some hundred bytes per node, so a file of many megabytes
+// of tiny nodes would cost gigabytes before a limit on its entries could refuse it.
+inline constexpr std::uint64_t kMaxTextFileBytes = 1ull << 20;
 
 // Identity of a file through any link to it (symlinks followed, hard links alike).
 struct FileIdentity {
