@@ -116,9 +116,10 @@ ComparisonPanel::ComparisonPanel(const core::ParameterRegistry& registry, QWidge
   table_->setWordWrap(false);
   table_->verticalHeader()->setMinimumSectionSize(18);
   table_->verticalHeader()->setDefaultSectionSize(20);
-  // Whole numbers rather than elided ones: a narrow dock scrolls sideways.
-  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  table_->horizontalHeader()->setStretchLastSection(true);
+  // A, B and B - A share the width, so the difference is in view at the dock's default width;
+  // below 60 px a column the table scrolls sideways rather than eliding numbers.
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  table_->horizontalHeader()->setMinimumSectionSize(60);
   table_->verticalHeader()->setSectionResizeMode(QHeaderView::Fixed);
   // Most of the dock's height goes to the metrics.
   table_->setMinimumHeight(table_->verticalHeader()->defaultSectionSize() * 5);

@@ -34,7 +34,8 @@ const QColor kRefusedColour(255, 180, 60);
 }  // namespace
 
 FrozenLaserCanvas::FrozenLaserCanvas(QWidget* parent) : QWidget(parent) {
-  setMinimumSize(320, 240);
+  // Small enough that the window fits a 1400 x 900 screen with every dock shown.
+  setMinimumSize(240, 150);
   setObjectName("frozen_laser_canvas");
 }
 

@@ -55,7 +55,7 @@ QRect fit(const QSize& image, const QRect& area) {
 }  // namespace
 
 FrozenVoCanvas::FrozenVoCanvas(QWidget* parent) : QWidget(parent) {
-  setMinimumSize(480, 180);
+  setMinimumSize(360, 120);
   setObjectName("frozen_vo_canvas");
 }
 

@@ -25,9 +25,9 @@ LiveVehicleViews::LiveVehicleViews(MainWindow& window, StationController& statio
   pilot_dock_ = new PilotDock(*pilot_, station, &window);
   health_ = new LinkHealthPanel(station, &window);
   record_ = new RecordControl(station, recorder_, logger, &window, &window, &registry);
-  QDockWidget* pilot = window.addViewDock(tr("Pilot"), "dock_pilot", pilot_dock_, Qt::RightDockWidgetArea);
-  QDockWidget* record = window.addViewDock(tr("Record"), "dock_record", record_, Qt::BottomDockWidgetArea);
-  QDockWidget* health = window.addViewDock(tr("Link health"), "dock_link_health", health_, Qt::BottomDockWidgetArea);
+  QDockWidget* pilot = window.addViewDock(tr("Pilot"), "dock_pilot", pilot_dock_, Qt::RightDockWidgetArea, true);
+  QDockWidget* record = window.addViewDock(tr("Record"), "dock_record", record_, Qt::BottomDockWidgetArea, true);
+  QDockWidget* health = window.addViewDock(tr("Link health"), "dock_link_health", health_, Qt::BottomDockWidgetArea, true);
   // The pilot below the parameters; the recorder and the link's health share the log's place
   // (the window stays narrow enough for a laptop's screen) and the health comes to the front
   // with a link.

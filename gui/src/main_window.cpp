@@ -1,5 +1,6 @@
 #include "main_window.h"
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 
@@ -15,8 +16,11 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QScrollArea>
 #include <QSettings>
+#include <QShowEvent>
 #include <QStatusBar>
+#include <QTimer>
 #include <QUrl>
 #include <QVBoxLayout>
 
@@ -47,7 +51,7 @@ constexpr const char* kRecentKey = "main_window/recent_files";
 constexpr int kMaxRecent = 8;
 // Bumped whenever the set of docks changes, so an old saved state is not applied to a new
 // layout.
-constexpr int kLayoutVersion = 7;
+constexpr int kLayoutVersion = 8;
 
 bool isPlayableLog(const QString& path) {
   return path.endsWith(".mcap", Qt::CaseInsensitive) || path.endsWith(".rblog", Qt::CaseInsensitive);
@@ -125,7 +129,7 @@ MainWindow::MainWindow(core::ParameterRegistry& registry, core::Logger& logger,
   connect(controller_, &StationController::rerunStarted, review_, &ReviewController::keepEarlierRun);
   compare_ = new ComparisonPanel(registry_, this);
   compare_->setObjectName("comparison_panel");
-  QDockWidget* compare = addViewDock(tr("Compare"), "dock_compare", compare_, Qt::RightDockWidgetArea);
+  QDockWidget* compare = addViewDock(tr("Compare"), "dock_compare", compare_, Qt::RightDockWidgetArea, true);
   // Beside the pilot: a review compares, a live session pilots (each comes to the front with
   // its source).
   if (auto* pilot = findChild<QDockWidget*>("dock_pilot")) {
@@ -214,10 +218,20 @@ bool MainWindow::openLog(const QString& path) {
 }
 
 QDockWidget* MainWindow::addViewDock(const QString& title, const QString& object_name, QWidget* content,
-                                     Qt::DockWidgetArea area) {
+                                     Qt::DockWidgetArea area, bool scrolled) {
   auto* dock = new QDockWidget(title, this);
   dock->setObjectName(object_name);
-  dock->setWidget(content);
+  if (scrolled) {
+    auto* scroll = new QScrollArea(dock);
+    scroll->setObjectName(object_name + "_scroll");
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+    scroll->setWidget(content);
+    dock->setWidget(scroll);
+  } else {
+    dock->setWidget(content);
+  }
   dock->setAllowedAreas(Qt::AllDockWidgetAreas);
   addDockWidget(area, dock);
   if (view_menu_ != nullptr) view_menu_->insertAction(view_menu_->actions().value(0), dock->toggleViewAction());
@@ -378,9 +392,43 @@ void MainWindow::restoreLayout() {
   if (!geometry.isEmpty() && !restoreGeometry(geometry)) {
     logger_.warning("station", "saved window geometry could not be used; using the default");
   }
-  if (!state.isEmpty() && !restoreState(state, kLayoutVersion)) {
+  if (state.isEmpty()) return;
+  if (restoreState(state, kLayoutVersion)) {
+    layout_restored_ = true;
+  } else {
     logger_.warning("station", "saved dock layout is from another version; using the default");
   }
+}
+
+void MainWindow::applyDefaultProportions() {
+  // The parameters tall enough to tune with and the pilot or compare dock below them; along
+  // the bottom the timeline, the log's tabs and the plots (which need width for their time
+  // axis). Docks are sized only once the window is laid out, so this runs after the first show.
+  auto* parameters = findChild<QDockWidget*>("dock_parameters");
+  auto* pilot = findChild<QDockWidget*>("dock_pilot");
+  if (parameters != nullptr && pilot != nullptr) {
+    resizeDocks({parameters, pilot}, {height() * 45 / 100, height() * 47 / 100}, Qt::Vertical);
+  }
+  auto* forward = findChild<QDockWidget*>("dock_forward_camera");
+  if (forward != nullptr && parameters != nullptr) {
+    // The pilot's and compare's controls need some 340 px across.
+    resizeDocks({forward, parameters}, {width() * 36 / 100, std::max(340, width() * 24 / 100)}, Qt::Horizontal);
+  }
+  auto* timeline = findChild<QDockWidget*>("dock_timeline");
+  auto* log = findChild<QDockWidget*>("dock_log");
+  auto* plots = findChild<QDockWidget*>("dock_plots");
+  if (timeline != nullptr && log != nullptr && plots != nullptr) {
+    resizeDocks({timeline, log, plots}, {width() * 36 / 100, width() * 23 / 100, width() * 41 / 100},
+                Qt::Horizontal);
+  }
+  default_state_ = saveState(kLayoutVersion);
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (shown_once_) return;
+  shown_once_ = true;
+  if (!layout_restored_) QTimer::singleShot(0, this, [this] { applyDefaultProportions(); });
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

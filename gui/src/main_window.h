@@ -79,11 +79,15 @@ class MainWindow : public QMainWindow {
   bool connectVehicle(const QString& endpoint);
   void showMessage(const QString& text);
 
+  // `scrolled`: a panel of controls and text (pilot, record, link health, compare) is put in a
+  // scroll area, so that a small dock scrolls instead of clipping it; views that draw to their
+  // size (cameras, map, plots) are not.
   QDockWidget* addViewDock(const QString& title, const QString& object_name, QWidget* content,
-                           Qt::DockWidgetArea area);
+                           Qt::DockWidgetArea area, bool scrolled = false);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
 
@@ -92,6 +96,7 @@ class MainWindow : public QMainWindow {
   void createMenus();
   void createStatusBar();
   void restoreLayout();
+  void applyDefaultProportions();
   void applyDisplayParameters();
   void showStatusProblem(const QString& text);
   void addRecentFile(const QString& path);
@@ -104,6 +109,8 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<GuiThreadRelay> relay_;
   int listener_ = 0;
   QByteArray default_state_;
+  bool layout_restored_ = false;  // from the settings, as the user left it
+  bool shown_once_ = false;
 
   MapView* map_ = nullptr;
   QLabel* message_ = nullptr;

@@ -49,7 +49,6 @@ PilotDock::PilotDock(PilotController& pilot, StationController& station, QWidget
   command_->setStyleSheet("font-family: monospace; font-size: 11pt;");
   ack_ = wrapped(this, "pilot_ack");
   vehicle_ = wrapped(this, "pilot_vehicle");
-  for (QLabel* l : {command_, ack_, vehicle_}) l->setWordWrap(false);  // their lines are laid out here
   gamepad_ = wrapped(this, "pilot_gamepad");
   stop_ = new QPushButton(tr("STOP (Esc)"), this);
   stop_->setObjectName("pilot_stop");
@@ -61,6 +60,7 @@ PilotDock::PilotDock(PilotController& pilot, StationController& station, QWidget
   auto* keys = new QLabel(tr("Drive: hold Space (pad: R1 or L1)\nW/S surge, A/D sway, Q/E yaw; Esc (pad: B) stops"),
                           this);
   keys->setStyleSheet("color: #909090;");
+  keys->setWordWrap(true);
   layout->addWidget(role_);
   layout->addLayout(buttons);
   layout->addWidget(answer_);
@@ -189,11 +189,13 @@ void PilotDock::refresh() {
                       .arg(QString::fromStdString(h.last_set_point_refusal)));
   }
   if (const auto t = link->telemetry()) {
-    vehicle_->setText((h.connected ? tr("Vehicle reports: %1, command age %3 s\nthrust %2")
-                                   : tr("Vehicle reported before the link was lost: %1, command age %3 s\nthrust %2"))
+    // A negative age is the vehicle's "no set-point accepted since the role was taken".
+    const QString age = t->command_age_s() < 0.0 ? tr("no command yet")
+                                                  : tr("command age %1 s").arg(t->command_age_s(), 0, 'f', 2);
+    vehicle_->setText((h.connected ? tr("Vehicle reports: %1, %3\nthrust %2")
+                                   : tr("Vehicle reported before the link was lost: %1, %3\nthrust %2"))
                           .arg(QString::fromStdString(t->control()),
-                               setPointText(t->surge(), t->sway(), t->yaw_rate()))
-                          .arg(t->command_age_s(), 0, 'f', 2));
+                               setPointText(t->surge(), t->sway(), t->yaw_rate()), age));
   } else {
     vehicle_->setText(tr("Vehicle reports: nothing yet"));
   }

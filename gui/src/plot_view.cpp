@@ -154,7 +154,7 @@ PlotView::PlotView(QWidget* parent) : QWidget(parent), internals_(std::make_uniq
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(in.widget);
-  setMinimumSize(320, 180);
+  setMinimumSize(240, 120);
   setPlot(core::Plot{});
 }
 

@@ -115,13 +115,18 @@ Timeline::Timeline(QWidget* parent) : QWidget(parent) {
   status_ = new QLabel(this);
   status_->setStyleSheet("color: #e8b04a");
 
+  // Transport and time on one row, the loop on the next: in one row the buttons made the
+  // dock some 700 px wide at least, taking the plots' width at the bottom of the window.
   auto* buttons = new QHBoxLayout();
   buttons->setContentsMargins(0, 0, 0, 0);
-  for (QWidget* w : std::initializer_list<QWidget*>{play_, step_, rate_, loop_in_, loop_out_, loop_clear_, live_}) {
-    buttons->addWidget(w);
-  }
+  for (QWidget* w : std::initializer_list<QWidget*>{play_, step_, rate_, live_}) buttons->addWidget(w);
   buttons->addWidget(time_);
   buttons->addWidget(status_, 1);
+  status_->setWordWrap(true);
+  auto* loop_row = new QHBoxLayout();
+  loop_row->setContentsMargins(0, 0, 0, 0);
+  for (QWidget* w : std::initializer_list<QWidget*>{loop_in_, loop_out_, loop_clear_}) loop_row->addWidget(w);
+  loop_row->addStretch(1);
   run_progress_ = new QProgressBar(this);
   run_progress_->setObjectName("timeline_run_progress");
   run_progress_->setRange(0, 1000);
@@ -154,6 +159,7 @@ Timeline::Timeline(QWidget* parent) : QWidget(parent) {
   layout->setSpacing(2);
   layout->addWidget(bar_);
   layout->addLayout(buttons);
+  layout->addLayout(loop_row);
   layout->addLayout(run_row);
   connect(run_cancel_, &QPushButton::clicked, this, &Timeline::cancelRunRequested);
   connect(run_on_, &QPushButton::clicked, this, &Timeline::runToEndRequested);
