@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   ParameterRegistry registry;
   defineCoreParameters(registry);
   std::optional<ScanMatcher> matcher;
+  std::optional<OdometryCalibration> calibration;
   OdometryNoise noise;
   std::vector<SensorEvent> events;
   std::FILE* csv = nullptr;
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
       }
     }
     matcher.emplace(scanMatcherOptionsFrom(registry));
+    calibration.emplace(matcher->options().calibration);
     noise = slamRunOptionsFrom(registry).odometry;
     events = readRblogFile(argv[1]);
   } catch (const std::exception& e) {
@@ -107,7 +109,6 @@ int main(int argc, char** argv) {
   Eigen::Vector3d drift_odometry = Eigen::Vector3d::Zero();
   double match_s = 0.0;
   int matches = 0;
-  OdometryCalibration calibration;
   for (const SensorEvent& e : events) {
     if (const auto* d = std::get_if<PoseDeltaOdometry>(&e)) {
       const double t = d->header.capture.seconds();
@@ -124,9 +125,11 @@ int main(int argc, char** argv) {
       const auto start = std::chrono::steady_clock::now();
       // As the SLAM runner does: the prior is the odometry as good as the recent matches say.
       const PoseIncrement prior =
-          matcher->options().calibrate_odometry ? calibration.calibrated(*odometry) : *odometry;
-      const ScanMatch match = matcher->match(*previous, current, prior);
-      if (matcher->options().calibrate_odometry) calibration.add(*odometry, prior, match);
+          matcher->options().calibrate_odometry ? calibration->calibrated(*odometry) : *odometry;
+      const ScanMatch match = matcher->match(
+          *previous, current, prior,
+          matcher->options().calibrate_odometry ? calibration->plausibility(*odometry) : odometry->covariance);
+      if (matcher->options().calibrate_odometry) calibration->add(*odometry, match);
       match_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       ++matches;
       ++outcomes[scanMatchStatusName(match.status)];
@@ -186,7 +189,7 @@ int main(int argc, char** argv) {
               radiansToDegrees(drift_odometry.z()), drift_odometry.x(), drift_odometry.y());
   if (matcher->options().calibrate_odometry) {
     std::printf("odometry calibration at the end: heading scale %.3f, translation scale %.3f\n",
-                calibration.headingScale(), calibration.translationScale());
+                calibration->headingScale(), calibration->translationScale());
   }
   std::printf("matched increments' mean NEES against the truth's: %.2f (%d increments); %.3f ms per match\n",
               nees_sum / nees_count, nees_count, 1000.0 * match_s / matches);

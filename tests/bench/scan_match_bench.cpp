@@ -47,8 +47,8 @@ void runMatch(benchmark::State& state, ScanMatcherOptions options, bool calibrat
       // As the SLAM runner does it: the calibrated prior, then the match into the calibration
       // (its window full after the first 60 iterations, so its refit runs at full size).
       const PoseIncrement prior = calibration.calibrated(odometry);
-      match = matcher.match(previous, current, prior);
-      calibration.add(odometry, prior, match);
+      match = matcher.match(previous, current, prior, calibration.plausibility(odometry));
+      calibration.add(odometry, match);
     } else {
       match = matcher.match(previous, current, odometry);
     }

@@ -91,7 +91,14 @@ PoseIncrement OdometryCalibration::calibrated(const PoseIncrement& odometry) con
   return out;
 }
 
-void OdometryCalibration::add(const PoseIncrement& raw_odometry, const PoseIncrement& prior, const ScanMatch& match) {
+Eigen::Matrix3d OdometryCalibration::plausibility(const PoseIncrement& odometry) const {
+  const Eigen::Vector3d scale(std::max(1.0, translation_scale_), std::max(1.0, translation_scale_),
+                              std::max(1.0, heading_scale_));
+  return scale.asDiagonal() * odometry.covariance * scale.asDiagonal();
+}
+
+void OdometryCalibration::add(const PoseIncrement& raw_odometry, const ScanMatch& match) {
+  const PoseIncrement prior{raw_odometry.delta, match.prior_covariance};
   // A match with directions left to the odometry is pinned to it there, not a Gaussian
   // fusion of the two: its data-only motion cannot be recovered, and counting it would make a
   // tighter prior look confirmed by matches that only copied it.
@@ -145,7 +152,7 @@ void OdometryCalibration::refit() {
     };
     heading_scale_ = std::sqrt(bestScale2(lo, hi, logLikelihood));
   }
-  if (static_cast<int>(translation_.size()) >= options_.min_samples) {
+  if (options_.translation && static_cast<int>(translation_.size()) >= options_.min_samples) {
     const auto logLikelihood = [this](double k2) {
       double sum = 0.0;
       for (const TranslationSample& s : translation_) {

@@ -10,6 +10,14 @@ void defineScanMatchCalibrationParameters(ParameterRegistry& r, const ScanMatche
                                "a match's odometry prior has its covariance scaled by how far the recent "
                                "matches' scans alone were from the odometry (most likely scale, heading and "
                                "translation apart); off: the motion model's covariance as it is"));
+  r.define(ParameterSpec::integer("scanmatch.calibration_window", d.calibration.window, "", 15, 100000,
+                                  "the odometry's calibration is fitted to this many recent matches"));
+  r.define(ParameterSpec::flag("scanmatch.calibrate_translation", d.calibration.translation,
+                               "the calibration scales the odometry's translation covariance too; off: only "
+                               "the heading's (a wheel odometry's translation error is mostly systematic)"));
+  r.define(ParameterSpec::real("scanmatch.prior_conflict_mahalanobis2", d.prior_conflict_mahalanobis2, "", 0.0, 1e6,
+                               "a match ending beyond this squared Mahalanobis distance of a calibrated (tighter) "
+                               "prior is made again with the odometry model's covariance as the prior"));
 }
 
 }  // namespace
@@ -84,6 +92,9 @@ ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& r) {
   o.normal_uncertainty = r.flag("scanmatch.normal_uncertainty");
   o.degenerate_information_ratio = r.real("scanmatch.degenerate_information_ratio");
   o.calibrate_odometry = r.flag("scanmatch.calibrate_odometry");
+  o.prior_conflict_mahalanobis2 = r.real("scanmatch.prior_conflict_mahalanobis2");
+  o.calibration.window = static_cast<int>(r.integer("scanmatch.calibration_window"));
+  o.calibration.translation = r.flag("scanmatch.calibrate_translation");
   o.check();
   return o;
 }

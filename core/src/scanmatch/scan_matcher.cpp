@@ -151,6 +151,9 @@ void ScanMatcherOptions::check() const {
   requireParameterValue(specs, "scanmatch.min_paired_fraction", min_paired_fraction);
   requireParameterValue(specs, "scanmatch.max_odometry_mahalanobis2", max_odometry_mahalanobis2);
   requireParameterValue(specs, "scanmatch.degenerate_information_ratio", degenerate_information_ratio);
+  requireParameterValue(specs, "scanmatch.prior_conflict_mahalanobis2", prior_conflict_mahalanobis2);
+  requireParameterValue(specs, "scanmatch.calibration_window", calibration.window);
+  calibration.check();
   if (!(final_pair_distance_m <= initial_pair_distance_m)) {
     throw std::invalid_argument("scanmatch.final_pair_distance_m " + std::to_string(final_pair_distance_m) +
                                 " m must be at most scanmatch.initial_pair_distance_m " +
@@ -268,8 +271,29 @@ PreparedScan ScanMatcher::prepare(const RangeScan& scan) const {
 
 ScanMatch ScanMatcher::match(const PreparedScan& previous, const PreparedScan& current,
                              const PoseIncrement& odometry) const {
+  return match(previous, current, odometry, odometry.covariance);
+}
+
+ScanMatch ScanMatcher::match(const PreparedScan& previous, const PreparedScan& current, const PoseIncrement& odometry,
+                             const Eigen::Matrix3d& plausibility_covariance) const {
+  ScanMatch first = solve(previous, current, odometry, plausibility_covariance);
+  // A prior tighter than the odometry's model is right about the odometry's usual error, not
+  // about its rare large ones (a wheel slipping on a threshold, a bump): where the match
+  // ends far outside it, this is one of those, and the match is made again from the model.
+  const bool tighter = !odometry.covariance.isApprox(plausibility_covariance);
+  const bool conflict = first.status == ScanMatchStatus::kMatched || first.status == ScanMatchStatus::kFarFromOdometry;
+  if (!tighter || !conflict || first.prior_mahalanobis2 <= options_.prior_conflict_mahalanobis2) return first;
+  ScanMatch second = solve(previous, current, PoseIncrement{odometry.delta, plausibility_covariance},
+                           plausibility_covariance);
+  second.from_model_prior = true;
+  return second;
+}
+
+ScanMatch ScanMatcher::solve(const PreparedScan& previous, const PreparedScan& current, const PoseIncrement& odometry,
+                             const Eigen::Matrix3d& plausibility_covariance) const {
   ScanMatch result;
   result.increment = odometry;
+  result.prior_covariance = odometry.covariance;
   if (current.points_m.size() < kMinPoints || previous.withNormals() < kMinPoints) return result;
 
   const Eigen::Vector3d prior = odometry.delta.vector();
@@ -378,7 +402,12 @@ ScanMatch ScanMatcher::match(const PreparedScan& previous, const PreparedScan& c
     return result;
   }
   const Eigen::Vector3d difference = priorDifference(xi);
-  result.odometry_mahalanobis2 = difference.dot(prior_information * difference);
+  const Eigen::LDLT<Eigen::Matrix3d> plausibility(plausibility_covariance);
+  if (plausibility.info() != Eigen::Success || !(plausibility.vectorD().array() > 0.0).all()) {
+    throw std::invalid_argument("scan matcher: the odometry's plausibility covariance is not positive definite");
+  }
+  result.odometry_mahalanobis2 = difference.dot(plausibility.solve(difference));
+  result.prior_mahalanobis2 = difference.dot(prior_information * difference);
   if (result.odometry_mahalanobis2 > options_.max_odometry_mahalanobis2) {
     result.status = ScanMatchStatus::kFarFromOdometry;
     return result;

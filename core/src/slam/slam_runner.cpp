@@ -39,6 +39,7 @@ SlamRunner::SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose,
       rangefinder_features_(options.rangefinder_features),
       dense_features_(options.dense_features),
       scan_matcher_(options.scan_matcher),
+      odometry_calibration_(options.scan_matcher.calibration),
       compass_gate_(options.compass_window_s, options.compass_gate_probability, options.compass_shared_sigma_rad,
                     options.compass_shared_time_s) {
   options_.check();
@@ -348,13 +349,19 @@ void SlamRunner::matchDenseScan(const RangeScan& scan) {
     ScanMatch match;
     {
       const Stopwatch watch(scan_matching_seconds_);
-      match = scan_matcher_.match(*previous_dense_scan_, prepared, prior);
-      if (held_odometry_ && options_.scan_matcher.calibrate_odometry) odometry_calibration_.add(raw, prior, match);
+      // Plausibility is judged against the odometry's own model, not the calibrated prior.
+      match = held_odometry_ ? scan_matcher_.match(*previous_dense_scan_, prepared, prior,
+                                                   options_.scan_matcher.calibrate_odometry
+                                                       ? odometry_calibration_.plausibility(raw)
+                                                       : raw.covariance)
+                             : scan_matcher_.match(*previous_dense_scan_, prepared, prior);
+      if (held_odometry_ && options_.scan_matcher.calibrate_odometry) odometry_calibration_.add(raw, match);
     }
-    // A refused match leaves the odometry as it was; with none, the robot stays put.
+    // A refused match leaves the odometry as it was, with its model's covariance (not the
+    // calibrated prior's, which a refusal puts in doubt); with none, the robot stays put.
     if (match.matched() || held_odometry_) {
       const Stopwatch watch(filter_seconds_);
-      filter_->predict(match.increment);
+      filter_->predict(match.matched() ? match.increment : raw);
       ++counts_.predictions;
     }
     ++(match.matched() ? counts_.scans_matched : counts_.scan_matches_refused);

@@ -45,7 +45,8 @@ struct Simulated {
       match.increment.delta =
           Pose2::fromVector(posterior * (prior_information * raw.delta.vector() + data_information * scans));
       match.increment.covariance = posterior;
-      calibration.add(raw, prior, match);
+      match.prior_covariance = prior.covariance;
+      calibration.add(raw, match);
     }
   }
 };
@@ -94,7 +95,7 @@ TEST(OdometryCalibration, RefusedMatchesAddNothing) {
   ScanMatch refused;
   refused.status = ScanMatchStatus::kFarFromOdometry;
   refused.data_information = Eigen::Matrix3d::Identity() * 1e6;
-  for (int k = 0; k < 100; ++k) calibration.add(odometry, odometry, refused);
+  for (int k = 0; k < 100; ++k) calibration.add(odometry, refused);
   EXPECT_EQ(calibration.headingSamples(), 0);
   EXPECT_EQ(calibration.headingScale(), 1.0);
 }

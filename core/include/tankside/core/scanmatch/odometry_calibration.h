@@ -9,7 +9,8 @@
 // with covariance H^-1. Over the last `window` matches, the scale k^2 of the odometry's
 // covariance that makes the disagreements x_d - x_odom most likely, each distributed as
 // N(0, k^2 C_odom + H^-1) (each squared distance capped at its 0.999 quantile, so that a bad
-// match does not decide it), is found separately for the heading and for the translation. Because x_d does
+// match does not decide it), is found separately for the heading and (when asked for) for the
+// translation. Because x_d does
 // not depend on the prior, a tighter prior does not make the disagreements smaller and the
 // scale does not run away; a match with directions left to the odometry (pinned to it, not
 // fused) is not counted for the same reason. Until min_samples matches are in, the scale is 1
@@ -26,12 +27,22 @@ namespace tankside::core {
 struct ScanMatch;
 
 struct OdometryCalibrationOptions {
-  int window = 60;
+  // The last `window` matches decide. 200: long enough that a few dozen matches of one kind (a
+  // run of turns in rooms where the odometry slips, a straight run where it does not) do not
+  // swing the scale by a factor of two (with 60 it moved between 0.5 and 1.1 on CARMEN Intel).
+  int window = 200;
   int min_samples = 15;
   // The scale's range (of k, not k^2): an odometry at most this much better or worse than
   // its model.
   double min_scale = 0.05;
   double max_scale = 10.0;
+  // The translation's scale measured too (off: the model's translation covariance is kept).
+  // Off by default: a wheel odometry's translation error is mostly systematic (a wheel
+  // diameter, the laser's mounting angle: on CARMEN Intel about 2.7 cm forward and 2.2 cm to
+  // the right per increment, the same way every time), which a covariance cannot describe; a
+  // prior tightened to its size pulls every match part of the way toward the same error, and
+  // the trajectory drifts with it (Intel EKF ATE 0.51 -> 1.0 m, ACES 3.1 -> 5.2 m, measured).
+  bool translation = false;
 
   // Throws std::invalid_argument naming the first bad value.
   void check() const;
@@ -44,10 +55,14 @@ class OdometryCalibration {
 
   // `odometry` with its covariance scaled by the measured factors (heading, translation).
   PoseIncrement calibrated(const PoseIncrement& odometry) const;
+  // The covariance against which a match's motion is judged plausible: the model's, widened
+  // where the measured odometry is worse than its model (never narrowed).
+  Eigen::Matrix3d plausibility(const PoseIncrement& odometry) const;
   // One accepted match, with the raw odometry (the model's covariance) between the same two
-  // scans and the prior the match was given. A match without usable data information (singular
+  // scans; the prior the match was made with is the raw odometry's mean with
+  // match.prior_covariance. A match without usable data information (singular
   // in heading or in translation) adds nothing for that part.
-  void add(const PoseIncrement& raw_odometry, const PoseIncrement& prior, const ScanMatch& match);
+  void add(const PoseIncrement& raw_odometry, const ScanMatch& match);
 
   double headingScale() const { return heading_scale_; }
   double translationScale() const { return translation_scale_; }

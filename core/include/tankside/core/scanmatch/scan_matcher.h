@@ -23,6 +23,7 @@
 
 #include "tankside/core/model/pose_increment.h"
 #include "tankside/core/model/range_scan.h"
+#include "tankside/core/scanmatch/odometry_calibration.h"
 
 namespace tankside::core {
 
@@ -73,11 +74,18 @@ struct ScanMatcherOptions {
   // real information to an odometry that is 3 % long.) 0 turns it off.
   double degenerate_information_ratio = 0.1;
   // The odometry's covariance scaled by what the recent matches measured of it
-  // (odometry_calibration.h) before it is a match's prior; off (the default): the model's as
-  // it is. Off because, measured on the CARMEN logs with its first (Student-t) fit, the tighter
-  // prior and gate it gave refused good matches on Intel and ACES (EKF ATE 0.51 -> 9.5 m,
-  // 3.15 -> 8.2 m) and did not remove the corridor's heading bias, which is in the scans.
-  bool calibrate_odometry = false;
+  // (odometry_calibration.h, `calibration`) before it is a match's prior; off: the model's as
+  // it is. The plausibility gate stays with the model's covariance (widened where the
+  // odometry measured worse, never narrowed), and a refused match hands back the model's.
+  // On by default: an odometry several times better in heading than its model (CARMEN
+  // Infinite Corridor) is trusted, one as bad as its model (CARMEN Intel) is not.
+  bool calibrate_odometry = true;
+  OdometryCalibrationOptions calibration;
+  // A match given a prior tighter than the odometry's model (the calibrated one) that ends
+  // beyond this squared Mahalanobis distance of it is made again with the model's covariance
+  // as the prior (11.3: the 0.99 chi-square quantile, 3 degrees of freedom): the measured
+  // odometry is trusted for its usual error, not for its rare large ones.
+  double prior_conflict_mahalanobis2 = 11.3;
 
   // Throws std::invalid_argument naming the first bad value.
   void check() const;
@@ -121,7 +129,12 @@ struct ScanMatch {
   int paired_points = 0;
   int iterations = 0;
   double rms_residual_m = 0.0;  // of the paired points along their normals
-  double odometry_mahalanobis2 = 0.0;
+  double odometry_mahalanobis2 = 0.0;  // against the plausibility covariance (the prior's by default)
+  double prior_mahalanobis2 = 0.0;     // against the prior's covariance
+  // The prior the match was made with (its covariance), and whether it is the odometry's model
+  // after the tighter prior conflicted with the scans (prior_conflict_mahalanobis2).
+  Eigen::Matrix3d prior_covariance = Eigen::Matrix3d::Zero();
+  bool from_model_prior = false;
   // The smallest eigenvalue of the data's information whitened by the odometry's (how much
   // the scans tell in their weakest direction, against the odometry), and how many
   // directions fell below degenerate_information_ratio and were left to the odometry.
@@ -142,9 +155,17 @@ class ScanMatcher {
   // positive definite).
   ScanMatch match(const PreparedScan& previous, const PreparedScan& current,
                   const PoseIncrement& odometry) const;
+  // The same, with the plausibility gate (max_odometry_mahalanobis2) judged against
+  // `plausibility_covariance` instead of the prior's: a prior tightened by what the recent
+  // matches measured of the odometry (odometry_calibration.h) must not make a motion that the
+  // odometry's own model allows look implausible. Positive definite, or std::invalid_argument.
+  ScanMatch match(const PreparedScan& previous, const PreparedScan& current, const PoseIncrement& odometry,
+                  const Eigen::Matrix3d& plausibility_covariance) const;
   const ScanMatcherOptions& options() const { return options_; }
 
  private:
+  ScanMatch solve(const PreparedScan& previous, const PreparedScan& current, const PoseIncrement& odometry,
+                  const Eigen::Matrix3d& plausibility_covariance) const;
   ScanMatcherOptions options_;
 };
 
