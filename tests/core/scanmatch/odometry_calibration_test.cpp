@@ -17,7 +17,14 @@ namespace {
 // scans that tell the motion with covariance data_covariance: every step gives the raw
 // odometry, the prior the calibration hands out, and the match as the information-weighted
 // mean of the prior and the scans' own estimate.
+OdometryCalibrationOptions withTranslation() {
+  OdometryCalibrationOptions options;
+  options.translation = true;
+  return options;
+}
+
 struct Simulated {
+  explicit Simulated(OdometryCalibrationOptions options = withTranslation()) : calibration(options) {}
   OdometryCalibration calibration;
   int outlier_every = 0;  // every n-th match's scans are 20 sigma off (a wrong pairing)
 
@@ -64,7 +71,7 @@ TEST(OdometryCalibration, MeasuresAnOdometryBetterThanItsModel) {
   s.run(0.2, 200, 7);
   EXPECT_NEAR(s.calibration.headingScale(), 0.2, 0.06);
   EXPECT_NEAR(s.calibration.translationScale(), 0.2, 0.06);
-  EXPECT_EQ(s.calibration.headingSamples(), 60);
+  EXPECT_EQ(s.calibration.headingSamples(), 200);
 }
 
 TEST(OdometryCalibration, KeepsAnOdometryAsGoodAsItsModel) {
@@ -87,6 +94,31 @@ TEST(OdometryCalibration, AWrongMatchInTenDoesNotDecideTheScale) {
   s.run(0.2, 200, 10);
   EXPECT_NEAR(s.calibration.headingScale(), 0.2, 0.1);
   EXPECT_NEAR(s.calibration.translationScale(), 0.2, 0.1);
+}
+
+TEST(OdometryCalibration, TheTranslationIsLeftToTheModelUnlessAsked) {
+  Simulated s{OdometryCalibrationOptions{}};
+  s.run(0.2, 300, 11);
+  EXPECT_NEAR(s.calibration.headingScale(), 0.2, 0.06);
+  EXPECT_EQ(s.calibration.translationScale(), 1.0);
+  const PoseIncrement odometry{Pose2(1.0, 0.0, 0.1), Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal()};
+  const Eigen::Matrix3d prior = s.calibration.calibrated(odometry).covariance;
+  EXPECT_NEAR(prior(0, 0), 0.01, 1e-12);
+  EXPECT_NEAR(prior(2, 2), 0.0025 * s.calibration.headingScale() * s.calibration.headingScale(), 1e-12);
+}
+
+TEST(OdometryCalibration, PlausibilityIsNeverNarrowerThanTheModel) {
+  const PoseIncrement odometry{Pose2(1.0, 0.0, 0.1), Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal()};
+  Simulated better;
+  better.run(0.2, 200, 12);
+  ASSERT_LT(better.calibration.headingScale(), 0.5);
+  EXPECT_TRUE(better.calibration.plausibility(odometry).isApprox(odometry.covariance));
+  Simulated worse;
+  worse.run(3.0, 200, 13);
+  ASSERT_GT(worse.calibration.headingScale(), 2.0);
+  const Eigen::Matrix3d wide = worse.calibration.plausibility(odometry);
+  EXPECT_NEAR(wide(2, 2), 0.0025 * worse.calibration.headingScale() * worse.calibration.headingScale(), 1e-12);
+  EXPECT_GT(wide(0, 0), 0.01 * 4.0);
 }
 
 TEST(OdometryCalibration, RefusedMatchesAddNothing) {

@@ -134,6 +134,74 @@ TEST(ScanMatcher, RefusesAMatchFarOutsideTheOdometry) {
   EXPECT_TRUE(refused.increment.delta.isApprox(prior.delta));
 }
 
+TEST(ScanMatcher, PlausibilityIsJudgedAgainstTheModelNotATighterPrior) {
+  std::mt19937_64 rng(19);
+  const Pose2 before(2.0, 1.5, 0.3);
+  const Pose2 truth(0.3, 0.0, 0.02);
+  const ScanMatcher matcher{ScanMatcherOptions{}};
+  const PreparedScan previous = matcher.prepare(castScan(office(), before, denseLayout(), 0.01, 0.0, rng));
+  const PreparedScan current = matcher.prepare(castScan(office(), before * truth, denseLayout(), 0.01, 0.0, rng));
+  // The odometry 12 cm long and 2 degrees off: well inside its model (15 cm, 7 degrees), far
+  // outside a prior calibrated to 2 cm and 0.3 degrees (a wheel that slipped once).
+  const Pose2 reported(0.42, 0.0, 0.02 + degreesToRadians(2.0));
+  const PoseIncrement model = odometryPrior(reported, 0.15, 0.12);
+  const PoseIncrement calibrated = odometryPrior(reported, 0.02, degreesToRadians(0.3));
+  // Given the tight prior alone (the former behaviour), the match is pulled most of the way
+  // to the slipped odometry: 6 cm and a degree off, and far outside that prior.
+  const ScanMatch alone = matcher.match(previous, current, calibrated);
+  ASSERT_TRUE(alone.matched()) << scanMatchStatusName(alone.status);
+  EXPECT_GT(alone.prior_mahalanobis2, ScanMatcherOptions{}.prior_conflict_mahalanobis2);
+  EXPECT_GT(errorOf(alone, truth).head<2>().norm(), 0.04);
+  EXPECT_GT(std::abs(errorOf(alone, truth).z()), degreesToRadians(0.8));
+  // ... judged against the model it is made again from the model and kept, and it is right.
+  const ScanMatch judged = matcher.match(previous, current, calibrated, model.covariance);
+  ASSERT_TRUE(judged.matched()) << scanMatchStatusName(judged.status);
+  EXPECT_TRUE(judged.from_model_prior);
+  EXPECT_TRUE(judged.prior_covariance.isApprox(model.covariance));
+  EXPECT_LT(judged.odometry_mahalanobis2, 21.1);
+  const Eigen::Vector3d e = errorOf(judged, truth);
+  EXPECT_LT(e.head<2>().norm(), 0.02);
+  EXPECT_LT(std::abs(e.z()), degreesToRadians(0.3));
+  // A prior that agrees with the scans is used as it is, without a second match.
+  const PoseIncrement agreeing = odometryPrior(Pose2(0.305, 0.0, 0.02), 0.02, degreesToRadians(0.3));
+  const ScanMatch kept = matcher.match(previous, current, agreeing, model.covariance);
+  ASSERT_TRUE(kept.matched());
+  EXPECT_FALSE(kept.from_model_prior);
+  EXPECT_TRUE(kept.prior_covariance.isApprox(agreeing.covariance));
+  // A bad plausibility covariance is refused by name.
+  EXPECT_THROW(matcher.match(previous, current, calibrated, Eigen::Matrix3d::Zero()), std::invalid_argument);
+}
+
+TEST(ScanMatcher, ARoundRoomLeavesTheHeadingToTheOdometry) {
+  // Walls on a circle around the robot: the scans say where it is, not which way it faces.
+  std::vector<Wall> round;
+  const int facets = 3600;
+  for (int k = 0; k < facets; ++k) {
+    const double a = 2.0 * kPi * k / facets;
+    const double b = 2.0 * kPi * (k + 1) / facets;
+    round.push_back({{3.0 * std::cos(a), 3.0 * std::sin(a)}, {3.0 * std::cos(b), 3.0 * std::sin(b)}});
+  }
+  const ScanMatcher matcher{ScanMatcherOptions{}};
+  std::mt19937_64 rng(20);
+  const Pose2 before(0.0, 0.0, 0.0);
+  const Pose2 truth(0.1, 0.05, 0.04);
+  const PreparedScan previous = matcher.prepare(castScan(round, before, denseLayout(), 0.005, 0.0, rng));
+  const PreparedScan current = matcher.prepare(castScan(round, before * truth, denseLayout(), 0.005, 0.0, rng));
+  // Heading 0.7 degrees off, and saying 1 degree.
+  const Pose2 reported(0.12, 0.04, 0.04 + degreesToRadians(0.7));
+  const PoseIncrement prior = odometryPrior(reported, 0.05, degreesToRadians(1.0));
+  const ScanMatch match = matcher.match(previous, current, prior);
+  ASSERT_TRUE(match.matched()) << scanMatchStatusName(match.status);
+  EXPECT_GE(match.degenerate_directions, 1);
+  // The heading is the odometry's, with the odometry's variance ...
+  EXPECT_NEAR(match.increment.delta.theta(), reported.theta(), degreesToRadians(0.02));
+  EXPECT_NEAR(std::sqrt(match.increment.covariance(2, 2)), degreesToRadians(1.0), degreesToRadians(0.05));
+  // ... and the position the walls'.
+  EXPECT_NEAR(match.increment.delta.x(), truth.x(), 0.01);
+  EXPECT_NEAR(match.increment.delta.y(), truth.y(), 0.01);
+  EXPECT_LT(std::sqrt(match.increment.covariance(0, 0)), 0.02);
+}
+
 TEST(ScanMatcher, EmptyAndTinyScansAreOutcomesNotErrors) {
   const ScanMatcher matcher{ScanMatcherOptions{}};
   RangeScan empty;

@@ -77,9 +77,13 @@ struct ScanMatcherOptions {
   // (odometry_calibration.h, `calibration`) before it is a match's prior; off: the model's as
   // it is. The plausibility gate stays with the model's covariance (widened where the
   // odometry measured worse, never narrowed), and a refused match hands back the model's.
-  // On by default: an odometry several times better in heading than its model (CARMEN
-  // Infinite Corridor) is trusted, one as bad as its model (CARMEN Intel) is not.
-  bool calibrate_odometry = true;
+  // Off by default. On, an odometry several times better in heading than its model is
+  // trusted (CARMEN Infinite Corridor EKF ATE 28.5 -> 2.2 m, ACES 3.15 -> 1.97 m, Intel 0.51 ->
+  // 0.55 m), but an odometry whose turns are a few percent short every time looks good over a
+  // few dozen matches, and the tightened prior then pulls every match toward its error (the
+  // simulated room of SlamRunner.MatchedDenseScansReplaceOdometryThatDrifts: matched dead
+  // reckoning 0.12 -> 0.48 m).
+  bool calibrate_odometry = false;
   OdometryCalibrationOptions calibration;
   // A match given a prior tighter than the odometry's model (the calibrated one) that ends
   // beyond this squared Mahalanobis distance of it is made again with the model's covariance
