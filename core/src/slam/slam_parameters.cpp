@@ -1,5 +1,6 @@
 #include "tankside/core/slam/slam_parameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -21,6 +22,7 @@ void SlamRunOptions::check() const {
                                     std::pair{"slam.bearing_sigma_rad", bearing_sigma_rad},
                                     std::pair{"slam.scan_update_interval_s", scan_update_interval_s},
                                     std::pair{"slam.corner_position_sigma_m", corner_position_sigma_m},
+                                    std::pair{"slam.rangefinder_range_error_per_m", rangefinder_range_error_per_m},
                                     std::pair{"slam.initial_position_sigma_m", initial_position_sigma_m},
                                     std::pair{"slam.initial_heading_sigma_rad", initial_heading_sigma_rad},
                                     std::pair{"motion.velocity_delay_s", velocity_delay_s},
@@ -35,6 +37,17 @@ void SlamRunOptions::check() const {
   rangefinder_features.check();
   dense_features.check();
   scan_matcher.check();
+}
+
+Eigen::Matrix2d cornerObservationCovariance(const Eigen::Matrix2d& corner_covariance_range_bearing, double range_m,
+                                            double corner_sigma_m, double range_error_per_m) {
+  Eigen::Matrix2d covariance = corner_covariance_range_bearing;
+  // Isotropic position noise seen in range and bearing: sigma along, sigma / r across.
+  covariance(0, 0) += corner_sigma_m * corner_sigma_m;
+  covariance(1, 1) += corner_sigma_m * corner_sigma_m / std::max(range_m * range_m, 1e-6);
+  const double scale_sigma_m = range_error_per_m * range_m * range_m;
+  covariance(0, 0) += scale_sigma_m * scale_sigma_m;
+  return covariance;
 }
 
 void defineAssociationParameters(ParameterRegistry& r, const std::string& prefix) {
@@ -106,6 +119,10 @@ void defineSlamParameters(ParameterRegistry& r) {
   r.define(ParameterSpec::real("slam.corner_position_sigma_m", d.corner_position_sigma_m, "m", 0.0, 5.0,
                                "position noise added to a scan corner for how far a real corner is "
                                "from an ideal point"));
+  r.define(ParameterSpec::real("slam.rangefinder_range_error_per_m", d.rangefinder_range_error_per_m, "1/m", 0.0, 1.0,
+                               "a laser-line rangefinder's relative range error per metre of range (the laser "
+                               "planes' relative pitch over their baseline): its corners' range sigma grows by "
+                               "this times range^2; not for dense scans"));
   r.define(ParameterSpec::flag("slam.scan_matching", d.scan_matching,
                                "dense scans (60 readings or more) are matched to the previous one and the "
                                "match, with the odometry as its prior, is the motion between them; the "
@@ -184,6 +201,7 @@ SlamRunOptions slamRunOptionsFrom(const ParameterRegistry& r) {
   o.range_sigma_per_m = r.real("slam.range_sigma_per_m");
   o.bearing_sigma_rad = r.real("slam.bearing_sigma_rad");
   o.corner_position_sigma_m = r.real("slam.corner_position_sigma_m");
+  o.rangefinder_range_error_per_m = r.real("slam.rangefinder_range_error_per_m");
   o.scan_update_interval_s = r.real("slam.scan_update_interval_s");
   o.initial_position_sigma_m = r.real("slam.initial_position_sigma_m");
   o.initial_heading_sigma_rad = r.real("slam.initial_heading_sigma_rad");

@@ -371,16 +371,15 @@ void SlamRunner::correctWithCorners(const RangeScanEvent& scan, double t_s, Feat
   std::vector<Observation> observations;
   std::vector<std::size_t> observed_corners;  // per observation, its corner in last_corners_
   const double sigma = options_.corner_position_sigma_m;
+  const double range_error_per_m =
+      profile == FeatureProfile::kRangefinder ? options_.rangefinder_range_error_per_m : 0.0;
   last_lines_ = features.lineFeatures();
   last_corners_ = features.cornerFeatures();
   for (std::size_t c = 0; c < last_corners_.size(); ++c) {
     const CornerFeature& corner = last_corners_[c];
     Observation o;
     o.range_bearing = {corner.range_m, corner.bearing_rad};
-    // Isotropic position noise seen in range and bearing: sigma along, sigma / r across.
-    o.covariance = corner.covariance_range_bearing;
-    o.covariance(0, 0) += sigma * sigma;
-    o.covariance(1, 1) += sigma * sigma / std::max(corner.range_m * corner.range_m, 1e-6);
+    o.covariance = cornerObservationCovariance(corner.covariance_range_bearing, corner.range_m, sigma, range_error_per_m);
     if (!o.covariance.allFinite() || o.covariance.determinant() <= 0.0) continue;
     observations.push_back(o);
     observed_corners.push_back(c);

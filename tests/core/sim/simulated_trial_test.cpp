@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -134,6 +136,53 @@ TEST(SimulatedTrial, PaperRoomLoopReturnsNearItsStart) {
   EXPECT_GT(trial.distanceTravelledM(), 7.0);
   EXPECT_GE(room.duration_s, 120.0);
   EXPECT_LE(room.duration_s, 180.0);
+}
+
+// The loop closure of the seed paper's trial: back at its start, the vehicle faces the corner
+// it saw first, within the forward camera's view (25 degrees either side of its axis, less
+// than its half field of view) and the rangefinder's reach, after a lap without it.
+TEST(SimulatedTrial, PaperRoomLoopSeesItsFirstCornerAgain) {
+  SimOptions options = quickOptions();
+  options.forward_enabled = false;  // the route only: no need to render
+  options.downward_enabled = false;
+  SimulatedTrial trial(test::bundledScenario("paper-room"), options);
+  std::vector<Eigen::Vector2d> corners;
+  std::vector<std::pair<double, Pose2>> poses;
+  while (auto e = trial.next()) {
+    if (const auto* corner = std::get_if<GroundTruthLandmark>(&e->event)) corners.push_back(corner->position_m);
+    if (const auto* truth = std::get_if<GroundTruthPose>(&e->event)) {
+      poses.emplace_back(truth->header.capture.seconds(), truth->world_from_body);
+    }
+  }
+  const auto inView = [&](const Pose2& pose, const Eigen::Vector2d& corner) {
+    const Eigen::Vector2d camera = pose.transformFrom(Eigen::Vector2d(options.forward.offset_x_m, 0.0));
+    const Eigen::Vector2d d = corner - camera;
+    const double bearing = wrapAngle(std::atan2(d.y(), d.x()) - pose.theta());
+    return std::abs(bearing) < degreesToRadians(25.0) && d.norm() > 0.5 && d.norm() < 4.0;
+  };
+  ASSERT_EQ(corners.size(), 4u);
+  ASSERT_FALSE(poses.empty());
+  std::vector<std::size_t> first;
+  for (std::size_t c = 0; c < corners.size(); ++c) {
+    if (inView(poses.front().second, corners[c])) first.push_back(c);
+  }
+  ASSERT_EQ(first.size(), 1u) << "one corner in view at the start";
+  const Eigen::Vector2d corner = corners[first.front()];
+  double out_of_view_s = 0.0;  // the longest stretch without it
+  double again_s = 0.0;        // in view after that stretch
+  double since = poses.front().first;
+  double previous_t = poses.front().first;
+  bool was_in_view = true;
+  for (const auto& [t, pose] : poses) {
+    const bool now = inView(pose, corner);
+    if (!now && was_in_view) since = t;
+    if (now && !was_in_view) out_of_view_s = std::max(out_of_view_s, t - since);
+    if (now && out_of_view_s > 60.0) again_s += t - previous_t;
+    was_in_view = now;
+    previous_t = t;
+  }
+  EXPECT_GT(out_of_view_s, 60.0) << "the lap takes it out of view";
+  EXPECT_GT(again_s, 10.0) << "seen again for seconds at the end of the lap";
 }
 
 TEST(SimulatedTrial, EveryBundledRouteIsDrivable) {

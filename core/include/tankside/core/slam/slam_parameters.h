@@ -43,6 +43,14 @@ struct SlamRunOptions {
   // A scan corner's covariance says how well its two lines meet, not how well a real corner
   // (rounded, chipped, partly hidden) is a point: this much position noise is added to it.
   double corner_position_sigma_m = 0.05;
+  // A laser-line rangefinder's corners also carry its mounting error: a relative pitch of the
+  // two laser planes against their calibration makes every depth wrong by the same fraction
+  // per metre of depth (depth = baseline * fy / separation; the planes' separation at depth z
+  // is baseline + pitch * z, so the depth is off by pitch * z / baseline relative). Aligned
+  // by eye, the planes are parallel to about 1e-3 rad; with a 0.1 m baseline that is 1 % per
+  // metre: 4 cm at 2 m, 9 cm at 3 m. The corner's range sigma grows by this times range^2.
+  // Dense scans (a lidar) do not have it.
+  double rangefinder_range_error_per_m = 0.01;
   // Scans closer together than this in time give their corners to the filter only once: a
   // 30 Hz rangefinder sees the same corners from nearly the same place, with nearly the same
   // error, and counting each frame as new evidence makes the filter overconfident.
@@ -75,6 +83,12 @@ struct SlamRunOptions {
 
   void check() const;
 };
+
+// The covariance of a scan corner as an observation: the corner's own (how well its lines
+// meet) with `corner_sigma_m` of isotropic position noise and, for a rangefinder's corner,
+// the range error `range_error_per_m` * range^2 (see SlamRunOptions).
+Eigen::Matrix2d cornerObservationCovariance(const Eigen::Matrix2d& corner_covariance_range_bearing, double range_m,
+                                            double corner_sigma_m, double range_error_per_m);
 
 void defineSlamParameters(ParameterRegistry& registry);
 // The `slam.*`, `motion.*`, `ekf.*`, `fastslam.*` and `scanmatch.*` specs alone, defined once:
