@@ -33,6 +33,7 @@ add_library(tankside_core
   src/slam/fast_slam_parameters.cpp
   src/slam/landmark_lifecycle.cpp
   src/slam/motion_model.cpp
+  src/slam/odometry_gap.cpp
   src/slam/particle_association.cpp
   src/slam/particle_landmark.cpp
   src/slam/particle_landmark_index.cpp

@@ -151,6 +151,7 @@ SlamRunner::SlamRunner(const SlamRunner& other)
       last_delta_t_s_(other.last_delta_t_s_),
       last_vo_t_s_(other.last_vo_t_s_),
       last_vo_had_rotation_(other.last_vo_had_rotation_),
+      vo_gap_(other.vo_gap_),
       last_scan_update_t_s_(other.last_scan_update_t_s_),
       heading_rad_(other.heading_rad_) {}
 
@@ -257,17 +258,24 @@ void SlamRunner::process(const SensorEvent& event) {
     const double dt = last_vo_t_s_ ? t - *last_vo_t_s_ : 0.0;
     last_vo_t_s_ = t;
     last_vo_had_rotation_ = vo->rotation_rad.has_value();
+    // A late increment may be missing the motion of refused frames (odometry_gap.h).
+    const Eigen::Matrix3d gap = vo_gap_.add(dt, vo->delta_m, vo->rotation_rad.value_or(0.0));
     {
       const Stopwatch watch(filter_seconds_);
       if (compassIsControl() && heading_rad_) {
         const PoseIncrement inc = incrementFromTranslation(vo->delta_m, vo->covariance_m2, dt, options_.odometry);
-        filter_->predictWithAbsoluteHeading(vo->delta_m, inc.covariance.topLeftCorner<2, 2>(), *heading_rad_,
-                                            options_.compass_sigma_rad);
+        filter_->predictWithAbsoluteHeading(vo->delta_m,
+                                            inc.covariance.topLeftCorner<2, 2>() + gap.topLeftCorner<2, 2>(),
+                                            *heading_rad_, options_.compass_sigma_rad);
       } else if (vo->rotation_rad && options_.compass_use != CompassUse::kControl) {
-        filter_->predict(incrementFromVisualOdometry(vo->delta_m, vo->covariance_m2, *vo->rotation_rad,
-                                                     vo->rotation_variance_rad2, dt, options_.odometry));
+        PoseIncrement inc = incrementFromVisualOdometry(vo->delta_m, vo->covariance_m2, *vo->rotation_rad,
+                                                        vo->rotation_variance_rad2, dt, options_.odometry);
+        inc.covariance += gap;
+        filter_->predict(inc);
       } else {
-        filter_->predict(incrementFromTranslation(vo->delta_m, vo->covariance_m2, dt, options_.odometry));
+        PoseIncrement inc = incrementFromTranslation(vo->delta_m, vo->covariance_m2, dt, options_.odometry);
+        inc.covariance += gap;
+        filter_->predict(inc);
       }
     }
     ++counts_.predictions;

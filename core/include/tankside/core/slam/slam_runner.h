@@ -17,6 +17,7 @@
 #include "tankside/core/scanmatch/odometry_calibration.h"
 #include "tankside/core/scanmatch/scan_matcher.h"
 #include "tankside/core/slam/compass_gate.h"
+#include "tankside/core/slam/odometry_gap.h"
 #include "tankside/core/slam/slam_filter.h"
 #include "tankside/core/slam/slam_parameters.h"
 
@@ -143,6 +144,7 @@ class SlamRunner {
   std::optional<double> last_delta_t_s_;
   std::optional<double> last_vo_t_s_;
   bool last_vo_had_rotation_ = false;
+  OdometryGap vo_gap_;  // motion the visual odometry may have missed between late increments
   std::optional<double> last_scan_update_t_s_;
   std::optional<double> heading_rad_;
 };
