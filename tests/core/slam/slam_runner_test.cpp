@@ -13,6 +13,7 @@
 #include "tankside/core/eval/trajectory_metrics.h"
 #include "tankside/core/pipeline/core_parameters.h"
 #include "tankside/core/slam/fast_slam.h"
+#include "tankside/core/slam/odometry_gap.h"
 #include "tankside/core/slam/range_bearing_model.h"
 
 namespace tankside::core {
@@ -366,6 +367,113 @@ TEST(SlamRunner, AutoMakesTheCompassTheControlOnlyForVisualOdometryWithoutATurn)
   with_turns.process(visualOdometry(0.03, {0.001, 0.0}, 0.0));
   EXPECT_NEAR(with_turns.filter().pose().theta(), 0.5, 1e-12) << "0.4 rad off: refused";
   EXPECT_EQ(with_turns.counts().headings_refused, 1u);
+}
+
+// Visual odometry that drops its reference in a turn loses the turn of the refused frames: 30
+// increments of 1 degree at 30 Hz, a quarter of a second with none (8 frames, 8 degrees turned
+// and in no increment), 30 more. The late increment carries the turn the vehicle would have
+// made at its recent rate, so the heading's uncertainty covers what was lost.
+TEST(SlamRunner, AVisualOdometryGapInATurnWidensTheHeadingByTheTurnItMayHaveMissed) {
+  const double step = degreesToRadians(1.0);
+  const double frame_s = 1.0 / 30.0;
+  for (const char* filter : {"ekf", "fastslam", "deadreckon"}) {
+    SlamRunOptions options = defaults();
+    options.filter = filter;
+    const Pose2 start(1.0, 1.0, 0.0);
+    SlamRunner runner(options, start, false);
+    double t = 0.0;
+    double true_heading = 0.0;
+    const auto turn = [&](int frames) {
+      for (int k = 0; k < frames; ++k) {
+        t += frame_s;
+        true_heading += step;
+        runner.process(visualOdometry(t, {0.0, 0.0}, step));
+      }
+    };
+    turn(30);
+    const double sigma_before = std::sqrt(runner.filter().poseCovariance()(2, 2));
+    t += 8 * frame_s;  // refused frames: the vehicle turns, no increment says so
+    true_heading += 8 * step;
+    turn(30);
+    const double error = std::abs(wrapAngle(runner.filter().pose().theta() - (start.theta() + true_heading)));
+    const double sigma = std::sqrt(runner.filter().poseCovariance()(2, 2));
+    // The particles' mean moves by their draws of the added turn: a few hundredths of a radian.
+    const double tolerance = std::string(filter) == "fastslam" ? 0.05 : 0.01;
+    EXPECT_NEAR(error, 8 * step, tolerance) << filter << ": the lost turn is not guessed back";
+    EXPECT_LT(sigma_before, 0.02) << filter;
+    EXPECT_LT(error, 2.0 * sigma) << filter << ": heading sigma " << sigma << " rad covers the lost turn";
+    EXPECT_LT(sigma, 0.25) << filter << ": about the turn of the gap, 0.14 rad, not more";
+  }
+}
+
+// The same stream without the gap: increments at the usual interval add nothing.
+TEST(SlamRunner, VisualOdometryAtItsUsualIntervalAddsNoGapUncertainty) {
+  OdometryGap gap;
+  for (int k = 0; k < 20; ++k) {
+    EXPECT_TRUE(gap.add(1.0 / 30.0, Eigen::Vector2d(0.002, 0.0), 0.01).isZero()) << k;
+  }
+  EXPECT_NEAR(gap.interval(), 1.0 / 30.0, 1e-12);
+  EXPECT_NEAR(gap.speedMps(), 0.06, 1e-9);
+  EXPECT_NEAR(gap.yawRateRadps(), 0.3, 1e-9);
+  // A dropped frame's increment (twice the interval): the motion of one interval, one sigma.
+  const Eigen::Matrix3d late = gap.add(2.0 / 30.0, Eigen::Vector2d(0.004, 0.0), 0.02);
+  EXPECT_NEAR(std::sqrt(late(0, 0)), 0.002, 1e-9);
+  EXPECT_NEAR(std::sqrt(late(1, 1)), 0.002, 1e-9);
+  EXPECT_NEAR(std::sqrt(late(2, 2)), 0.01, 1e-9);
+  EXPECT_EQ(late(0, 1), 0.0);
+  // ... and it changes neither the rates nor the usual interval.
+  EXPECT_NEAR(gap.speedMps(), 0.06, 1e-9);
+  EXPECT_NEAR(gap.interval(), 1.0 / 30.0, 1e-12);
+  // Nothing to judge before a few intervals, nor for a non-positive one.
+  OdometryGap fresh;
+  EXPECT_TRUE(fresh.add(0.0, Eigen::Vector2d(0.1, 0.0), 0.1).isZero());
+  EXPECT_TRUE(fresh.add(1.0 / 30.0, Eigen::Vector2d(0.002, 0.0), 0.0).isZero());
+  EXPECT_TRUE(fresh.add(1.0, Eigen::Vector2d(0.002, 0.0), 0.0).isZero());
+}
+
+// A laser-line rangefinder's corner: its range sigma grows with range^2 by the mounting's
+// relative range error; the bearing keeps the corner's own and the position noise.
+TEST(SlamRunner, ARangefinderCornerCarriesTheRangeErrorOfItsMounting) {
+  const Eigen::Matrix2d own = Eigen::Vector2d(1e-6, 4e-6).asDiagonal();
+  for (const double range : {0.5, 1.0, 2.0, 3.0}) {
+    const Eigen::Matrix2d c = cornerObservationCovariance(own, range, 0.05, 0.01);
+    const double scale_sigma = 0.01 * range * range;
+    EXPECT_NEAR(c(0, 0), 1e-6 + 0.05 * 0.05 + scale_sigma * scale_sigma, 1e-15) << range;
+    EXPECT_NEAR(c(1, 1), 4e-6 + 0.05 * 0.05 / (range * range), 1e-15) << range;
+    EXPECT_EQ(c(0, 1), 0.0);
+  }
+  // 9 cm at 3 m: larger than the 5 cm position noise there, smaller at 1 m.
+  EXPECT_GT(cornerObservationCovariance(own, 3.0, 0.05, 0.01)(0, 0),
+            2.0 * cornerObservationCovariance(own, 3.0, 0.05, 0.0)(0, 0));
+  EXPECT_LT(cornerObservationCovariance(own, 1.0, 0.05, 0.01)(0, 0),
+            1.05 * cornerObservationCovariance(own, 1.0, 0.05, 0.0)(0, 0));
+  // The default is the mounting of the README's reasoning: 1e-3 rad over a 0.1 m baseline.
+  EXPECT_DOUBLE_EQ(defaults().rangefinder_range_error_per_m, 0.01);
+}
+
+// Dense scans (a lidar) do not get the rangefinder's range error: the corners of a dense scan
+// are the same with any rangefinder_range_error_per_m.
+TEST(SlamRunner, DenseScanCornersDoNotCarryTheRangefinderRangeError) {
+  const auto walls = testing::rectangularRoom(6.0, 4.0);
+  const Pose2 pose(1.5, 1.0, 0.6);
+  std::mt19937_64 rng(5);
+  const RangeScan scan = testing::castScan(walls, pose, testing::denseLayout(), 0.01, 0.0, rng, false);
+  SlamRunOptions options = defaults();
+  options.scan_matching = false;
+  SlamRunner plain(options, pose, false);
+  options.rangefinder_range_error_per_m = 0.2;
+  SlamRunner with_error(options, pose, false);
+  plain.process(RangeScanEvent{at(0.0), scan});
+  with_error.process(RangeScanEvent{at(0.0), scan});
+  ASSERT_GT(plain.filter().landmarkCount(), 0);
+  ASSERT_EQ(plain.filter().landmarkCount(), with_error.filter().landmarkCount());
+  Snapshot a;
+  Snapshot b;
+  plain.filter().fillSnapshot(a);
+  with_error.filter().fillSnapshot(b);
+  for (std::size_t i = 0; i < a.landmarks.size(); ++i) {
+    EXPECT_EQ(a.landmarks[i].covariance_m2, b.landmarks[i].covariance_m2) << i;
+  }
 }
 
 }  // namespace
