@@ -152,6 +152,7 @@ SlamRunner::SlamRunner(const SlamRunner& other)
       last_delta_t_s_(other.last_delta_t_s_),
       last_vo_t_s_(other.last_vo_t_s_),
       last_vo_had_rotation_(other.last_vo_had_rotation_),
+      vo_gap_(other.vo_gap_),
       last_scan_update_t_s_(other.last_scan_update_t_s_),
       heading_rad_(other.heading_rad_) {}
 
@@ -258,17 +259,24 @@ void SlamRunner::process(const SensorEvent& event) {
     const double dt = last_vo_t_s_ ? t - *last_vo_t_s_ : 0.0;
     last_vo_t_s_ = t;
     last_vo_had_rotation_ = vo->rotation_rad.has_value();
+    // A late increment may be missing the motion of refused frames (odometry_gap.h).
+    const Eigen::Matrix3d gap = vo_gap_.add(dt, vo->delta_m, vo->rotation_rad.value_or(0.0));
     {
       const Stopwatch watch(filter_seconds_);
       if (compassIsControl() && heading_rad_) {
         const PoseIncrement inc = incrementFromTranslation(vo->delta_m, vo->covariance_m2, dt, options_.odometry);
-        filter_->predictWithAbsoluteHeading(vo->delta_m, inc.covariance.topLeftCorner<2, 2>(), *heading_rad_,
-                                            options_.compass_sigma_rad);
+        filter_->predictWithAbsoluteHeading(vo->delta_m,
+                                            inc.covariance.topLeftCorner<2, 2>() + gap.topLeftCorner<2, 2>(),
+                                            *heading_rad_, options_.compass_sigma_rad);
       } else if (vo->rotation_rad && options_.compass_use != CompassUse::kControl) {
-        filter_->predict(incrementFromVisualOdometry(vo->delta_m, vo->covariance_m2, *vo->rotation_rad,
-                                                     vo->rotation_variance_rad2, dt, options_.odometry));
+        PoseIncrement inc = incrementFromVisualOdometry(vo->delta_m, vo->covariance_m2, *vo->rotation_rad,
+                                                        vo->rotation_variance_rad2, dt, options_.odometry);
+        inc.covariance += gap;
+        filter_->predict(inc);
       } else {
-        filter_->predict(incrementFromTranslation(vo->delta_m, vo->covariance_m2, dt, options_.odometry));
+        PoseIncrement inc = incrementFromTranslation(vo->delta_m, vo->covariance_m2, dt, options_.odometry);
+        inc.covariance += gap;
+        filter_->predict(inc);
       }
     }
     ++counts_.predictions;
@@ -378,16 +386,15 @@ void SlamRunner::correctWithCorners(const RangeScanEvent& scan, double t_s, Feat
   std::vector<Observation> observations;
   std::vector<std::size_t> observed_corners;  // per observation, its corner in last_corners_
   const double sigma = options_.corner_position_sigma_m;
+  const double range_error_per_m =
+      profile == FeatureProfile::kRangefinder ? options_.rangefinder_range_error_per_m : 0.0;
   last_lines_ = features.lineFeatures();
   last_corners_ = features.cornerFeatures();
   for (std::size_t c = 0; c < last_corners_.size(); ++c) {
     const CornerFeature& corner = last_corners_[c];
     Observation o;
     o.range_bearing = {corner.range_m, corner.bearing_rad};
-    // Isotropic position noise seen in range and bearing: sigma along, sigma / r across.
-    o.covariance = corner.covariance_range_bearing;
-    o.covariance(0, 0) += sigma * sigma;
-    o.covariance(1, 1) += sigma * sigma / std::max(corner.range_m * corner.range_m, 1e-6);
+    o.covariance = cornerObservationCovariance(corner.covariance_range_bearing, corner.range_m, sigma, range_error_per_m);
     if (!o.covariance.allFinite() || o.covariance.determinant() <= 0.0) continue;
     observations.push_back(o);
     observed_corners.push_back(c);
