@@ -7,7 +7,11 @@
 //   station-frozen-pair.png   the Frozen pair dock: the downward pair at the cursor;
 //   station-compare.png       the window after the Compare dock ran EKF against FastSLAM, the
 //                             position-error plot in front.
-// Exit status 0 when all three were written, 1 (with the reason) otherwise.
+//   station_screenshot_tour --end MISSION.mcap OUT_DIR
+// instead opens the log, lets its whole-log run finish and saves the window at the log's end
+// as station-loop-closure.png (a paper-room trial: the dead-reckoning track against the
+// filter's after the first corner was seen again), the position-error plot in front.
+// Exit status 0 when all were written, 1 (with the reason) otherwise.
 
 #include <chrono>
 #include <functional>
@@ -71,13 +75,16 @@ QDockWidget* raiseDock(MainWindow& window, const char* name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::cerr << "usage: station_screenshot_tour MISSION.mcap OUT_DIR\n";
+  const bool at_end = argc == 4 && std::string(argv[1]) == "--end";
+  if (argc != 3 && !at_end) {
+    std::cerr << "usage: station_screenshot_tour [--end] MISSION.mcap OUT_DIR\n";
     return 1;
   }
+  const char* mission = argv[at_end ? 2 : 1];
+  const char* out_dir = argv[at_end ? 3 : 2];
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
-  const QDir out(QString::fromLocal8Bit(argv[2]));
+  const QDir out(QString::fromLocal8Bit(out_dir));
   tankside::core::Logger logger;
   tankside::core::ParameterRegistry registry;
   tankside::core::defineCoreParameters(registry);
@@ -85,7 +92,7 @@ int main(int argc, char** argv) {
   tankside::net::defineLinkParameters(registry);
   MainWindow window(registry, logger, out.filePath("tour-layout.ini"));
   window.show();
-  if (!window.openLog(QString::fromLocal8Bit(argv[1]))) {
+  if (!window.openLog(QString::fromLocal8Bit(mission))) {
     std::cerr << "station_screenshot_tour: " << window.messageText().toStdString() << "\n";
     return 1;
   }
@@ -98,6 +105,14 @@ int main(int argc, char** argv) {
   const auto first = d.first_stamp.value_or(tankside::core::Stamp());
   const auto last = d.last_stamp.value_or(first);
   station.setPaused(true);
+  if (at_end) {
+    station.scrub(last);
+    window.plotPanel()->showPlot("position_error");
+    window.review()->refreshPlots();
+    station.tickNow();
+    settle(1500);
+    return save(window, out, "station-loop-closure.png") ? 0 : 1;
+  }
   station.scrub(first + static_cast<std::int64_t>(0.6 * static_cast<double>(last - first)));
   station.tickNow();
   // The pictures of a state sought back are read back from the log.
