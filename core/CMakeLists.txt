@@ -129,6 +129,8 @@ add_library(tankside_core
   src/vo/vo_preview.cpp
   src/vo/warp_refinement.cpp
   src/vo/cubic_spline_image.cpp
+  src/vo/sub_template_start.cpp
+  src/vo/jpeg_noise.cpp
 )
 add_library(tankside::core ALIAS tankside_core)
 target_include_directories(tankside_core PUBLIC

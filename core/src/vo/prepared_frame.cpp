@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tankside/core/vo/cubic_spline_image.h"
+#include "tankside/core/vo/jpeg_noise.h"
 #include "tankside/core/vo/laplacian_filter.h"
 
 namespace tankside::core {
@@ -52,6 +53,7 @@ void FramePreparer::prepare(const cv::Mat& image, PreparedFrame& frame) {
     frame.smoothed.release();
     frame.spline.release();
     frame.noise_dn = 0.0;
+    frame.jpeg_noise_var = 0.0;
     laplacianOfTableOne(grey, frame.filtered, box_sums_);
   } else {
     // The Laplacian's response is a pixel wide; smoothed with a sigma-1 Gaussian its spline
@@ -59,6 +61,7 @@ void FramePreparer::prepare(const cv::Mat& image, PreparedFrame& frame) {
     // commute, so the grey image is smoothed first, where it is cheapest; the resampled copy
     // is taken from the same image.
     frame.noise_dn = options_.noiseSetsThreshold() ? measuredNoise(grey) : 0.0;
+    frame.jpeg_noise_var = options_.noiseSetsThreshold() ? jpegPreparedNoiseVariance(grey) : 0.0;
     cv::GaussianBlur(grey, smooth_grey_, cv::Size(5, 5), 1.0, 1.0, cv::BORDER_REFLECT_101);
     laplacianOfTableOne(smooth_grey_, frame.filtered, box_sums_);
     frame.smoothed = frame.filtered;
@@ -82,6 +85,7 @@ PreparedFrame clonePreparedFrame(const PreparedFrame& frame) {
   copy.spline = frame.spline.clone();
   copy.resample_factor = frame.resample_factor;
   copy.noise_dn = frame.noise_dn;
+  copy.jpeg_noise_var = frame.jpeg_noise_var;
   return copy;
 }
 

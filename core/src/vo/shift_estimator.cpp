@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <Eigen/Eigenvalues>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -10,6 +11,7 @@
 
 #include "tankside/core/vo/correlation_peak.h"
 #include "tankside/core/vo/laplacian_filter.h"
+#include "tankside/core/vo/sub_template_start.h"
 #include "tankside/core/vo/warp_refinement.h"
 
 namespace tankside::core {
@@ -69,10 +71,32 @@ double noiseLimitedScore(const PreparedFrame& previous, const cv::Rect& previous
     cv::meanStdDev(frame.smoothed(inside), mean, deviation);
     const double variance = deviation[0] * deviation[0];
     if (!(variance > 0.0)) return 0.0;
-    const double noise = frame.noise_dn * frame.noise_dn * preparedNoiseGain() + kTableOneNoiseGain / 12.0;
+    const double noise =
+        frame.noise_dn * frame.noise_dn * preparedNoiseGain() + kTableOneNoiseGain / 12.0 + frame.jpeg_noise_var;
     return std::max(0.0, 1.0 - noise / variance);
   };
   return std::sqrt(signalShare(previous, previous_region) * signalShare(current, current_region));
+}
+
+// The spread (robust sigma) of the correlation surface away from its highest peak: what the
+// template's correlation with floor it does not match reaches.
+double nullSpread(const cv::Mat& surface, cv::Point peak, int radius) {
+  std::vector<float> values;
+  values.reserve(static_cast<std::size_t>(surface.total()));
+  for (int y = 0; y < surface.rows; ++y) {
+    const float* row = surface.ptr<float>(y);
+    for (int x = 0; x < surface.cols; ++x) {
+      if (std::abs(x - peak.x) <= radius && std::abs(y - peak.y) <= radius) continue;
+      values.push_back(row[x]);
+    }
+  }
+  if (values.size() < 16) return 1.0;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  const float median = *middle;
+  for (float& v : values) v = std::abs(v - median);
+  std::nth_element(values.begin(), middle, values.end());
+  return 1.4826 * static_cast<double>(*middle);
 }
 
 ShiftEstimate invalid(ShiftEstimate estimate, std::string reason) {
@@ -170,6 +194,7 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   refine.stride_px = options.refine_stride_px;
   refine.max_iterations = options.max_refine_iterations;
   refine.converged_px = 5e-3;
+  refine.settled_fraction = options.settled_fraction;
   WarpRefinementOptions sparse_pass = refine;
   sparse_pass.stride_px = 2 * refine.stride_px;
   sparse_pass.converged_px = 0.05;
@@ -187,28 +212,44 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     }
     return r;
   };
-  std::vector<Candidate> candidates;
-  for (const CorrelationPeak& peak : peaks.peaks) {
-    if (!candidates.empty() && !(peak.score > options.candidate_fraction * best.score)) break;
-    Candidate candidate;
-    candidate.initial.translation_px = factor * (coarseShift(peak) + peak.subpixel_offset);
+  SubTemplateStartOptions sub_start;
+  sub_start.max_rotation_rad = options.max_rotation_deg * CV_PI / 180.0;
+  // A start with the turn already in it, from the sub-templates' peaks around the shift
+  // `shift_rs` (resampled pixels); a pure translation where they do not agree.
+  const auto startFrom = [&](const Eigen::Vector2d& shift_rs, double radius_px) {
+    RigidWarp start;
+    start.translation_px = factor * shift_rs;
+    if (options.max_rotation_deg > 0.0) {
+      sub_start.search_radius_px = radius_px;
+      const SubTemplateStart found = subTemplateStart(previous.resampled, current.resampled, rect, shift_rs, factor,
+                                                      region, previous.size, sub_start);
+      if (found.found) start = found.warp;
+    }
+    return start;
+  };
+  const auto align = [&](Candidate& candidate) {
     // A sparse pass brings the warp to a tenth of a pixel at a quarter of the cost; the
     // full pass then only has to polish it.
     const WarpRefinement sparse =
         refineWarp(previous.smoothed, current.spline, region, candidate.initial, sparse_pass);
     const RigidWarp start = sparse.converged ? sparse.warp : candidate.initial;
     candidate.refinement = polish(start);
+  };
+  std::vector<Candidate> candidates;
+  for (const CorrelationPeak& peak : peaks.peaks) {
+    if (!candidates.empty() && !(peak.score > options.candidate_fraction * best.score)) break;
+    Candidate candidate;
+    candidate.initial = startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0);
+    align(candidate);
     candidates.push_back(candidate);
   }
   if (prior) {
     // The prior is a start of its own: on a periodic floor the period it names need not
-    // be among the highest resampled peaks, which are all about equally high.
+    // be among the highest resampled peaks, which are all about equally high. Its
+    // sub-templates look no farther than its gate allows.
     Candidate candidate;
-    candidate.initial.translation_px = prior->shift_px;
-    const WarpRefinement sparse =
-        refineWarp(previous.smoothed, current.spline, region, candidate.initial, sparse_pass);
-    const RigidWarp start = sparse.converged ? sparse.warp : candidate.initial;
-    candidate.refinement = polish(start);
+    candidate.initial = startFrom(prior->shift_px / factor, 1.0 + prior->gate_px / factor);
+    align(candidate);
     candidates.push_back(candidate);
   }
   const auto shiftOf = [&](const Candidate& c) {
@@ -224,6 +265,31 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     // periodic floor are not rivals of the one the motion is known to be near.
     return !prior || (shiftOf(c) - prior->shift_px).norm() <= prior->gate_px;
   };
+  // A turn of several degrees lowers the resampled peak of the template as it was taken, and a
+  // peak of floor it does not match may then stand above it: when no start led to a
+  // convincing alignment, the template is searched for again turned either way.
+  const auto convincing = [&] {
+    return std::any_of(candidates.begin(), candidates.end(),
+                       [&](const Candidate& c) { return acceptable(c) && c.refinement.score >= options.min_score; });
+  };
+  if (options.max_rotation_deg > 0.0 && !convincing()) {
+    const double half_deg = 0.5 * options.max_rotation_deg;
+    const cv::Point2f pivot(static_cast<float>(rect.x + 0.5 * (rect.width - 1)),
+                            static_cast<float>(rect.y + 0.5 * (rect.height - 1)));
+    cv::Mat turned;
+    cv::Mat turned_surface;
+    for (const double angle_deg : {-half_deg, half_deg}) {
+      // The previous frame as the current one would see it turned by angle (+u towards +v).
+      cv::warpAffine(previous.resampled, turned, cv::getRotationMatrix2D(pivot, -angle_deg, 1.0),
+                     previous.resampled.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT_101);
+      cv::matchTemplate(current.resampled, turned(rect), turned_surface, cv::TM_CCOEFF_NORMED);
+      const CorrelationPeak peak = findCorrelationPeaks(turned_surface, options.lobe_radius_px, 1).best();
+      Candidate candidate;
+      candidate.initial = startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0);
+      align(candidate);
+      candidates.push_back(candidate);
+    }
+  }
   const Candidate* chosen = nullptr;
   const Candidate* rival = nullptr;
   for (const Candidate& c : candidates) {
@@ -282,16 +348,50 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   const double from_noise =
       std::clamp(noise_limit - options.noise_score_margin, std::min(options.min_score_floor, options.min_score),
                  options.min_score);
-  const double min_score = std::min(as_predicted ? options.min_score_when_predicted : options.min_score, from_noise);
+  // Where the model of the noise does not explain the correlation (a blur that differs between
+  // the frames, resampling in the camera, a compression it does not see), a correlation far
+  // above what the template reaches on floor it does not match, with no rival and a
+  // well-determined shift (below), is still a right alignment.
+  const double null_sigma = nullSpread(surface, best.location, std::max(3, options.lobe_radius_px));
+  // Floor the template only partly matches (a shift that lines up half of a woven fabric's
+  // threads, say) can stand far above unmatched floor too, but not near what the noise allows.
+  const double from_significance =
+      options.significance_sigmas > 0.0
+          ? std::max({options.min_score_floor, options.significance_sigmas * null_sigma,
+                      options.min_noise_share * noise_limit})
+          : options.min_score;
+  double min_score = std::min({options.min_score, from_noise, from_significance});
+  if (as_predicted) min_score = std::min(min_score, options.min_score_when_predicted);
   if (estimate.score < min_score) {
-    return invalid(estimate, "weak match: correlation " + formatNumber(estimate.score) + " < " +
-                                 formatNumber(min_score) + " after alignment" +
-                                 (as_predicted ? " (as predicted)" : "") + ", the frames' noise allowing " +
-                                 formatNumber(noise_limit));
+    const std::string weak = "weak match: correlation " + formatNumber(estimate.score) + " < " +
+                             formatNumber(min_score) + " after alignment" + (as_predicted ? " (as predicted)" : "") +
+                             ", the frames' noise allowing " + formatNumber(noise_limit) +
+                             ", unmatched floor reaching " + formatNumber(null_sigma) + " (1 sigma)";
+    if (prior) {
+      return invalid(estimate, "no alignment within " + formatNumber(prior->gate_px) + " px of the predicted shift (" +
+                                   formatNumber(prior->shift_px.x()) + ", " + formatNumber(prior->shift_px.y()) +
+                                   ") matches: " + weak);
+    }
+    return invalid(estimate, weak);
   }
   if (estimate.peak_ratio > options.max_peak_ratio) {
     return invalid(estimate, "ambiguous match: second peak " + formatNumber(estimate.peak_ratio) +
                                  " of the first (> " + formatNumber(options.max_peak_ratio) + ")");
+  }
+  // The alignment's own uncertainty of its translation in its worst direction, and against its
+  // best: a floor whose texture runs one way (stripes, a single edge) or is too faint to pin
+  // the shift down is refused, however high its correlation.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> spread(refinement.covariance.topLeftCorner<2, 2>());
+  const double worst_sigma_px = std::sqrt(std::max(0.0, spread.eigenvalues()(1)));
+  const double best_sigma_px = std::sqrt(std::max(1e-300, spread.eigenvalues()(0)));
+  if (!(worst_sigma_px <= options.max_shift_sigma_px)) {
+    return invalid(estimate, "ill-determined shift: " + formatNumber(worst_sigma_px) + " px sigma (> " +
+                                 formatNumber(options.max_shift_sigma_px) + " px)");
+  }
+  if (!(worst_sigma_px <= options.max_sigma_ratio * best_sigma_px)) {
+    return invalid(estimate, "one-directional texture: shift sigma " + formatNumber(worst_sigma_px) + " px across " +
+                                 formatNumber(best_sigma_px) + " px (ratio > " +
+                                 formatNumber(options.max_sigma_ratio) + ")");
   }
   // Propagate (t, theta) to the image centre's shift, then add the model-error floor.
   Eigen::Matrix<double, 2, 3> jacobian;

@@ -57,6 +57,12 @@ void VoOptions::check() const {
   requireParameterValue(specs, "vo.noise_score_margin", noise_score_margin);
   requireParameterValue(specs, "vo.min_score_floor", min_score_floor);
   requireParameterValue(specs, "vo.refine_continuations", refine_continuations);
+  requireParameterValue(specs, "vo.max_rotation_deg", max_rotation_deg);
+  requireParameterValue(specs, "vo.settled_fraction", settled_fraction);
+  requireParameterValue(specs, "vo.significance_sigmas", significance_sigmas);
+  requireParameterValue(specs, "vo.max_shift_sigma_px", max_shift_sigma_px);
+  requireParameterValue(specs, "vo.max_sigma_ratio", max_sigma_ratio);
+  requireParameterValue(specs, "vo.min_noise_share", min_noise_share);
   requireParameterValue(specs, "vo.prediction_gate_px", prediction_gate_px);
   requireParameterValue(specs, "vo.max_peak_ratio", max_peak_ratio);
   requireParameterValue(specs, "vo.lobe_radius_px", lobe_radius_px);

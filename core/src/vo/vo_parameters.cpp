@@ -18,6 +18,23 @@ void defineVoRobustnessParameters(ParameterRegistry& r, const VoOptions& d) {
   r.define(ParameterSpec::integer("vo.refine_continuations", d.refine_continuations, "", 0, 20,
                                   "refined: an alignment still moving after vo.max_refine_iterations goes on "
                                   "this many more times"));
+  r.define(ParameterSpec::real("vo.max_rotation_deg", d.max_rotation_deg, "deg", 0.0, 20.0,
+                               "refined: the turn between frames the alignment's start looks for (from "
+                               "sub-template peaks); 0 starts every alignment at no turn"));
+  r.define(ParameterSpec::real("vo.settled_fraction", d.settled_fraction, "", 0.0, 1.0,
+                               "refined: an alignment has settled when its last step is below this share of "
+                               "its own one-sigma uncertainty (0: only the absolute step counts)"));
+  r.define(ParameterSpec::real("vo.significance_sigmas", d.significance_sigmas, "", 0.0, 1000.0,
+                               "refined: a correlation this many robust sigmas of the correlation surface away "
+                               "from its peak is accepted even below what the noise explains (0: off)"));
+  r.define(ParameterSpec::real("vo.max_shift_sigma_px", d.max_shift_sigma_px, "px", 0.0, 100.0,
+                               "refined: greatest translation sigma of the alignment in its worst direction"));
+  r.define(ParameterSpec::real("vo.max_sigma_ratio", d.max_sigma_ratio, "", 1.0, 1e6,
+                               "refined: greatest ratio of the alignment's translation sigmas, worst to best "
+                               "direction (more: texture running one way)"));
+  r.define(ParameterSpec::real("vo.min_noise_share", d.min_noise_share, "", 0.0, 1.0,
+                               "refined: a correlation accepted through vo.significance_sigmas is still at least "
+                               "this share of what the frames' noise allows"));
 }
 
 }  // namespace
@@ -107,6 +124,12 @@ VoOptions voOptionsFrom(const ParameterRegistry& r) {
   o.noise_score_margin = r.real("vo.noise_score_margin");
   o.min_score_floor = r.real("vo.min_score_floor");
   o.refine_continuations = static_cast<int>(r.integer("vo.refine_continuations"));
+  o.max_rotation_deg = r.real("vo.max_rotation_deg");
+  o.settled_fraction = r.real("vo.settled_fraction");
+  o.significance_sigmas = r.real("vo.significance_sigmas");
+  o.max_shift_sigma_px = r.real("vo.max_shift_sigma_px");
+  o.max_sigma_ratio = r.real("vo.max_sigma_ratio");
+  o.min_noise_share = r.real("vo.min_noise_share");
   o.check();
   return o;
 }

@@ -29,6 +29,11 @@ Eigen::Vector2d WarpRefinement::map(const Eigen::Vector2d& previous_px) const {
   return rotation(warp.rotation_rad) * (previous_px - centre_px) + centre_px + warp.translation_px;
 }
 
+Eigen::Vector2d warpCentre(const cv::Rect& region, const cv::Size& size) {
+  const cv::Rect inner = region & cv::Rect(1, 1, size.width - 2, size.height - 2);
+  return {inner.x + 0.5 * (inner.width - 1), inner.y + 0.5 * (inner.height - 1)};
+}
+
 WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current_spline, const cv::Rect& region,
                           const RigidWarp& initial, const WarpRefinementOptions& options) {
   CV_Assert(previous.type() == CV_32FC1 && current_spline.type() == CV_32FC1);
@@ -36,7 +41,7 @@ WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current_spline
   const cv::Rect inner = region & cv::Rect(1, 1, previous.cols - 2, previous.rows - 2);
   WarpRefinement result;
   result.warp = initial;
-  result.centre_px = {inner.x + 0.5 * (inner.width - 1), inner.y + 0.5 * (inner.height - 1)};
+  result.centre_px = warpCentre(region, previous.size());
   const int stride = std::max(1, options.stride_px);
 
   // The template and its steepest-descent images, computed once (inverse compositional).
@@ -126,7 +131,17 @@ WarpRefinement refineWarp(const cv::Mat& previous, const cv::Mat& current_spline
     result.warp.translation_px -= rotation(result.warp.rotation_rad) * delta.head<2>();
     // The largest move of a template pixel under the update.
     const double reach = 0.5 * std::hypot(inner.width, inner.height);
-    if (delta.head<2>().norm() + std::abs(delta.z()) * reach < options.converged_px) {
+    const double step_px = delta.head<2>().norm() + std::abs(delta.z()) * reach;
+    double settled_px = options.converged_px;
+    if (options.settled_fraction > 0.0 && used > 3) {
+      // One sigma of the same reach from the noise the residual shows.
+      const Eigen::Matrix3d spread =
+          solver.solve(Eigen::Matrix3d::Identity()) * (residual_sq / static_cast<double>(used - 3));
+      const double sigma_px = std::sqrt(std::max(0.0, spread(0, 0) + spread(1, 1))) +
+                              std::sqrt(std::max(0.0, spread(2, 2))) * reach;
+      settled_px = std::max(settled_px, options.settled_fraction * sigma_px);
+    }
+    if (step_px < settled_px) {
       result.converged = true;
       break;
     }

@@ -21,6 +21,9 @@ struct PreparedFrame {
   // (Immerkaer's estimator), on every other pixel of every other row. Texture finer than the
   // kernel counts as noise, so it errs towards more.
   double noise_dn = 0.0;
+  // The variance a JPEG compression's rounding left in `smoothed` (jpeg_noise.h; refined
+  // method only), which the sensor noise above does not see: 0 for a frame that shows none.
+  double jpeg_noise_var = 0.0;
   int resample_factor = 1;
 };
 

@@ -47,7 +47,14 @@ struct VoOptions {
   // accepted is that less noise_score_margin, between min_score_floor and min_score. 0 margin
   // and a floor at min_score: the fixed threshold.
   double noise_score_margin = 0.1;
-  double min_score_floor = 0.5;
+  double min_score_floor = 0.3;
+  // ... or a correlation at least this many robust sigmas of the resampled correlation surface
+  // away from its peak (what the template reaches on floor it does not match) when that is
+  // lower (0: off). The shift must then still be determined well in every direction:
+  double significance_sigmas = 12.0;
+  double min_noise_share = 0.7;      // ... and at least this share of what the noise allows
+  double max_shift_sigma_px = 0.25;  // the alignment's translation sigma in its worst direction
+  double max_sigma_ratio = 8.0;      // ... against its best direction
   double min_score_when_predicted = 0.6;  // ... for a shift within the gate of the prediction
   double prediction_gate_px = 3.0;        // how far a shift may be from the predicted one
   double max_peak_ratio = 0.8;            // greatest second-peak / peak outside the main lobe
@@ -59,6 +66,11 @@ struct VoOptions {
   // An alignment still moving after max_refine_iterations (large motion with a turn, where the
   // first steps go slowly) goes on from where it stopped, at most this many more times.
   int refine_continuations = 2;
+  // The turn the alignment's start looks for (sub_template_start.h); 0: starts at no turn.
+  double max_rotation_deg = 6.0;
+  // An alignment whose last step moved no template pixel farther than this share of its own
+  // one-sigma uncertainty has settled (warp_refinement.h); 0: only the absolute step counts.
+  double settled_fraction = 0.25;
   double min_shift_sigma_px = 0.03;  // floor of the reported shift sigma (model error)
   // Floor of the reported rotation sigma (model error). The alignment's own variance is
   // about half the true per-frame error, and the errors repeat in sign through a slow turn,

@@ -17,6 +17,10 @@ struct WarpRefinementOptions {
   int stride_px = 2;  // use every n-th template pixel in u and v
   int max_iterations = 12;
   double converged_px = 1e-3;  // stop when the update moves no template pixel farther
+  // ... or farther than this share of the alignment's own one-sigma uncertainty (from its
+  // residual and Gauss-Newton matrix): on a noisy pair the last steps wander within the
+  // noise, and a settled alignment is not made to hit an absolute step. 0: off.
+  double settled_fraction = 0.0;
 };
 
 struct RigidWarp {
@@ -37,6 +41,10 @@ struct WarpRefinement {
   // Where the point `previous_px` of the previous frame is seen in the current one.
   Eigen::Vector2d map(const Eigen::Vector2d& previous_px) const;
 };
+
+// The point the rotation turns about for a template `region` of a frame of `size`: the
+// centre of the part of the region that refineWarp uses.
+Eigen::Vector2d warpCentre(const cv::Rect& region, const cv::Size& size);
 
 // `previous` is a CV_32F image (smooth enough for its gradient to be meaningful), and
 // `current_spline` the cubic B-spline coefficients (cubicSplineCoefficients) of the current
