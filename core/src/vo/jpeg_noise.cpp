@@ -60,8 +60,8 @@ const BlockMatrix& preparedGain() {
 
 // The largest step that the coefficients off zero lie on (within rounding of the decoded
 // pixels), or 0.
-int quantisationStep(const std::vector<double>& coefficients) {
-  for (int step = kMaxStep; step >= 2; --step) {
+int quantisationStep(const std::vector<double>& coefficients, int max_step = kMaxStep) {
+  for (int step = max_step; step >= 2; --step) {
     const double tolerance = std::max(0.6, 0.15 * step);
     int valued = 0;
     int on_grid = 0;
@@ -115,14 +115,16 @@ double jpegPreparedNoiseVariance(const cv::Mat& grey) {
   BlockMatrix block;
   std::vector<double> lowest_u;
   std::vector<double> lowest_v;
-  for (int bv = 0; bv < blocks_v; bv += stride) {
-    for (int bu = 0; bu < blocks_u; bu += stride) {
+  const int test_stride = 2 * stride;
+  for (int bv = 0; bv < blocks_v; bv += test_stride) {
+    for (int bu = 0; bu < blocks_u; bu += test_stride) {
       blockAt(bu, bv, block);
       lowest_u.push_back(c.row(0) * block * c.row(1).transpose());
       lowest_v.push_back(c.row(1) * block * c.row(0).transpose());
     }
   }
-  if (quantisationStep(lowest_u) == 0 && quantisationStep(lowest_v) == 0) return 0.0;
+  // Their steps are at most 64 for any quality above 15.
+  if (quantisationStep(lowest_u, 64) == 0 && quantisationStep(lowest_v, 64) == 0) return 0.0;
   std::array<std::vector<double>, kBlock * kBlock> coefficients;
   for (int bv = 0; bv < blocks_v; bv += stride) {
     for (int bu = 0; bu < blocks_u; bu += stride) {

@@ -216,18 +216,7 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   sub_start.max_rotation_rad = options.max_rotation_deg * CV_PI / 180.0;
   // A start with the turn already in it, from the sub-templates' peaks around the shift
   // `shift_rs` (resampled pixels); a pure translation where they do not agree.
-  const auto startFrom = [&](const Eigen::Vector2d& shift_rs, double radius_px) {
-    RigidWarp start;
-    start.translation_px = factor * shift_rs;
-    if (options.max_rotation_deg > 0.0) {
-      sub_start.search_radius_px = radius_px;
-      const SubTemplateStart found = subTemplateStart(previous.resampled, current.resampled, rect, shift_rs, factor,
-                                                      region, previous.size, sub_start);
-      if (found.found) start = found.warp;
-    }
-    return start;
-  };
-  const auto align = [&](Candidate& candidate) {
+  const auto alignFrom = [&](Candidate& candidate) {
     // A sparse pass brings the warp to a tenth of a pixel at a quarter of the cost; the
     // full pass then only has to polish it.
     const WarpRefinement sparse =
@@ -235,22 +224,40 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     const RigidWarp start = sparse.converged ? sparse.warp : candidate.initial;
     candidate.refinement = polish(start);
   };
+  // From the shift `shift_rs` (resampled pixels) at no turn; where that does not settle on a
+  // convincing correlation, again from the start the sub-templates' peaks give, with the turn
+  // in it (most frames turn little, and the first start costs nothing more).
+  const auto startFrom = [&](const Eigen::Vector2d& shift_rs, double radius_px) {
+    Candidate candidate;
+    candidate.initial.translation_px = factor * shift_rs;
+    alignFrom(candidate);
+    if (options.max_rotation_deg > 0.0 &&
+        !(candidate.refinement.converged && candidate.refinement.score >= options.min_score)) {
+      sub_start.search_radius_px = radius_px;
+      const SubTemplateStart found = subTemplateStart(previous.resampled, current.resampled, rect, shift_rs, factor,
+                                                      region, previous.size, sub_start);
+      if (found.found) {
+        Candidate turned;
+        turned.initial = found.warp;
+        alignFrom(turned);
+        if (turned.refinement.converged &&
+            (!candidate.refinement.converged || turned.refinement.score > candidate.refinement.score)) {
+          candidate = turned;
+        }
+      }
+    }
+    return candidate;
+  };
   std::vector<Candidate> candidates;
   for (const CorrelationPeak& peak : peaks.peaks) {
     if (!candidates.empty() && !(peak.score > options.candidate_fraction * best.score)) break;
-    Candidate candidate;
-    candidate.initial = startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0);
-    align(candidate);
-    candidates.push_back(candidate);
+    candidates.push_back(startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0));
   }
   if (prior) {
     // The prior is a start of its own: on a periodic floor the period it names need not
     // be among the highest resampled peaks, which are all about equally high. Its
     // sub-templates look no farther than its gate allows.
-    Candidate candidate;
-    candidate.initial = startFrom(prior->shift_px / factor, 1.0 + prior->gate_px / factor);
-    align(candidate);
-    candidates.push_back(candidate);
+    candidates.push_back(startFrom(prior->shift_px / factor, 1.0 + prior->gate_px / factor));
   }
   const auto shiftOf = [&](const Candidate& c) {
     const Eigen::Vector2d middle(0.5 * (previous.size.width - 1), 0.5 * (previous.size.height - 1));
@@ -284,10 +291,7 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
                      previous.resampled.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT_101);
       cv::matchTemplate(current.resampled, turned(rect), turned_surface, cv::TM_CCOEFF_NORMED);
       const CorrelationPeak peak = findCorrelationPeaks(turned_surface, options.lobe_radius_px, 1).best();
-      Candidate candidate;
-      candidate.initial = startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0);
-      align(candidate);
-      candidates.push_back(candidate);
+      candidates.push_back(startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0));
     }
   }
   const Candidate* chosen = nullptr;

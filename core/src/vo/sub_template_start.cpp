@@ -96,7 +96,10 @@ SubTemplateStart subTemplateStart(const cv::Mat& previous_resampled, const cv::M
   TrialFit best;
   std::vector<SubMatch> matches;
   cv::Mat surface;
-  for (int k = -steps; k <= steps; ++k) {
+  // No turn first, then outwards either way; a fit that every sub-template agrees with closely
+  // ends the search (most frames turn little).
+  for (int n = 0; n <= 2 * steps; ++n) {
+    const int k = (n + 1) / 2 * (n % 2 == 0 ? 1 : -1);
     const double trial = steps > 0 ? options.max_rotation_rad * k / steps : 0.0;
     const double c = std::cos(trial);
     const double s = std::sin(trial);
@@ -165,6 +168,8 @@ SubTemplateStart subTemplateStart(const cv::Mat& previous_resampled, const cv::M
       fit.sum_sq_px += (mapped(fit.warp, centre, m.from_px) - m.to_px).squaredNorm();
     }
     if (fit.support > best.support) best = fit;
+    const int grid_size = grid * grid;
+    if (fit.inliers == grid_size && std::sqrt(fit.sum_sq_px / fit.inliers) < 0.25 * factor) break;
   }
   if (best.inliers < options.min_inliers ||
       !(std::abs(best.warp.rotation_rad) <= options.max_rotation_rad + 0.5 / std::max(1.0, lever_rs))) {
