@@ -201,6 +201,8 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   struct Candidate {
     RigidWarp initial;
     WarpRefinement refinement;
+    // Second peak / peak of the resampled surface the start came from.
+    double surface_ratio = 0.0;
   };
   // The full pass from `start`, continued from where it stopped while it is still moving.
   const auto polish = [&](const RigidWarp& start) {
@@ -227,14 +229,16 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   // From the shift `shift_rs` (resampled pixels) at no turn; where that does not settle on a
   // convincing correlation, again from the start the sub-templates' peaks give, with the turn
   // in it (most frames turn little, and the first start costs nothing more).
-  const auto startFrom = [&](const Eigen::Vector2d& shift_rs, double radius_px) {
+  const Eigen::Vector2d template_centre_rs(rect.x + 0.5 * (rect.width - 1), rect.y + 0.5 * (rect.height - 1));
+  const auto startFrom = [&](const Eigen::Vector2d& shift_rs, double radius_px,
+                             const Eigen::Vector2d& pivot_rs) {
     Candidate candidate;
     candidate.initial.translation_px = factor * shift_rs;
     alignFrom(candidate);
     if (options.max_rotation_deg > 0.0 &&
         !(candidate.refinement.converged && candidate.refinement.score >= options.min_score)) {
       sub_start.search_radius_px = radius_px;
-      const SubTemplateStart found = subTemplateStart(previous.resampled, current.resampled, rect, shift_rs, factor,
+      const SubTemplateStart found = subTemplateStart(previous.resampled, current.resampled, rect, pivot_rs, shift_rs, factor,
                                                       region, previous.size, sub_start);
       if (found.found) {
         Candidate turned;
@@ -251,13 +255,16 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   std::vector<Candidate> candidates;
   for (const CorrelationPeak& peak : peaks.peaks) {
     if (!candidates.empty() && !(peak.score > options.candidate_fraction * best.score)) break;
-    candidates.push_back(startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0));
+    candidates.push_back(startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0, template_centre_rs));
+    candidates.back().surface_ratio = peaks.peakRatio();
   }
   if (prior) {
     // The prior is a start of its own: on a periodic floor the period it names need not
     // be among the highest resampled peaks, which are all about equally high. Its
     // sub-templates look no farther than its gate allows.
-    candidates.push_back(startFrom(prior->shift_px / factor, 1.0 + prior->gate_px / factor));
+    candidates.push_back(startFrom(prior->shift_px / factor, 1.0 + prior->gate_px / factor,
+                                   Eigen::Vector2d(0.5 * previous.size.width / factor - 0.5,
+                                                   0.5 * previous.size.height / factor - 0.5)));
   }
   const auto shiftOf = [&](const Candidate& c) {
     const Eigen::Vector2d middle(0.5 * (previous.size.width - 1), 0.5 * (previous.size.height - 1));
@@ -290,8 +297,10 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
       cv::warpAffine(previous.resampled, turned, cv::getRotationMatrix2D(pivot, -angle_deg, 1.0),
                      previous.resampled.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT_101);
       cv::matchTemplate(current.resampled, turned(rect), turned_surface, cv::TM_CCOEFF_NORMED);
-      const CorrelationPeak peak = findCorrelationPeaks(turned_surface, options.lobe_radius_px, 1).best();
-      candidates.push_back(startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0));
+      const CorrelationPeaks turned_peaks = findCorrelationPeaks(turned_surface, options.lobe_radius_px, 2);
+      const CorrelationPeak& peak = turned_peaks.best();
+      candidates.push_back(startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0, template_centre_rs));
+      candidates.back().surface_ratio = turned_peaks.peakRatio();
     }
   }
   const Candidate* chosen = nullptr;
@@ -333,6 +342,10 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     estimate.peak_ratio = std::max(0.0, rival->refinement.score) / refinement.score;
   } else if (prior) {
     estimate.peak_ratio = 0.0;  // the resampled surface's other peaks lie outside the prior's gate
+  } else {
+    // The surface the solution was found on: a turned template's, where the turn spoilt the
+    // template as taken.
+    estimate.peak_ratio = chosen->surface_ratio;
   }
   const Eigen::Vector2d centre(0.5 * (previous.size.width - 1), 0.5 * (previous.size.height - 1));
   const Eigen::Vector2d shift = refinement.map(centre) - centre;

@@ -71,7 +71,8 @@ struct TrialFit {
 };
 
 SubTemplateStart subTemplateStart(const cv::Mat& previous_resampled, const cv::Mat& current_resampled,
-                                  const cv::Rect& template_rect, const Eigen::Vector2d& shift_rs, int factor,
+                                  const cv::Rect& template_rect, const Eigen::Vector2d& pivot_rs,
+                                  const Eigen::Vector2d& shift_rs, int factor,
                                   const cv::Rect& region, const cv::Size& full_size,
                                   const SubTemplateStartOptions& options) {
   SubTemplateStart start;
@@ -110,9 +111,9 @@ SubTemplateStart subTemplateStart(const cv::Mat& previous_resampled, const cv::M
         const int top = template_rect.y + (template_rect.height - sub_height) * j / (grid - 1);
         const cv::Rect sub(left, top, sub_width, sub_height);
         const Eigen::Vector2d from_rs(left + 0.5 * (sub_width - 1), top + 0.5 * (sub_height - 1));
-        const Eigen::Vector2d arm = from_rs - centre_rs;
+        const Eigen::Vector2d arm = from_rs - pivot_rs;
         const Eigen::Vector2d expected =
-            Eigen::Vector2d(c * arm.x() - s * arm.y(), s * arm.x() + c * arm.y()) + centre_rs + shift_rs;
+            Eigen::Vector2d(c * arm.x() - s * arm.y(), s * arm.x() + c * arm.y()) + pivot_rs + shift_rs;
         const int expected_x = static_cast<int>(std::lround(expected.x() - 0.5 * (sub_width - 1)));
         const int expected_y = static_cast<int>(std::lround(expected.y() - 0.5 * (sub_height - 1)));
         const cv::Rect window =

@@ -445,10 +445,10 @@ TEST(SyntheticPairSet, BroadTexturedPairsAreAnsweredAndRight) {
               o.wrong, o.largest_error_px, listed(o.refusals).c_str());
   EXPECT_EQ(former.wrong, 0);
   EXPECT_EQ(o.wrong, 0);
-  // Measured: 36 of 40 (30 by the former method), none wrong, the largest error 0.045 px. The
-  // four refused are turned 2.7-3.6 degrees: three whose resampled surface has a second peak
-  // above 0.8 of the first and one whose starts all miss. The target is 95 % (38).
-  EXPECT_GE(o.answered, 36);
+  // Measured: 38 of 40 (30 by the former method), none wrong, the largest error 0.045 px. The
+  // two refused are turned 2.7 and 3.6 degrees: one whose resampled surface has a second peak
+  // above 0.8 of the first, one whose starts all miss. At least 95 % answered.
+  EXPECT_GE(20 * o.answered, 19 * static_cast<int>(pairs.size()));
   EXPECT_GT(o.answered, former.answered + 4);
   EXPECT_LE(o.largest_error_px, 0.1);
 }
@@ -465,10 +465,10 @@ TEST(SyntheticPairSet, PeriodicFloorsWithAPriorTwoPixelsOffAreTracked) {
   EXPECT_EQ(alone.wrong, 0);
   EXPECT_EQ(former.wrong, 0);
   EXPECT_EQ(o.wrong, 0);
-  // Measured: 14 of 16 (7 by the former method), none wrong, the largest error 0.44 px (a tile
-  // pair: grout lines carry little texture). The two refused are turned 3.0 and 3.4 degrees.
-  // The target is 90 % (15 of 16).
-  EXPECT_GE(o.answered, 14);
+  // Measured: 15 of 16 (7 by the former method), none wrong, the largest error 0.43 px (a tile
+  // pair: grout lines carry little texture). The one refused, tiles turned 3.4 degrees, finds
+  // no alignment within the gate. At least 90 % answered and right.
+  EXPECT_GE(10 * o.answered, 9 * static_cast<int>(pairs.size()));
   EXPECT_LE(o.largest_error_px, 0.5);
 }
 

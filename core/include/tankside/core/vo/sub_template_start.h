@@ -37,10 +37,12 @@ struct SubTemplateStart {
 };
 
 // `previous_resampled` and `current_resampled` are CV_32F resampled frames (factor
-// `factor`), `template_rect` the template in the previous one and `shift_rs` the shift of its
-// centre (resampled pixels, sub-pixel): a correlation peak's, or a prior's. `region` is the template at full resolution and `full_size` the full frame.
+// `factor`), `template_rect` the template in the previous one and `shift_rs` the shift of the
+// point `pivot_rs` (resampled pixels, sub-pixel): a correlation peak's shift of the template's
+// centre, or a prior's of the frame's centre (which a turn moves the template's centre from). `region` is the template at full resolution and `full_size` the full frame.
 SubTemplateStart subTemplateStart(const cv::Mat& previous_resampled, const cv::Mat& current_resampled,
-                                  const cv::Rect& template_rect, const Eigen::Vector2d& shift_rs, int factor,
+                                  const cv::Rect& template_rect, const Eigen::Vector2d& pivot_rs,
+                                  const Eigen::Vector2d& shift_rs, int factor,
                                   const cv::Rect& region, const cv::Size& full_size,
                                   const SubTemplateStartOptions& options);
 
