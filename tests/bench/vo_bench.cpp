@@ -54,11 +54,14 @@ void visualOdometryPerFrame(benchmark::State& state, VoMethod method, bool fixed
   VoOptions options;
   options.method = method;
   if (fixed_threshold) {
-    // The refined method as it was before the frames' noise set its threshold and a slow
-    // alignment could go on: the baseline of the same run.
+    // The refined method as it was before the frames' noise set its threshold, a slow
+    // alignment could go on, the turn was looked for and a settled alignment accepted.
     options.noise_score_margin = 0.0;
     options.min_score_floor = options.min_score;
     options.refine_continuations = 0;
+    options.significance_sigmas = 0.0;
+    options.max_rotation_deg = 0.0;
+    options.settled_fraction = 0.0;
   }
   std::vector<tankside::core::PreparedFrame> previous;
   Accuracy accuracy;

@@ -229,6 +229,10 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   // From the shift `shift_rs` (resampled pixels) at no turn; where that does not settle on a
   // convincing correlation, again from the start the sub-templates' peaks give, with the turn
   // in it (most frames turn little, and the first start costs nothing more).
+  // A settled alignment this high is a solution, right or wrong, that a start with the turn in
+  // it would not change; below it (a wrong local optimum's correlation is near 0) that start is
+  // tried. It decides only how much work is done, never what is accepted.
+  constexpr double kConvincingScore = 0.5;
   const Eigen::Vector2d template_centre_rs(rect.x + 0.5 * (rect.width - 1), rect.y + 0.5 * (rect.height - 1));
   const auto startFrom = [&](const Eigen::Vector2d& shift_rs, double radius_px,
                              const Eigen::Vector2d& pivot_rs) {
@@ -236,7 +240,7 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     candidate.initial.translation_px = factor * shift_rs;
     alignFrom(candidate);
     if (options.max_rotation_deg > 0.0 &&
-        !(candidate.refinement.converged && candidate.refinement.score >= options.min_score)) {
+        !(candidate.refinement.converged && candidate.refinement.score >= kConvincingScore)) {
       sub_start.search_radius_px = radius_px;
       const SubTemplateStart found = subTemplateStart(previous.resampled, current.resampled, rect, pivot_rs, shift_rs, factor,
                                                       region, previous.size, sub_start);
