@@ -69,6 +69,24 @@ cv::Mat moved(const cv::Mat& world, const cv::Point2d& centre, const cv::Point2d
   return out;
 }
 
+// A float frame with sensor noise of `noise_dn` (none at 0), as 8 bits, through JPEG at
+// `jpeg_quality` (none at 0).
+cv::Mat noisyEightBit(cv::Mat f, double noise_dn, int jpeg_quality, cv::RNG& rng) {
+  if (noise_dn > 0.0) {
+    cv::Mat noise(f.size(), CV_32F);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, noise_dn);
+    f += noise;
+  }
+  cv::Mat out;
+  f.convertTo(out, CV_8U);
+  if (jpeg_quality > 0) {
+    std::vector<uchar> bytes;
+    cv::imencode(".jpg", out, bytes, {cv::IMWRITE_JPEG_QUALITY, jpeg_quality});
+    out = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+  }
+  return out;
+}
+
 cv::Mat troubled(const cv::Mat& grey, const Trouble& t, cv::RNG& rng) {
   cv::Mat f;
   grey.convertTo(f, CV_32F);
@@ -83,19 +101,7 @@ cv::Mat troubled(const cv::Mat& grey, const Trouble& t, cv::RNG& rng) {
       }
     }
   }
-  if (t.noise_dn > 0.0) {
-    cv::Mat noise(f.size(), CV_32F);
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, t.noise_dn);
-    f += noise;
-  }
-  cv::Mat out;
-  f.convertTo(out, CV_8U);
-  if (t.jpeg_quality > 0) {
-    std::vector<uchar> bytes;
-    cv::imencode(".jpg", out, bytes, {cv::IMWRITE_JPEG_QUALITY, t.jpeg_quality});
-    out = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
-  }
-  return out;
+  return noisyEightBit(f, t.noise_dn, t.jpeg_quality, rng);
 }
 
 // Sand and gravel: grains of random size and brightness dropped on a grainy ground.
@@ -228,17 +234,7 @@ cv::Mat imaged(const cv::Mat& grey, double contrast_dn, const FrameTrouble& t, c
       row[u] = static_cast<float>(row[u] * (1.0 - t.vignetting * r * r) * lamp);
     }
   }
-  cv::Mat noise(f.size(), CV_32F);
-  rng.fill(noise, cv::RNG::NORMAL, 0.0, t.noise_dn);
-  f += noise;
-  cv::Mat out;
-  f.convertTo(out, CV_8U);
-  if (t.jpeg_quality > 0) {
-    std::vector<uchar> bytes;
-    cv::imencode(".jpg", out, bytes, {cv::IMWRITE_JPEG_QUALITY, t.jpeg_quality});
-    out = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
-  }
-  return out;
+  return noisyEightBit(f, t.noise_dn, t.jpeg_quality, rng);
 }
 
 struct Pair {
