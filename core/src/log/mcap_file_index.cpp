@@ -226,7 +226,6 @@ bool streamThrough(const ByteSource& source, const RecordFrame& frame, bool upda
   return true;
 }
 
-
 }  // namespace
 
 std::string McapProblem::toString() const {
