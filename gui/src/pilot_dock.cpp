@@ -132,12 +132,17 @@ void PilotDock::refresh() {
   setting_->setStyleSheet(!accepted ? "" : *accepted ? "color: #3fbf5f;" : "color: #e05050; font-weight: bold;");
   if (link == nullptr) {
     role_->setText(tr("No vehicle link: piloting needs a live vehicle (tankside --connect HOST:PORT)."));
-    for (QLabel* l : {enable_, command_, ack_, vehicle_}) l->clear();
+    // Hidden rather than only emptied: empty wrapped labels left a gap of several lines.
+    for (QLabel* l : {enable_, command_, ack_, vehicle_}) {
+      l->clear();
+      l->setVisible(false);
+    }
     take_->setEnabled(false);
     release_->setEnabled(false);
     for (QWidget* w : std::initializer_list<QWidget*>{lasers_, exposure_, exposure_apply_}) w->setEnabled(false);
     return;
   }
+  for (QLabel* l : {enable_, command_, ack_, vehicle_}) l->setVisible(true);
   const net::LinkHealth h = link->health();
   const QString me = QString::fromStdString(link->stationName());
   if (!h.connected) {
