@@ -154,4 +154,27 @@ cv::Mat brickTexture(cv::Size size, cv::Size brick_px, std::uint64_t seed) {
   return out;
 }
 
+cv::Mat grainTexture(cv::Size size, double blur_sigma_px, std::uint64_t seed) {
+  cv::RNG rng(seed);
+  cv::Mat f(size, CV_32F);
+  rng.fill(f, cv::RNG::NORMAL, 0.0, 1.0);
+  cv::GaussianBlur(f, f, cv::Size(), blur_sigma_px);
+  cv::normalize(f, f, 40.0, 210.0, cv::NORM_MINMAX);
+  cv::Mat out;
+  f.convertTo(out, CV_8U);
+  return out;
+}
+
+cv::Mat turnedAbout(const cv::Mat& frame, const cv::Point2d& centre, const cv::Point2d& shift,
+                    double rotation_rad) {
+  const double c = std::cos(rotation_rad);
+  const double s = std::sin(rotation_rad);
+  // x' = R (x - centre) + centre + shift
+  const cv::Matx23d forward(c, -s, centre.x + shift.x - c * centre.x + s * centre.y, s, c,
+                            centre.y + shift.y - s * centre.x - c * centre.y);
+  cv::Mat out;
+  cv::warpAffine(frame, out, forward, frame.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT_101);
+  return out;
+}
+
 }  // namespace tankside::test

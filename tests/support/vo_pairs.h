@@ -40,4 +40,12 @@ std::vector<ShiftPair> photographPairs(const cv::Mat& photo_grey, int count, std
 // A brick wall: staggered rows of bricks of `brick_px` with mortar joints, a little grain.
 cv::Mat brickTexture(cv::Size size, cv::Size brick_px, std::uint64_t seed);
 
+// Gaussian grain blurred by `blur_sigma_px`, spread over grey levels 40..210 (8 bits).
+cv::Mat grainTexture(cv::Size size, double blur_sigma_px, std::uint64_t seed);
+
+// `frame` turned by `rotation_rad` (+u towards +v) about `centre` and moved by `shift`: the
+// content at centre is seen at centre + shift. Same size, cubic, borders reflected.
+cv::Mat turnedAbout(const cv::Mat& frame, const cv::Point2d& centre, const cv::Point2d& shift,
+                    double rotation_rad);
+
 }  // namespace tankside::test

@@ -7,19 +7,12 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "vo_pairs.h"
+
 namespace tankside::core {
 namespace {
 
-cv::Mat grain(std::uint64_t seed) {
-  cv::RNG rng(seed);
-  cv::Mat f(480, 640, CV_32F);
-  rng.fill(f, cv::RNG::NORMAL, 0.0, 1.0);
-  cv::GaussianBlur(f, f, cv::Size(), 1.5);
-  cv::normalize(f, f, 40.0, 210.0, cv::NORM_MINMAX);
-  cv::Mat out;
-  f.convertTo(out, CV_8U);
-  return out;
-}
+cv::Mat grain(std::uint64_t seed) { return test::grainTexture({640, 480}, 1.5, seed); }
 
 cv::Mat throughJpeg(const cv::Mat& grey, int quality) {
   std::vector<uchar> bytes;

@@ -7,36 +7,19 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tankside/core/vo/prepared_frame.h"
+#include "vo_pairs.h"
 
 namespace tankside::core {
 namespace {
 
-cv::Mat grain(cv::Size size, std::uint64_t seed) {
-  cv::RNG rng(seed);
-  cv::Mat f(size, CV_32F);
-  rng.fill(f, cv::RNG::NORMAL, 0.0, 1.0);
-  cv::GaussianBlur(f, f, cv::Size(), 3.0);
-  cv::normalize(f, f, 40.0, 210.0, cv::NORM_MINMAX);
-  cv::Mat out;
-  f.convertTo(out, CV_8U);
-  return out;
-}
-
 // The previous frame turned by `rotation_rad` (+u towards +v) about its centre and moved by
 // `shift` (the centre's content seen at centre + shift).
 cv::Mat turned(const cv::Mat& frame, double rotation_rad, const cv::Point2d& shift) {
-  const cv::Point2d centre(0.5 * (frame.cols - 1), 0.5 * (frame.rows - 1));
-  const double c = std::cos(rotation_rad);
-  const double s = std::sin(rotation_rad);
-  const cv::Matx23d forward(c, -s, centre.x + shift.x - c * centre.x + s * centre.y, s, c,
-                            centre.y + shift.y - s * centre.x - c * centre.y);
-  cv::Mat out;
-  cv::warpAffine(frame, out, forward, frame.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT_101);
-  return out;
+  return test::turnedAbout(frame, {0.5 * (frame.cols - 1), 0.5 * (frame.rows - 1)}, shift, rotation_rad);
 }
 
 TEST(SubTemplateStart, FindsTheTurnAndTheShiftOfATurnedFrame) {
-  const cv::Mat previous = grain({640, 480}, 5);
+  const cv::Mat previous = test::grainTexture({640, 480}, 3.0, 5);
   const VoOptions options;
   const PreparedFrame a = prepareFrame(previous, options);
   const int factor = options.resample_factor;

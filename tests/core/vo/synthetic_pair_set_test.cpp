@@ -59,14 +59,7 @@ struct Trouble {
 // The current frame: `world` turned by `rotation_rad` about `centre` and moved by `shift`
 // (content at centre is seen at centre + shift), cut at `frame`.
 cv::Mat moved(const cv::Mat& world, const cv::Point2d& centre, const cv::Point2d& shift, double rotation_rad) {
-  const double c = std::cos(rotation_rad);
-  const double s = std::sin(rotation_rad);
-  // x' = R (x - centre) + centre + shift
-  const cv::Matx23d forward(c, -s, centre.x + shift.x - c * centre.x + s * centre.y, s, c,
-                            centre.y + shift.y - s * centre.x - c * centre.y);
-  cv::Mat out;
-  cv::warpAffine(world, out, forward, world.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT_101);
-  return out;
+  return test::turnedAbout(world, centre, shift, rotation_rad);
 }
 
 // A float frame with sensor noise of `noise_dn` (none at 0), as 8 bits, through JPEG at
