@@ -45,7 +45,8 @@ std::optional<double> parseNumber(const std::string& text) {
 }  // namespace
 
 RblogError::RblogError(std::string source, std::size_t line, const std::string& reason)
-    : std::runtime_error(source + ":" + std::to_string(line) + ": " + reason),
+    : std::runtime_error(line == 0 ? source + ": " + reason  // the file as a whole, no line
+                                   : source + ":" + std::to_string(line) + ": " + reason),
       source_(std::move(source)),
       line_(line) {}
 

@@ -190,8 +190,8 @@ std::size_t loadPresetFile(ParameterRegistry& registry, const std::filesystem::p
   try {
     text = readInputFile(path, "preset", kMaxTextFileBytes);
   } catch (const InputFileError& e) {
-    // "PATH:0: reason", the form of every preset error.
-    throw PresetError(path.string() + ":0:" + std::string(e.what()).substr(path.string().size() + 1));
+    // A refusal of the file as a whole names no line: "PATH: reason".
+    throw PresetError(e.what());
   }
   const auto values = parsePreset(registry, text, path.string());
   registry.setAll(values);
@@ -232,7 +232,7 @@ void savePresetFile(const ParameterRegistry& registry, const std::filesystem::pa
   try {
     writeOutputFile(path, text, inputs, "preset");
   } catch (const OutputFileError& e) {
-    throw PresetError(path.string() + ":0:" + std::string(e.what()).substr(path.string().size() + 1));
+    throw PresetError(e.what());
   }
 }
 

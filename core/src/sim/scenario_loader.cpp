@@ -204,7 +204,7 @@ Scenario loadScenarioFile(const std::filesystem::path& path) {
   try {
     text = readInputFile(path, "scenario", kMaxTextFileBytes);
   } catch (const InputFileError& e) {
-    throw ScenarioError(path.string() + ":0:" + std::string(e.what()).substr(path.string().size() + 1));
+    throw ScenarioError(e.what());
   }
   return parseScenario(text, path.string());
 }

@@ -120,13 +120,14 @@ TEST(RblogReader, EventsBeforeAnErrorAreKept) {
   EXPECT_EQ(reader.lineNumber(), 4u);
 }
 
-TEST(RblogReader, MissingFileIsLineZero) {
+TEST(RblogReader, AMissingFileIsLineZeroAndItsMessageNamesNoLine) {
   try {
     readRblogFile("/nonexistent/x.rblog");
     FAIL();
   } catch (const RblogError& e) {
     EXPECT_EQ(e.line(), 0u);
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/x.rblog:0: cannot open"), std::string::npos);
+    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/x.rblog: ", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).find(":0:"), std::string::npos) << e.what();
   }
 }
 

@@ -174,8 +174,8 @@ TEST_F(PresetFile, ADirectoryOrAFifoIsNoPreset) {
     loadPresetFile(r_, dir);
     ADD_FAILURE() << "a directory was taken as a preset";
   } catch (const PresetError& e) {
-    EXPECT_NE(std::string(e.what()).find(":0: preset must be a regular file, this is a directory"),
-              std::string::npos) << e.what();
+    // The file as a whole is refused: its path and the reason, no line number.
+    EXPECT_EQ(std::string(e.what()), dir.string() + ": preset must be a regular file, this is a directory");
   }
   EXPECT_THROW(loadPresetFile(r_, "/dev/zero"), PresetError);
 }

@@ -23,7 +23,8 @@
 
 namespace tankside::core {
 
-// Limits of what is read: a longer line, a larger file, is refused with its line (file: 0).
+// Limits of what is read: a longer line is refused with its line; a larger file, a missing one
+// or one that is no regular file, with line 0 and a message that names the file alone.
 inline constexpr std::size_t kMaxRblogLineBytes = 1u << 20;
 inline constexpr std::uint64_t kMaxRblogFileBytes = 512ull << 20;
 
