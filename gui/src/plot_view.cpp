@@ -140,6 +140,9 @@ PlotView::PlotView(QWidget* parent) : QWidget(parent), internals_(std::make_uniq
   in.chart->SetShowLegend(true);
   in.chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
   in.chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
+  // Beside the plot, not over it: at a dock's usual height an inline legend hides the curves.
+  in.chart->GetLegend()->SetInline(false);
+  in.chart->GetLegend()->SetLabelSize(11);
   in.chart->SetZoomWithMouseWheel(true);
   in.chart->SetActionToButton(vtkChart::PAN, vtkContextMouseEvent::LEFT_BUTTON);
   in.chart->SetActionToButton(vtkChart::ZOOM, vtkContextMouseEvent::RIGHT_BUTTON);

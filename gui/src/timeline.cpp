@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <QComboBox>
+#include <QFontMetrics>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMouseEvent>
@@ -257,7 +258,26 @@ void Timeline::setRunProgress(std::optional<double> fraction, const QString& tex
   run_cancel_->setVisible(fraction.has_value());
   if (!fraction) return;
   run_progress_->setValue(static_cast<int>(std::lround(std::clamp(*fraction, 0.0, 1.0) * 1000.0)));
-  run_progress_->setFormat(text + QStringLiteral(" (%p%)"));
+  run_text_ = text;
+  run_progress_->setToolTip(text);
+  fitRunText();
+}
+
+void Timeline::fitRunText() {
+  // A text wider than the bar is cut at both ends by the style; cut it at its end instead,
+  // keeping the percentage, and leave the whole text in the tooltip.
+  const QString percent = QStringLiteral(" (%p%)");
+  const QFontMetrics metrics(run_progress_->font());
+  const int room = run_progress_->contentsRect().width() - metrics.horizontalAdvance(QStringLiteral(" (100%)")) - 16;
+  run_progress_->setFormat(metrics.elidedText(run_text_, Qt::ElideRight, std::max(room, 0)) + percent);
+}
+
+QString Timeline::runProgressText() const { return run_progress_->text(); }
+
+void Timeline::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  // The bar has its new width only once the layout has run.
+  QMetaObject::invokeMethod(this, [this] { fitRunText(); }, Qt::QueuedConnection);
 }
 
 void Timeline::setRunControls(bool replay, bool can_run_on) {

@@ -63,6 +63,11 @@ class Timeline : public QWidget {
   std::optional<std::pair<core::Stamp, core::Stamp>> loop() const;
   bool isDragging() const;
   TimelineBar* bar() const { return bar_; }
+  // What the run's bar shows: its text cut to the bar's width, the percentage always kept.
+  QString runProgressText() const;
+
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
 
  signals:
   void playToggled();
@@ -93,7 +98,9 @@ class Timeline : public QWidget {
   QPushButton* rerun_ = nullptr;
   std::optional<core::Stamp> loop_in_time_;
   core::Stamp origin_;
+  QString run_text_;
   void showTime(core::Stamp t, bool with_end);
+  void fitRunText();
 };
 
 // The bar itself: click or drag to seek.

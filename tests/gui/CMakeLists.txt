@@ -15,6 +15,7 @@ add_executable(gui_test
   tuning_test.cpp
   comparison_test.cpp
   pilot_controller_test.cpp
+  timeline_test.cpp
 )
 target_link_libraries(gui_test PRIVATE tankside::gui tankside_cli_app nlohmann_json::nlohmann_json Qt5::Test opencv_imgproc
                       GTest::gtest tankside_warnings ${VTK_LIBRARIES})
