@@ -294,6 +294,31 @@ class MapView::Internals {
     camera->SetParallelScale(half_width_m * 1.1);
     renderer->ResetCameraClippingRange();
   }
+
+  // The camera fitView() last set; while the camera is still there (no pan or zoom since), a
+  // change of the view's size fits it again.
+  struct FittedCamera {
+    double focal_x = 0.0;
+    double focal_y = 0.0;
+    double parallel_scale = 0.0;
+  };
+  std::optional<FittedCamera> fitted;
+
+  FittedCamera cameraNow() const {
+    vtkCamera* camera = renderer->GetActiveCamera();
+    double focal[3] = {0.0, 0.0, 0.0};
+    camera->GetFocalPoint(focal);
+    return {focal[0], focal[1], camera->GetParallelScale()};
+  }
+
+  bool stillFitted() const {
+    if (!fitted) return false;
+    const FittedCamera now = cameraNow();
+    const double tolerance_m = 1e-9 * std::max(1.0, fitted->parallel_scale);
+    return std::abs(now.focal_x - fitted->focal_x) <= tolerance_m &&
+           std::abs(now.focal_y - fitted->focal_y) <= tolerance_m &&
+           std::abs(now.parallel_scale - fitted->parallel_scale) <= tolerance_m;
+  }
 };
 
 MapView::MapView(QWidget* parent) : QWidget(parent), internals_(std::make_unique<Internals>()) {
@@ -519,7 +544,17 @@ void MapView::fitView() {
   } else {
     internals_->fit(internals_->options.grid_extent_m);
   }
+  internals_->fitted = internals_->cameraNow();
   internals_->render();
+}
+
+bool MapView::keepsFitting() const { return internals_->stillFitted(); }
+
+void MapView::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  // A re-layout (a dock moved, the window resized) would otherwise leave the tank cut off or
+  // lost in a corner; a view the user has panned or zoomed is left as it is.
+  if (internals_->stillFitted()) fitView();
 }
 
 QImage MapView::grabRendered() {

@@ -83,8 +83,10 @@ class MapView : public QWidget {
     Eigen::Vector2d max_m = Eigen::Vector2d::Zero();
   };
   void setContentExtent(const std::optional<Extent>& extent);
-  // Frames the tank when one is set, else the content extent, else the whole grid.
+  // Frames the tank when one is set, else the content extent, else the whole grid. Until the
+  // user pans or zooms, the view frames it again whenever its size changes.
   void fitView();
+  bool keepsFitting() const;
   // The part of the world the view shows now (its camera's frame).
   Extent framedExtent() const;
 
@@ -94,6 +96,9 @@ class MapView : public QWidget {
   // resolution: VTK renders it in tiles of the window's size, then the result is scaled to
   // the exact width.
   QImage renderImage(int width_px);
+
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
 
  private:
   class Internals;

@@ -3,7 +3,10 @@
 // of its tracks and landmarks, never the whole default grid.
 #include <gtest/gtest.h>
 
+#include <QApplication>
 #include <QTemporaryDir>
+#include <QVTKOpenGLNativeWidget.h>
+#include <QWheelEvent>
 
 #include "../core/pipeline/pipeline_test_log.h"
 #include "cli_run.h"
@@ -135,6 +138,44 @@ TEST_F(MapFramingTest, AnOlderLogWithoutItsTankFramesItsTrack) {
   const MapView::Extent framed = window.mapView()->framedExtent();
   EXPECT_LT((framed.max_m - framed.min_m).y(), defaults.grid_extent_m)
       << "not the whole default grid";
+}
+
+TEST_F(MapFramingTest, AReLayoutFitsTheTankAgainUnlessTheUserMovedTheView) {
+  const std::vector<Eigen::Vector2d> walls{{0.0, 0.0}, {6.0, 0.0}, {6.0, 3.0}, {0.0, 3.0}};
+  const Box tank = boundsOf(walls);
+  MapView map;
+  map.resize(800, 600);
+  map.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&map));
+  map.setTank({walls});
+  expectFramedOn(map.framedExtent(), tank);
+  EXPECT_TRUE(map.keepsFitting());
+
+  // Narrower than the tank's aspect: the fit follows, the tank stays whole and centred.
+  map.resize(340, 600);
+  ASSERT_TRUE(waitFor([&] { return map.width() == 340; }));
+  expectFramedOn(map.framedExtent(), tank);
+  map.resize(900, 300);
+  ASSERT_TRUE(waitFor([&] { return map.width() == 900 && map.height() == 300; }));
+  expectFramedOn(map.framedExtent(), tank);
+
+  // The user zooms in: a re-layout keeps the view the user chose.
+  auto* vtk_widget = map.findChild<QVTKOpenGLNativeWidget*>();
+  ASSERT_NE(vtk_widget, nullptr);
+  const QPoint centre(vtk_widget->width() / 2, vtk_widget->height() / 2);
+  QWheelEvent wheel(centre, vtk_widget->mapToGlobal(centre), QPoint(), QPoint(0, 120), Qt::NoButton,
+                    Qt::NoModifier, Qt::NoScrollPhase, false);
+  QApplication::sendEvent(vtk_widget, &wheel);
+  const MapView::Extent zoomed = map.framedExtent();
+  ASSERT_FALSE(map.keepsFitting()) << "the wheel did not zoom the view";
+  map.resize(700, 500);
+  ASSERT_TRUE(waitFor([&] { return map.width() == 700 && map.height() == 500; }));
+  EXPECT_NEAR((map.framedExtent().max_m - map.framedExtent().min_m).y(), (zoomed.max_m - zoomed.min_m).y(), 1e-9);
+  EXPECT_FALSE(map.keepsFitting());
+  // Fit map gives the fitting back.
+  map.fitView();
+  EXPECT_TRUE(map.keepsFitting());
+  expectFramedOn(map.framedExtent(), tank);
 }
 
 }  // namespace
