@@ -115,7 +115,11 @@ SlamRun runSlamOnLog(const std::string& input, const core::ParameterRegistry& re
                              {"pessimistic_windows", c.pessimistic},
                              {"recoveries", c.recoveries}};
   }
-  if (counts.headings > 0) result["compass"] = {{"readings", counts.headings}, {"refused", counts.headings_refused}};
+  if (counts.headings > 0) {
+    result["compass"] = {{"readings", counts.headings},
+                         {"refused", counts.headings_refused},
+                         {"recoveries", counts.compass_recoveries}};
+  }
   if (counts.scans_matched + counts.scan_matches_refused > 0) {
     result["scan_matching"] = {{"matched", counts.scans_matched},
                                {"refused", counts.scan_matches_refused},

@@ -56,8 +56,22 @@ std::optional<HeadingFix> CompassGate::add(double t_s, double reading_rad, doubl
   previous_window_end_s_ = t_s;
   const double told_variance_rad2 = variance_sum_rad2_ / (n * n) + shared_variance_rad2_ * repeats;
   HeadingFix fix{wrapAngle(estimate_rad + mean_rad), std::sqrt(told_variance_rad2), readings_};
-  const bool inside =
-      mean_rad * mean_rad <= gate_nis_ * (estimate_variance_rad2 + mean_variance_rad2);
+  bool inside = mean_rad * mean_rad <= gate_nis_ * (estimate_variance_rad2 + mean_variance_rad2);
+  if (inside) {
+    refused_since_s_.reset();
+  } else if (!refused_since_s_) {
+    refused_since_s_ = *window_start_s_;
+  }
+  if (!inside && shared_time_s_ > 0.0 && t_s - *refused_since_s_ > shared_time_s_) {
+    // Refused for longer than any disturbance holds: the filter, not the compass, is off.
+    // Its pose variance is widened until the mean is at the gate's edge.
+    const double needed_rad2 = mean_rad * mean_rad / gate_nis_ - mean_variance_rad2;
+    fix.widen_pose_factor =
+        estimate_variance_rad2 > 0.0 ? std::max(1.0, needed_rad2 / estimate_variance_rad2) : 1.0;
+    inside = true;
+    ++recoveries_;
+    refused_since_s_.reset();
+  }
   if (!inside) {
     refused_readings_ += readings_;
     ++refused_windows_;

@@ -326,8 +326,10 @@ void SlamRunner::correctHeading(const HeadingMeasurement& heading) {
   const std::optional<HeadingFix> fix = compass_gate_.add(heading.header.capture.seconds(), heading.heading_rad, sigma,
                                                          filter_->pose().theta(), filter_->poseCovariance()(2, 2));
   counts_.headings_refused = compass_gate_.refusedReadings();
+  counts_.compass_recoveries = compass_gate_.recoveries();
   if (!fix) return;
   const Stopwatch watch(filter_seconds_);
+  if (fix->widen_pose_factor > 1.0) filter_->widenPoseUncertainty(fix->widen_pose_factor);
   filter_->correctHeading(fix->heading_rad, fix->sigma_rad);
 }
 

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "tankside/core/model/angle.h"
+#include "tankside/core/slam/data_association.h"
 
 namespace tankside::core {
 namespace {
@@ -104,13 +105,46 @@ TEST(CompassGate, ASharedErrorThatOutlastsTheWindowIsToldOncePerItsDuration) {
   }
   // Six windows together: about the shared 2 degrees, not 2 / sqrt(6).
   EXPECT_NEAR(fixes[1].sigma_rad / std::sqrt(6.0), 0.035, 0.002);
-  // The gate tests the shared error as it is: 4 sigma of it is refused, however long it holds.
+  // The gate tests the shared error as it is: 4 sigma of it is refused (while a disturbance
+  // can hold it: see the next test).
   CompassGate strict(5.0, 0.99, 0.035, 30.0);
   std::optional<HeadingFix> refused;
   for (int k = 0; k <= 100; ++k) refused = strict.add(0.05 * k, 1.14, 0.0175, 1.0, 1e-6);
   EXPECT_FALSE(refused.has_value());
   EXPECT_EQ(strict.refusedWindows(), 1u);
   EXPECT_THROW(CompassGate(5.0, 0.99, 0.035, -1.0), std::invalid_argument);
+}
+
+TEST(CompassGate, RefusedForLongerThanTheSharedErrorHoldsTheWindowIsTakenWithTheFilterWidened) {
+  // 0.3 rad off an estimate believed to 0.02 rad, 5 s windows, a shared error of 0.035 rad
+  // holding 30 s: refused while a disturbance may explain it, then taken, with the factor that
+  // puts the mean at the gate's edge.
+  CompassGate gate(5.0, 0.99, 0.035, 30.0);
+  std::optional<HeadingFix> fix;
+  std::optional<double> taken_at_s;
+  for (int k = 0; k <= 1000 && !taken_at_s; ++k) {
+    fix = gate.add(0.05 * k, 1.3, 0.0175, 1.0, 4e-4);
+    if (fix) taken_at_s = 0.05 * k;
+  }
+  ASSERT_TRUE(taken_at_s.has_value());
+  // Windows close at 5, 10.05, 15.1, 20.15 and 25.2 s, refused; the one closing at 30.25 s
+  // is the first to end more than 30 s after the run of refusals began.
+  EXPECT_NEAR(*taken_at_s, 30.25, 1e-9);
+  EXPECT_EQ(gate.refusedWindows(), 5u);
+  EXPECT_EQ(gate.recoveries(), 1u);
+  const double gate_nis = chiSquareQuantile(0.99, 1);
+  const double mean_variance = 0.0175 * 0.0175 / static_cast<double>(fix->readings) + 0.035 * 0.035;
+  EXPECT_NEAR(fix->widen_pose_factor * 4e-4 + mean_variance, 0.09 / gate_nis, 1e-9);
+  EXPECT_NEAR(fix->heading_rad, 1.3, 1e-9);
+  // A window inside the gate ends a run: a disturbance of 25 s, then 10 s of agreement, then
+  // 25 s more, is refused in every window of its two spells (5 and 4) and none is taken.
+  CompassGate spells(5.0, 0.99, 0.035, 30.0);
+  for (int k = 0; k <= 1200; ++k) {
+    const double t = 0.05 * k;
+    spells.add(t, t < 25.0 || t >= 35.0 ? 1.3 : 1.0, 0.0175, 1.0, 4e-4);
+  }
+  EXPECT_EQ(spells.refusedWindows(), 9u);
+  EXPECT_EQ(spells.recoveries(), 0u);
 }
 
 }  // namespace

@@ -350,6 +350,40 @@ TEST(SlamRunner, ACompassReadingOutsideTheGateIsRefusedAndCounted) {
   EXPECT_NEAR(runner.filter().pose().theta(), 0.52, 6e-3);
 }
 
+TEST(SlamRunner, ACompassRefusedForLongerThanItsSharedErrorHoldsBringsBackALostHeading) {
+  // The filter believes its heading (0.5 rad) to a few degrees, but the vehicle heads 0.9 rad
+  // (a turn the odometry missed); the compass reads 0.9. With the defaults (5 s windows, a
+  // shared error of 0.055 rad holding for 30 s) the compass is first refused as disturbed;
+  // once it has been refused for longer than a disturbance holds, the filter is taken to be
+  // the one that is off: its pose uncertainty widened, the heading pulled to the compass.
+  for (const char* filter : {"ekf", "fastslam"}) {
+    SlamRunOptions options = defaults();
+    options.filter = filter;
+    ASSERT_DOUBLE_EQ(options.compass_shared_time_s, 30.0);
+    ASSERT_DOUBLE_EQ(options.compass_window_s, 5.0);
+    SlamRunner runner(options, Pose2(1.0, 1.0, 0.5), false);
+    std::mt19937_64 rng(20);
+    std::normal_distribution<double> noise(0.0, options.compass_sigma_rad);
+    double t = 0.0;
+    const auto drive = [&](double seconds) {
+      for (const double end = t + seconds; t < end - 1e-9; t += 0.05) {
+        runner.process(visualOdometry(t + 0.01, {0.001, 0.0}, 0.0));
+        runner.process(visualOdometry(t + 0.03, {0.001, 0.0}, 0.0));
+        runner.process(HeadingMeasurement{at(t + 0.04), 0.9 + noise(rng), 0.0});
+      }
+    };
+    drive(30.0);
+    EXPECT_NEAR(runner.filter().pose().theta(), 0.5, 0.01) << filter << ": refused while a disturbance may hold";
+    EXPECT_GE(runner.counts().headings_refused, 500u) << filter;
+    EXPECT_EQ(runner.counts().compass_recoveries, 0u) << filter;
+    const double variance_before = runner.filter().poseCovariance()(2, 2);
+    drive(40.0);
+    EXPECT_EQ(runner.counts().compass_recoveries, 1u) << filter;
+    EXPECT_NEAR(runner.filter().pose().theta(), 0.9, 0.1) << filter << ": the lost heading came back";
+    EXPECT_GT(runner.filter().poseCovariance()(2, 2), variance_before) << filter << ": it believes it less";
+  }
+}
+
 TEST(SlamRunner, AutoMakesTheCompassTheControlOnlyForVisualOdometryWithoutATurn) {
   SlamRunOptions options = defaults();
   options.compass_window_s = 0.0;

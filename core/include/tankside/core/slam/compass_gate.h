@@ -20,6 +20,15 @@
 // time together tell the shared error once, not once each. The gate itself still tests the
 // mean against the shared error as it is, so a disturbance stands out as before.
 //
+// A refusal says the compass is disturbed, and a disturbance is an error the model lets hold
+// for shared_time_s. When every window has been refused for longer than that (shared_time_s
+// > 0), the model has no disturbance left to explain them, and the refusals say instead that
+// the filter lost its heading and believes it too well: a turn the odometry missed, say, after
+// which the gate would refuse the one sensor of absolute heading for ever. The window that
+// closes such a run is then taken, after the filter's pose uncertainty is widened so far that
+// its mean lies at the edge of the gate (HeadingFix::widen_pose_factor), as the consistency
+// monitor widens an overconfident filter.
+//
 // Radians, wrapped to (-pi, pi].
 
 #include <cstddef>
@@ -31,6 +40,9 @@ struct HeadingFix {
   double heading_rad = 0.0;  // the filter's heading at the window's end plus the mean innovation
   double sigma_rad = 0.0;    // of the mean
   std::size_t readings = 0;
+  // > 1 when the fix ends a run of refusals longer than the shared error holds: the filter's
+  // pose covariance is to be multiplied by this before the fix is applied.
+  double widen_pose_factor = 1.0;
 };
 
 class CompassGate {
@@ -50,6 +62,8 @@ class CompassGate {
 
   std::size_t refusedReadings() const { return refused_readings_; }
   std::size_t refusedWindows() const { return refused_windows_; }
+  // Windows taken after a run of refusals longer than shared_time_s (see above).
+  std::size_t recoveries() const { return recoveries_; }
 
  private:
   double window_s_;
@@ -63,6 +77,8 @@ class CompassGate {
   std::size_t readings_ = 0;
   std::size_t refused_readings_ = 0;
   std::size_t refused_windows_ = 0;
+  std::optional<double> refused_since_s_;  // start of the first window of the current run of refusals
+  std::size_t recoveries_ = 0;
 };
 
 }  // namespace tankside::core

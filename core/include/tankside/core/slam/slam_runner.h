@@ -27,6 +27,9 @@ struct SlamRunCounts {
   std::size_t predictions = 0;
   std::size_t headings = 0;
   std::size_t headings_refused = 0;  // compass readings whose window fell outside the gate
+  // Compass windows taken after refusals for longer than the shared error holds, the pose
+  // uncertainty widened first (compass_gate.h).
+  std::size_t compass_recoveries = 0;
   std::size_t observation_sets = 0;
   std::size_t observations_used = 0;
   std::size_t observations_rejected = 0;
