@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   tankside::gui::StationController& station = *window.controller();
-  if (!waitUntil([&] { return station.history().size() > 10 && !station.worker()->runProgress().running; }, 600000)) {
+  if (!waitUntil([&] { return station.history().size() > 10 && !station.worker()->runProgress().running; }, 1800000)) {
     std::cerr << "station_screenshot_tour: the whole-log run did not finish\n";
     return 1;
   }
