@@ -4,7 +4,8 @@
 # Writes in resources/screenshots: station-demo.png (the simulated trial), station-review.png
 # (a recorded trial opened for review), station-frozen-frame.png and station-frozen-pair.png
 # (the tuning views), station-compare.png (the Compare dock after EKF against FastSLAM) and
-# station-live.png (a simulated vehicle over the link: the pilot dock and the link's health).
+# station-live.png (a simulated vehicle over the link: the pilot dock and the link's health) and
+# station-loop-closure.png (the paper's room trial at its end, after the loop closed).
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -38,6 +39,14 @@ for name in station-frozen-frame station-frozen-pair station-compare; do
   convert "$work/$name.png" -colors 256 "PNG8:$out/$name.png"
   echo "$out/$name.png"
 done
+
+# The paper's room trial to its end, seed 20: its dead reckoning's largest error (0.347 m in
+# eval) is near the median of seeds 1-20 (0.333 m), so the drift shows at map scale.
+"$build/core/tankside-cli" sim --scenario paper-room --seed 20 --out "$work/room.mcap" >/dev/null
+xvfb-run -a -s "-screen 0 1400x900x24 -nolisten tcp" "$build/tests/gui/station_screenshot_tour" \
+  --end "$work/room.mcap" "$work" >"$work/tour-end.log" 2>&1 || { cat "$work/tour-end.log" >&2; exit 1; }
+convert "$work/station-loop-closure.png" -colors 256 "PNG8:$out/station-loop-closure.png"
+echo "$out/station-loop-closure.png"
 
 # A vehicle over the link (a second process), watched from the station.
 port=5710
