@@ -48,6 +48,8 @@ add_library(tankside_core
   src/features/feature_parameters.cpp
   src/features/line_extractor.cpp
   src/scanmatch/scan_matcher.cpp
+  src/scanmatch/local_scan_map.cpp
+  src/scanmatch/odometry_agreement.cpp
   src/scanmatch/odometry_calibration.cpp
   src/scanmatch/scan_match_parameters.cpp
   src/features/line_fit.cpp

@@ -42,6 +42,7 @@ tankside_add_test(core_features_test
 
 tankside_add_test(core_scanmatch_test
   SOURCES core/scanmatch/scan_matcher_test.cpp core/scanmatch/odometry_calibration_test.cpp
+          core/scanmatch/local_scan_map_test.cpp core/scanmatch/odometry_agreement_test.cpp
   LIBS tankside::core LABELS core)
 
 tankside_add_test(core_mcap_test

@@ -119,6 +119,7 @@ SlamRun runSlamOnLog(const std::string& input, const core::ParameterRegistry& re
   if (counts.scans_matched + counts.scan_matches_refused > 0) {
     result["scan_matching"] = {{"matched", counts.scans_matched},
                                {"refused", counts.scan_matches_refused},
+                               {"overruled", counts.scan_matches_overruled},
                                {"runtime_s", runner.scanMatchingSeconds()}};
   }
   if (const auto* fast_slam = dynamic_cast<const core::FastSlam*>(&runner.filter());

@@ -65,6 +65,18 @@ void defineScanMatchParameters(ParameterRegistry& r) {
                                1e6,
                                "directions where the scans' information is below this multiple of the "
                                "odometry's are left to the odometry (mean and uncertainty); 0: never"));
+  r.define(ParameterSpec::integer("scanmatch.map_key_scans", d.map.key_scans, "", 1, 100,
+                                  "key scans in the local map a scan is matched against"));
+  r.define(ParameterSpec::real("scanmatch.map_key_travel_m", d.map.key_travel_m, "m", 0.0, 100.0,
+                               "a scan joins the local map after this much travel since the last key scan"));
+  r.define(ParameterSpec::real("scanmatch.map_key_turn_rad", d.map.key_turn_rad, "rad", 0.0, 3.14159,
+                               "... or this much turn"));
+  r.define(ParameterSpec::integer("scanmatch.agreement_window", d.agreement.window, "", 0, 100000,
+                                  "accepted matches whose summed disagreement with the odometry is judged "
+                                  "against the odometry's model; 0: no guard"));
+  r.define(ParameterSpec::real("scanmatch.agreement_max_mahalanobis2", d.agreement.max_mahalanobis2, "", 0.1, 1e6,
+                               "beyond this summed disagreement (squared Mahalanobis distance, 3 degrees of "
+                               "freedom) the scans are not followed: the odometry alone moves the estimate"));
   defineScanMatchCalibrationParameters(r, d);
 }
 
@@ -91,6 +103,11 @@ ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& r) {
   o.max_odometry_mahalanobis2 = r.real("scanmatch.max_odometry_mahalanobis2");
   o.normal_uncertainty = r.flag("scanmatch.normal_uncertainty");
   o.degenerate_information_ratio = r.real("scanmatch.degenerate_information_ratio");
+  o.map.key_scans = static_cast<int>(r.integer("scanmatch.map_key_scans"));
+  o.map.key_travel_m = r.real("scanmatch.map_key_travel_m");
+  o.map.key_turn_rad = r.real("scanmatch.map_key_turn_rad");
+  o.agreement.window = static_cast<int>(r.integer("scanmatch.agreement_window"));
+  o.agreement.max_mahalanobis2 = r.real("scanmatch.agreement_max_mahalanobis2");
   o.calibrate_odometry = r.flag("scanmatch.calibrate_odometry");
   o.prior_conflict_mahalanobis2 = r.real("scanmatch.prior_conflict_mahalanobis2");
   o.calibration.window = static_cast<int>(r.integer("scanmatch.calibration_window"));

@@ -35,7 +35,9 @@ Pairing nearest(const PreparedScan& reference, const Eigen::Vector2d& p, double 
 // few cells; a scan reaching 80 m in every direction needs 320 x 320 of them.
 constexpr double kGridCellM = 0.5;
 
-PointGrid buildGrid(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& normals) {
+}  // namespace
+
+PointGrid buildPointGrid(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& normals) {
   PointGrid grid;
   grid.cell_m = kGridCellM;
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
@@ -68,6 +70,8 @@ PointGrid buildGrid(const std::vector<Eigen::Vector2d>& points, const std::vecto
   }
   return grid;
 }
+
+namespace {
 
 Eigen::Vector2d transformed(const Eigen::Vector3d& xi, const Eigen::Vector2d& p) {
   const double c = std::cos(xi.z());
@@ -153,6 +157,8 @@ void ScanMatcherOptions::check() const {
   requireParameterValue(specs, "scanmatch.degenerate_information_ratio", degenerate_information_ratio);
   requireParameterValue(specs, "scanmatch.prior_conflict_mahalanobis2", prior_conflict_mahalanobis2);
   requireParameterValue(specs, "scanmatch.calibration_window", calibration.window);
+  map.check();
+  agreement.check();
   calibration.check();
   if (!(final_pair_distance_m <= initial_pair_distance_m)) {
     throw std::invalid_argument("scanmatch.final_pair_distance_m " + std::to_string(final_pair_distance_m) +
@@ -265,7 +271,7 @@ PreparedScan ScanMatcher::prepare(const RangeScan& scan) const {
     prepared.normal_variances_rad2[static_cast<std::size_t>(i)] =
         across / std::max(eigen.eigenvalues()(1), 1e-12);
   }
-  prepared.grid = buildGrid(prepared.points_m, prepared.normals);
+  prepared.grid = buildPointGrid(prepared.points_m, prepared.normals);
   return prepared;
 }
 

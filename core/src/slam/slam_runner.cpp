@@ -41,7 +41,9 @@ SlamRunner::SlamRunner(const SlamRunOptions& options, const Pose2& initial_pose,
       scan_matcher_(options.scan_matcher),
       odometry_calibration_(options.scan_matcher.calibration),
       compass_gate_(options.compass_window_s, options.compass_gate_probability, options.compass_shared_sigma_rad,
-                    options.compass_shared_time_s) {
+                    options.compass_shared_time_s),
+      dense_scan_map_(options.scan_matcher.map),
+      odometry_agreement_(options.scan_matcher.agreement) {
   options_.check();
   Eigen::Matrix3d initial = Eigen::Matrix3d::Zero();
   initial(0, 0) = initial(1, 1) = options_.initial_position_sigma_m * options_.initial_position_sigma_m;
@@ -131,7 +133,8 @@ SlamRunner::SlamRunner(const SlamRunner& other)
       scan_matcher_(other.scan_matcher_),
       odometry_calibration_(other.odometry_calibration_),
       compass_gate_(other.compass_gate_),
-      previous_dense_scan_(other.previous_dense_scan_),
+      dense_scan_map_(other.dense_scan_map_),
+      odometry_agreement_(other.odometry_agreement_),
       held_odometry_(other.held_odometry_),
       last_scan_match_(other.last_scan_match_),
       trajectory_(other.trajectory_),
@@ -337,7 +340,7 @@ void SlamRunner::matchDenseScan(const RangeScan& scan) {
     const Stopwatch watch(scan_matching_seconds_);
     prepared = scan_matcher_.prepare(scan);
   }
-  if (previous_dense_scan_) {
+  if (!dense_scan_map_.empty()) {
     // Without odometry since the last scan, the match alone within a broad prior.
     PoseIncrement prior;
     PoseIncrement raw;
@@ -358,25 +361,35 @@ void SlamRunner::matchDenseScan(const RangeScan& scan) {
     {
       const Stopwatch watch(scan_matching_seconds_);
       // Plausibility is judged against the odometry's own model, not the calibrated prior.
-      match = held_odometry_ ? scan_matcher_.match(*previous_dense_scan_, prepared, prior,
+      match = held_odometry_ ? scan_matcher_.match(dense_scan_map_.reference(), prepared, prior,
                                                    options_.scan_matcher.calibrate_odometry
                                                        ? odometry_calibration_.plausibility(raw)
                                                        : raw.covariance)
-                             : scan_matcher_.match(*previous_dense_scan_, prepared, prior);
+                             : scan_matcher_.match(dense_scan_map_.reference(), prepared, prior);
       if (held_odometry_ && options_.scan_matcher.calibrate_odometry) odometry_calibration_.add(raw, match);
     }
+    // Matches that have steadily disagreed with the odometry more than its model allows are
+    // not followed until they agree again (odometry_agreement.h).
+    if (held_odometry_) odometry_agreement_.add(raw, match);
+    const bool overruled = match.matched() && held_odometry_ && odometry_agreement_.disagrees();
+    const bool follow = match.matched() && !overruled;
     // A refused match leaves the odometry as it was, with its model's covariance (not the
     // calibrated prior's, which a refusal puts in doubt); with none, the robot stays put.
-    if (match.matched() || held_odometry_) {
+    if (follow || held_odometry_) {
       const Stopwatch watch(filter_seconds_);
-      filter_->predict(match.matched() ? match.increment : raw);
+      filter_->predict(follow ? match.increment : raw);
       ++counts_.predictions;
     }
     ++(match.matched() ? counts_.scans_matched : counts_.scan_matches_refused);
+    if (overruled) ++counts_.scan_matches_overruled;
+    const Pose2 moved = follow ? match.increment.delta : (held_odometry_ ? raw.delta : Pose2());
     last_scan_match_ = match;
+    const Stopwatch watch(scan_matching_seconds_);
+    dense_scan_map_.add(std::move(prepared), moved, match.matched());
+  } else {
+    dense_scan_map_.add(std::move(prepared), Pose2());
   }
   held_odometry_.reset();
-  previous_dense_scan_ = std::move(prepared);
 }
 
 void SlamRunner::correctWithCorners(const RangeScanEvent& scan, double t_s, FeatureProfile profile) {

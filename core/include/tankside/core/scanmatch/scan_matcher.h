@@ -23,6 +23,8 @@
 
 #include "tankside/core/model/pose_increment.h"
 #include "tankside/core/model/range_scan.h"
+#include "tankside/core/scanmatch/local_scan_map_options.h"
+#include "tankside/core/scanmatch/odometry_agreement.h"
 #include "tankside/core/scanmatch/odometry_calibration.h"
 
 namespace tankside::core {
@@ -90,6 +92,10 @@ struct ScanMatcherOptions {
   // as the prior (11.3: the 0.99 chi-square quantile, 3 degrees of freedom): the measured
   // odometry is trusted for its usual error, not for its rare large ones.
   double prior_conflict_mahalanobis2 = 11.3;
+  // What a scan is matched against (local_scan_map.h): the defaults, the scan before it.
+  LocalScanMapOptions map;
+  // The guard against scans that steadily disagree with the odometry (odometry_agreement.h).
+  OdometryAgreementOptions agreement;
 
   // Throws std::invalid_argument naming the first bad value.
   void check() const;
@@ -104,6 +110,9 @@ struct PointGrid {
   std::vector<int> cell_start;  // columns * rows + 1 offsets into point_indices
   std::vector<int> point_indices;
 };
+
+// The grid of the points that have a normal (a zero normal: left out).
+PointGrid buildPointGrid(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& normals);
 
 // A scan's valid points and, where its surface is locally straight, their normals.
 struct PreparedScan {

@@ -15,6 +15,7 @@
 #include "tankside/core/model/sensor_event.h"
 #include "tankside/core/model/trajectory.h"
 #include "tankside/core/scanmatch/odometry_calibration.h"
+#include "tankside/core/scanmatch/local_scan_map.h"
 #include "tankside/core/scanmatch/scan_matcher.h"
 #include "tankside/core/slam/compass_gate.h"
 #include "tankside/core/slam/odometry_gap.h"
@@ -35,6 +36,7 @@ struct SlamRunCounts {
   std::size_t corners = 0;       // corners found in scans and offered to the filter
   std::size_t scans_matched = 0;  // dense scans whose match to the previous one was the motion
   std::size_t scan_matches_refused = 0;  // ... and those whose match was refused (odometry used)
+  std::size_t scan_matches_overruled = 0;  // ... matched, but not followed (odometry_agreement.h)
   std::size_t truth_samples = 0;
   // Events refused by implausibleReading() (a NaN heading, a range of 1e308): skipped, the
   // first reasons kept in SlamRunner::skipReasons().
@@ -96,7 +98,7 @@ class SlamRunner {
   Observation toObservation(const LandmarkSighting& sighting) const;
   void correct(const std::vector<Observation>& observations, Stamp stamp);
   // Odometry goes to the filter, or waits for the next dense scan's match.
-  bool holdingOdometry() const { return previous_dense_scan_.has_value(); }
+  bool holdingOdometry() const { return !dense_scan_map_.empty(); }
   void applyOdometry(const PoseIncrement& increment);
   void matchDenseScan(const RangeScan& scan);
   void correctWithCorners(const RangeScanEvent& scan, double t_s, FeatureProfile profile);
@@ -113,8 +115,9 @@ class SlamRunner {
   ScanMatcher scan_matcher_;
   OdometryCalibration odometry_calibration_;
   CompassGate compass_gate_;
-  std::optional<PreparedScan> previous_dense_scan_;
-  std::optional<PoseIncrement> held_odometry_;  // since previous_dense_scan_
+  LocalScanMap dense_scan_map_;  // what the next dense scan is matched against
+  OdometryAgreement odometry_agreement_;
+  std::optional<PoseIncrement> held_odometry_;  // since the last dense scan
   std::optional<ScanMatch> last_scan_match_;
   std::vector<TrajectoryRow> trajectory_;
   std::vector<TruthSample> truth_;
