@@ -10,6 +10,7 @@
 #include "../core/features/synthetic_scan.h"
 #include "tankside/core/features/feature_extractor.h"
 #include "tankside/core/model/angle.h"
+#include "tankside/core/scanmatch/local_scan_map.h"
 #include "tankside/core/scanmatch/odometry_calibration.h"
 #include "tankside/core/scanmatch/scan_matcher.h"
 
@@ -66,6 +67,42 @@ BENCHMARK(BM_ScanMatch)->Arg(181)->Arg(361)->Unit(benchmark::kMillisecond);
 // The match with the odometry's calibration around it (scanmatch.calibrate_odometry).
 void BM_ScanMatchCalibrated(benchmark::State& state) { runMatch(state, ScanMatcherOptions{}, true); }
 BENCHMARK(BM_ScanMatchCalibrated)->Arg(181)->Arg(361)->Unit(benchmark::kMillisecond);
+
+// The same scan matched against a local map of 8 key scans 0.3 m apart along the way to the
+// previous pose (scanmatch.map_key_scans=8 map_key_travel_m=0.3 map_key_turn_rad=0.15), the
+// map rebuilt after the match as the runner does (on a copy, which this also counts).
+void BM_ScanMatchAgainstKeyScans(benchmark::State& state) {
+  const int beams = static_cast<int>(state.range(0));
+  std::mt19937_64 rng(1);
+  ScanMatcherOptions options;
+  options.map = {8, 0.3, 0.15};
+  const ScanMatcher matcher(options);
+  LocalScanMap map(options.map);
+  Pose2 pose = kBefore * Pose2(-2.4, 0.0, 0.0);
+  map.add(matcher.prepare(testing::castScan(office(), pose, layoutOf(beams), 0.01, 0.0, rng)), Pose2());
+  for (int k = 0; k < 8; ++k) {
+    const Pose2 step(0.3, 0.0, 0.0);
+    pose = pose * step;
+    map.add(matcher.prepare(testing::castScan(office(), pose, layoutOf(beams), 0.01, 0.0, rng)), step);
+  }
+  const RangeScan current_scan = testing::castScan(office(), kBefore * kMotion, layoutOf(beams), 0.01, 0.0, rng);
+  PoseIncrement odometry;
+  odometry.delta = Pose2(kMotion.x() + 0.1, kMotion.y() - 0.05, kMotion.theta() + 0.1);
+  odometry.covariance = Eigen::Vector3d(0.15 * 0.15, 0.15 * 0.15, 0.12 * 0.12).asDiagonal();
+  ScanMatch match;
+  for (auto _ : state) {
+    const PreparedScan current = matcher.prepare(current_scan);
+    match = matcher.match(map.reference(), current, odometry);
+    LocalScanMap next = map;  // the runner's map after this scan, without growing this one
+    next.add(current, match.increment.delta, match.matched());
+    benchmark::DoNotOptimize(next.reference().points_m.size());
+  }
+  state.counters["matched"] = match.matched() ? 1.0 : 0.0;
+  state.counters["key_scans"] = map.keyScans();
+  state.counters["error_mm"] = 1000.0 * (match.increment.delta.translation() - kMotion.translation()).norm();
+  state.counters["iterations"] = match.iterations;
+}
+BENCHMARK(BM_ScanMatchAgainstKeyScans)->Arg(181)->Arg(361)->Unit(benchmark::kMillisecond);
 
 void BM_ScanMatchWithoutHeadingSearch(benchmark::State& state) {
   ScanMatcherOptions options;

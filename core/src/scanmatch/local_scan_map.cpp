@@ -1,11 +1,18 @@
 #include "tankside/core/scanmatch/local_scan_map.h"
 
 #include <cmath>
+#include <cstdint>
+#include <unordered_set>
 
 #include "tankside/core/model/angle.h"
 #include "tankside/core/scanmatch/scan_match_parameters.h"
 
 namespace tankside::core {
+
+namespace {
+// Cell of the thinning of overlapping key scans: about a point's own noise (scanmatch.point_sigma_m).
+constexpr double kVoxelM = 0.05;
+}  // namespace
 
 void LocalScanMapOptions::check() const {
   const ParameterRegistry& specs = scanMatchParameterCatalogue();
@@ -46,15 +53,24 @@ void LocalScanMap::rebuild() {
   reference_.points_m.reserve(count);
   reference_.normals.reserve(count);
   reference_.normal_variances_rad2.reserve(count);
-  for (const Key& key : keys_) {
-    const Eigen::Matrix2d rotation = key.latest_from_key.rotation();
-    const Eigen::Vector2d translation = key.latest_from_key.translation();
-    for (std::size_t i = 0; i < key.scan.points_m.size(); ++i) {
+  // Where key scans overlap (the same wall seen from each), one point per kVoxelM cell is
+  // enough and keeps the nearest-point queries about as cheap as against one scan: the newest
+  // key scan's points first, the older ones only where the newer left a cell empty.
+  std::unordered_set<std::int64_t> occupied;
+  occupied.reserve(count);
+  for (auto key = keys_.rbegin(); key != keys_.rend(); ++key) {
+    const Eigen::Matrix2d rotation = key->latest_from_key.rotation();
+    const Eigen::Vector2d translation = key->latest_from_key.translation();
+    for (std::size_t i = 0; i < key->scan.points_m.size(); ++i) {
       // Only points with a normal are ever paired with; the others are left out.
-      if (key.scan.normals[i].isZero()) continue;
-      reference_.points_m.push_back(rotation * key.scan.points_m[i] + translation);
-      reference_.normals.push_back(rotation * key.scan.normals[i]);
-      reference_.normal_variances_rad2.push_back(key.scan.normal_variances_rad2[i]);
+      if (key->scan.normals[i].isZero()) continue;
+      const Eigen::Vector2d p = rotation * key->scan.points_m[i] + translation;
+      const auto cx = static_cast<std::int64_t>(std::floor(p.x() / kVoxelM));
+      const auto cy = static_cast<std::int64_t>(std::floor(p.y() / kVoxelM));
+      if (keys_.size() > 1 && !occupied.insert(cx * 4000003 + cy).second) continue;
+      reference_.points_m.push_back(p);
+      reference_.normals.push_back(rotation * key->scan.normals[i]);
+      reference_.normal_variances_rad2.push_back(key->scan.normal_variances_rad2[i]);
     }
   }
   reference_.grid = buildPointGrid(reference_.points_m, reference_.normals);

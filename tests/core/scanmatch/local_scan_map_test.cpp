@@ -83,12 +83,12 @@ Drift chainedDrift(const ScanMatcherOptions& options, double fan_scale, unsigned
 
 TEST(LocalScanMap, KeyScansBoundTheHeadingDriftOfChainedMatches) {
   // A fan 0.5 % narrower than its nominal angles, 600 scans 5 cm apart: matched each to the
-  // one before, the small errors of every match chain into degrees; matched to the key
-  // scans (the defaults: 8 of them, one every 0.3 m or 0.15 rad), far fewer errors chain.
-  ScanMatcherOptions frame_to_frame;
-  frame_to_frame.map = {1, 0.0, 0.0};
-  const Drift chained = chainedDrift(frame_to_frame, 0.995, 3);
-  const Drift keyed = chainedDrift(ScanMatcherOptions{}, 0.995, 3);
+  // one before (the default), the small errors of every match chain into degrees; matched to
+  // 8 key scans one every 0.3 m or 0.15 rad, far fewer errors chain.
+  const Drift chained = chainedDrift(ScanMatcherOptions{}, 0.995, 3);
+  ScanMatcherOptions keyed_options;
+  keyed_options.map = {8, 0.3, 0.15};
+  const Drift keyed = chainedDrift(keyed_options, 0.995, 3);
   EXPECT_GT(chained.heading_rad, degreesToRadians(2.5));
   EXPECT_LT(keyed.heading_rad, degreesToRadians(1.5));
   EXPECT_LT(keyed.heading_rad * 2.5, chained.heading_rad);
