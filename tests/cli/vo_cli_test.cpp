@@ -137,11 +137,16 @@ TEST_F(VoCliTest, VoScaleMeasuresTheScaleAndWritesAPreset) {
   EXPECT_NEAR(json.at("scale_m_per_px").get<double>(), 0.0025, 0.0025 * 0.005);
   const Result check = run({"params", "--params", path("scale.yaml")});
   ASSERT_EQ(check.code, 0) << check.err;
-  for (const auto& p : nlohmann::json::parse(check.out).at("parameters")) {
+  // The parsed document is held: a range-for over a member of a temporary would read freed memory.
+  const auto listed = nlohmann::json::parse(check.out);
+  int scale_entries = 0;
+  for (const auto& p : listed.at("parameters")) {
     if (p.at("name") == "vo.scale_m_per_px") {
       EXPECT_NEAR(p.at("value").get<double>(), 0.0025, 0.0025 * 0.005);
+      ++scale_entries;
     }
   }
+  EXPECT_EQ(scale_entries, 1);
   cv::imwrite(path("flat.png"), cv::Mat(480, 640, CV_8UC1, cv::Scalar(90)));
   const Result flat = run({"vo-scale", "--distance-m", "0.1", path("flat.png"), path("flat.png")});
   EXPECT_EQ(flat.code, 1);
