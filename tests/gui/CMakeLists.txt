@@ -24,7 +24,15 @@ target_compile_definitions(gui_test PRIVATE TANKSIDE_BINARY_DIR="${PROJECT_BINAR
                                            TANKSIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vtk_module_autoinit(TARGETS gui_test MODULES ${VTK_LIBRARIES})
 add_dependencies(gui_test tankside-cli tankside)  # the live-vehicle tests start them as processes
-gtest_discover_tests(gui_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui RUN_SERIAL TRUE)
+# Under the sanitizers, leak checking is off for the window's tests alone: at exit the system's
+# D-Bus library holds a connection Qt opened, from a plugin already unloaded, and LeakSanitizer
+# crashes when it symbolizes that stack against a suppression. Address and undefined-behaviour
+# checks stay on; the core, command-line and link tests keep leak checking.
+set(gui_test_environment)
+if(TANKSIDE_SANITIZE)
+  set(gui_test_environment ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+gtest_discover_tests(gui_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui RUN_SERIAL TRUE ${gui_test_environment})
 # Discovery runs the binary with --gtest_list_tests, which must not need a display.
 
 add_test(NAME station_no_display_message
