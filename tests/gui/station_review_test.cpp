@@ -139,8 +139,12 @@ TEST_F(StationReviewTest, PlotsHoldTheRunWithTheCursorAndEveryViewFollowsASeekBa
   // from the log, and the overlay is drawn over exactly that one.
   ASSERT_TRUE(shown->vo && shown->downward_stamp);
   EXPECT_EQ(*shown->downward_stamp, shown->vo->header.capture);
-  ASSERT_TRUE(waitFor([&] { return station.drawnDownward() != nullptr; }, 10000)) << "the picture was not read back";
-  EXPECT_EQ(station.drawnDownward()->header.capture, shown->vo->header.capture);
+  // The picture drawn before the seek stays until the one read back replaces it: wait for that
+  // one, not for any picture (on a slow machine the read-back takes a while).
+  ASSERT_TRUE(waitFor(
+      [&] { return station.drawnDownward() && station.drawnDownward()->header.capture == shown->vo->header.capture; },
+      10000))
+      << "the picture at the cursor was not read back";
   EXPECT_EQ(window.downwardCamera()->frameStamp(), shown->vo->header.capture);
   EXPECT_EQ(window.downwardCamera()->overlayRects().size(), 2u);
   EXPECT_TRUE(window.downwardCamera()->overlayCaption().contains(QString::number(shown->vo->shift.score, 'f', 3)))
