@@ -26,6 +26,7 @@ LocalScanMap::LocalScanMap(LocalScanMapOptions options) : options_(options) { op
 void LocalScanMap::clear() {
   keys_.clear();
   reference_ = PreparedScan{};
+  reference_is_newest_key_ = false;
 }
 
 void LocalScanMap::add(PreparedScan scan, const Pose2& previous_from_scan, bool matched) {
@@ -48,6 +49,9 @@ void LocalScanMap::add(PreparedScan scan, const Pose2& previous_from_scan, bool 
 
 void LocalScanMap::rebuild() {
   reference_ = PreparedScan{};
+  const Pose2& only = keys_.front().latest_from_key;
+  reference_is_newest_key_ = keys_.size() == 1 && only.translation().isZero() && only.theta() == 0.0;
+  if (reference_is_newest_key_) return;  // no copy, no second grid, on the default path
   std::size_t count = 0;
   for (const Key& key : keys_) count += key.scan.points_m.size();
   reference_.points_m.reserve(count);

@@ -29,7 +29,7 @@ class LocalScanMap {
 
   bool empty() const { return keys_.empty(); }
   // The key scans' points with normals, in the frame of the latest scan added.
-  const PreparedScan& reference() const { return reference_; }
+  const PreparedScan& reference() const { return reference_is_newest_key_ ? keys_.back().scan : reference_; }
   // Adds the newest scan, `previous_from_scan` being its pose in the frame of the scan added
   // before it (the match's increment, or the odometry's; ignored for the first scan). A scan
   // whose match was refused (`matched` false) becomes a key scan whatever its spacing: the
@@ -48,6 +48,8 @@ class LocalScanMap {
   LocalScanMapOptions options_;
   std::deque<Key> keys_;
   PreparedScan reference_;
+  // One key scan in the latest frame (frame-to-frame matching): it is the reference as prepared.
+  bool reference_is_newest_key_ = false;
 };
 
 }  // namespace tankside::core
