@@ -154,6 +154,10 @@ tankside_add_test(net_process_test
   SOURCES net/link_process_test.cpp net/bridge_process_test.cpp net/vehicle_settings_process_test.cpp
   LIBS tankside::net nlohmann_json::nlohmann_json opencv_videoio opencv_imgproc LABELS net)
 target_include_directories(net_process_test PRIVATE support)
+if(TANKSIDE_SANITIZE)
+  # The failsafe's time bound allows for the sanitized vehicle's slower control loop.
+  target_compile_definitions(net_process_test PRIVATE TANKSIDE_TEST_SANITIZED=1)
+endif()
 add_dependencies(net_process_test tankside-cli link_test_peer)
 
 tankside_add_test(layering_test

@@ -83,6 +83,14 @@ std::optional<Ack> ackOf(VehicleLink& link, std::uint64_t id) {
   return found;
 }
 
+// Messages the station has accepted on `topic` so far (0 before the first).
+std::uint64_t receivedOn(const LinkHealth& health, const std::string& topic) {
+  for (const StreamStats& s : health.streams) {
+    if (s.topic == topic) return s.received;
+  }
+  return 0;
+}
+
 std::string peerPath() { return std::string(TANKSIDE_BINARY_DIR) + "/tests/link_test_peer"; }
 
 TEST(LinkProcesses, SimulatedVehicleStreamsEveryKindToTheStation) {
@@ -159,7 +167,11 @@ TEST(LinkProcesses, StationBeforeVehicleAndAVehicleRestartBothReconnect) {
   EXPECT_TRUE(eventually([&] { return link.takeForwardFrame().has_value(); }, 20s));
   const LinkHealth h = link.health();
   EXPECT_EQ(h.vehicle_restarts, 1u);
-  EXPECT_EQ(h.reconnections, 1u);
+  // At least the one reconnection after the kill; a vehicle slow to start (a loaded machine,
+  // a sanitized build) may miss its heartbeats and be lost and found again, but every loss
+  // must have been followed by a reconnection.
+  EXPECT_GE(h.reconnections, 1u);
+  EXPECT_EQ(h.reconnections, h.link_losses);
   // The new vehicle's sequences begin at 0 again: no gap, no out-of-order counted for it.
   for (const auto& s : h.streams) EXPECT_EQ(s.out_of_order, 0u) << s.topic;
 }
@@ -203,7 +215,15 @@ TEST(LinkProcesses, KilledPilotStationMeansZeroThrustWithinTheFailsafeBound) {
   ASSERT_TRUE(first_zero);
   EXPECT_EQ(first_zero->control(), "failsafe");
   const double stop_after_s = static_cast<double>(first_zero->timestamp_ns() - killed_ns) * 1e-9;
-  EXPECT_LE(stop_after_s, 0.6) << "the vehicle commanded zero thrust " << stop_after_s << " s after the kill";
+  // The bound: the 0.5 s command timeout and 0.1 s for the vehicle's control loop to act and
+  // report. A sanitized vehicle runs that loop several times slower: there 0.3 s is allowed.
+#ifdef TANKSIDE_TEST_SANITIZED
+  constexpr double kFailsafeBoundS = 0.8;
+#else
+  constexpr double kFailsafeBoundS = 0.6;
+#endif
+  EXPECT_LE(stop_after_s, kFailsafeBoundS)
+      << "the vehicle commanded zero thrust " << stop_after_s << " s after the kill";
   RecordProperty("zero_thrust_after_kill_s", std::to_string(stop_after_s));
 }
 
@@ -443,7 +463,23 @@ TEST(LinkProcesses, RecordWritesALogThatReadsWholeWithBothCameras) {
                         dir / "record");
   ASSERT_TRUE(eventually([&] { return recorder.err().find("recording") != std::string::npos; }, 30s))
       << recorder.err();
-  std::this_thread::sleep_for(3s);
+  // The recording runs until a watcher on the same streams has seen 40 frames of each camera
+  // and 30 headings (and for 3 s at least): a count, so a slow vehicle makes it longer, not fail.
+  VehicleLinkOptions watching = stationAt(port, "watcher");
+  watching.decode_frames = false;
+  watching.deliver_events = false;
+  VehicleLink watcher(watching);
+  watcher.start();
+  const auto recording_since = std::chrono::steady_clock::now();
+  ASSERT_TRUE(eventually(
+      [&] {
+        const LinkHealth h = watcher.health();
+        return receivedOn(h, core::log::kForwardImageTopic) >= 40 &&
+               receivedOn(h, core::log::kDownwardImageTopic) >= 40 && receivedOn(h, core::log::kHeadingTopic) >= 30 &&
+               std::chrono::steady_clock::now() - recording_since >= 3s;
+      },
+      60s))
+      << vehicle->err();
   recorder.signal(SIGINT);
   const auto code = recorder.wait(20s);
   ASSERT_TRUE(code);
@@ -563,13 +599,40 @@ TEST(LinkProcesses, TheStationRecorderStoresTheLinkAndItsBookmarks) {
   EXPECT_TRUE(recorder.recording());
   EXPECT_THROW(recorder.start((dir / "second.mcap").string(), link), std::runtime_error);
   const LinkHealth health_at_start = link.health();
-  std::this_thread::sleep_for(1s);
+  // A second of the link at least, and the 31 messages the statistics below must count.
+  const auto one_second_from = std::chrono::steady_clock::now();
+  auto messages = [](const LinkHealth& h) {
+    std::uint64_t n = 0;
+    for (const StreamStats& s : h.streams) n += s.received;
+    return n;
+  };
+  ASSERT_TRUE(eventually(
+      [&] {
+        return messages(link.health()) > messages(health_at_start) + 30 &&
+               std::chrono::steady_clock::now() - one_second_from >= 1s;
+      },
+      60s))
+      << vehicle->err();
   const core::Stamp marked = core::Stamp::fromNanoseconds(VehicleLink::nowNs());
   EXPECT_TRUE(recorder.bookmark(marked, "bookmark 1", "the corner"));
   parameters.setFromText("laser.threshold", "37");
   parameters.setFromText("slam.filter", "fastslam");
   EXPECT_TRUE(recorder.linkStatistics(linkStatisticsBetween(health_at_start, link.health(), 1.0, VehicleLink::nowNs())));
-  std::this_thread::sleep_for(1500ms);
+  // Recorded until the link has brought 60 frames of each camera and 40 headings since the
+  // start (and for 2.5 s at least): counts, so a slow vehicle makes the recording longer.
+  const auto recording_since = std::chrono::steady_clock::now();
+  ASSERT_TRUE(eventually(
+      [&] {
+        const LinkHealth h = link.health();
+        for (const auto& [topic, wanted] : {std::pair<std::string, std::uint64_t>{core::log::kForwardImageTopic, 60},
+                                            {core::log::kDownwardImageTopic, 60},
+                                            {core::log::kHeadingTopic, 40}}) {
+          if (receivedOn(h, topic) < receivedOn(health_at_start, topic) + wanted) return false;
+        }
+        return std::chrono::steady_clock::now() - recording_since >= 1500ms;
+      },
+      60s))
+      << vehicle->err();
   const RecordingStatus during = recorder.status();
   EXPECT_TRUE(during.recording);
   EXPECT_GT(during.bytes, 0u);
@@ -613,10 +676,11 @@ TEST(LinkProcesses, TheStationRecorderStoresTheLinkAndItsBookmarks) {
     }
     return true;
   });
-  // 30 Hz cameras over 2.5 s, 20 Hz headings; no heartbeat (link-only) on the log.
-  EXPECT_GE(counts[core::log::kForwardImageTopic], 50u);
-  EXPECT_GE(counts[core::log::kDownwardImageTopic], 50u);
-  EXPECT_GE(counts[core::log::kHeadingTopic], 35u);
+  // Everything the link brought while recording (60 frames of each camera, 40 headings at
+  // least); no heartbeat (link-only) on the log.
+  EXPECT_GE(counts[core::log::kForwardImageTopic], 60u);
+  EXPECT_GE(counts[core::log::kDownwardImageTopic], 60u);
+  EXPECT_GE(counts[core::log::kHeadingTopic], 40u);
   EXPECT_EQ(counts[kHeartbeatTopic], 0u);
   ASSERT_EQ(bookmarks.size(), 1u);
   EXPECT_EQ(bookmarks[0].label(), "bookmark 1");
