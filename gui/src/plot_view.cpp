@@ -33,6 +33,9 @@ namespace tankside::gui {
 
 namespace {
 
+// Legend entries a plot dock of the usual height (about 150 px of plot) shows whole.
+constexpr std::size_t kLegendEntriesThatFit = 4;
+
 // "#rrggbb" -> 0..255 components.
 void parseColour(const std::string& hex, unsigned char rgb[3]) {
   for (int i = 0; i < 3; ++i) {
@@ -80,6 +83,7 @@ class PlotView::Internals {
   vtkPlot* cursor_plot = nullptr;
   core::Plot plot;
   std::size_t series_count = 0;
+  std::vector<std::string> legend_labels;
   std::optional<double> cursor_t_s;
   bool follow = true;
   bool zoomed = false;  // the user (or setVisibleTimeRange) chose the x range
@@ -173,8 +177,13 @@ void PlotView::setPlot(const core::Plot& plot) {
   in.series_count = 0;
   in.chart->SetTitle(plot.empty_reason.empty() ? plot.title : plot.title + ": " + plot.empty_reason);
   in.chart->GetAxis(vtkAxis::LEFT)->SetTitle(plot.y_label);
-  // A legend of 23 laser segments would hide the plot.
+  // A legend of 23 laser segments would hide the plot. Beyond four entries (several
+  // estimates, each with its bound) a dock of the usual height cuts the legend off at the
+  // bottom: the dashed bounds then leave it, and the title says what dashed means.
   in.chart->SetShowLegend(plot.series.size() <= 12);
+  const bool bounds_in_legend = plot.series.size() <= kLegendEntriesThatFit;
+  in.legend_labels.clear();
+  bool hidden_bounds = false;
   in.y_low = std::numeric_limits<double>::infinity();
   in.y_high = -in.y_low;
   for (std::size_t i = 0; i < plot.series.size(); ++i) {
@@ -193,7 +202,16 @@ void PlotView::setPlot(const core::Plot& plot) {
     line->SetColor(rgb[0], rgb[1], rgb[2], 255);
     line->SetWidth(s.bound ? 1.0f : 2.0f);
     if (s.bound) line->GetPen()->SetLineType(vtkPen::DASH_LINE);
+    // Only an estimate's own bounds ("ekf 2-sigma") leave; a band shared by all stays.
+    const bool own_bound = s.bound && s.label.find("sigma") != std::string::npos;
+    const bool in_legend = plot.series.size() <= 12 && (bounds_in_legend || !own_bound);
+    line->SetLegendVisibility(in_legend);
+    if (in_legend) in.legend_labels.push_back(s.label);
+    hidden_bounds |= own_bound && !in_legend && plot.series.size() <= 12;
     ++in.series_count;
+  }
+  if (hidden_bounds) {
+    in.chart->SetTitle(in.chart->GetTitle() + std::string(" (dashed: 2-sigma bounds)"));
   }
   if (!(in.y_high >= in.y_low)) {
     in.y_low = 0.0;
@@ -224,6 +242,8 @@ void PlotView::setPlot(const core::Plot& plot) {
 
 const core::Plot& PlotView::plot() const { return internals_->plot; }
 std::size_t PlotView::drawnSeries() const { return internals_->series_count; }
+const std::vector<std::string>& PlotView::legendLabels() const { return internals_->legend_labels; }
+std::string PlotView::title() const { return internals_->chart->GetTitle(); }
 
 void PlotView::setCursorTime(double t_s) {
   internals_->cursor_t_s = t_s;

@@ -7,7 +7,9 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include <QImage>
 #include <QWidget>
@@ -27,6 +29,9 @@ class PlotView : public QWidget {
   void setPlot(const core::Plot& plot);
   const core::Plot& plot() const;
   std::size_t drawnSeries() const;  // the data's series, without the cursor
+  // The labels the legend shows, in order (none when the legend is off), and the title drawn.
+  const std::vector<std::string>& legendLabels() const;
+  std::string title() const;
 
   void setCursorTime(double t_s);
   std::optional<double> cursorTime() const;

@@ -1,5 +1,6 @@
 // The review pieces of the station: plots on the time cursor, map layers, the VO overlay,
 // PNG export at a chosen resolution, bookmarks beside a log.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -105,6 +106,32 @@ TEST(PlotView, TheCursorMovesAcrossAFixedRangeAndIsFollowed) {
   EXPECT_LE(t0, 10.0);
   EXPECT_GE(t1, 10.0);
   EXPECT_NEAR(t1 - t0, 4.0, 1e-9);
+}
+
+TEST(PlotView, ManyEstimatesLeaveTheirBoundsOutOfTheLegendAndTheTitleSaysWhatDashedIs) {
+  PlotView view;
+  view.resize(640, 240);
+  view.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+  core::ReviewData data = sampleData();
+  view.setPlot(core::positionErrorPlot(data));
+  // One estimate: the error and its bound, both named.
+  EXPECT_EQ(view.legendLabels(), (std::vector<std::string>{"ekf", "ekf 2-sigma"}));
+  EXPECT_EQ(view.title(), "Position error against truth");
+  // Four (as the Compare dock draws them: the station's two and runs A and B): eight lines,
+  // and a legend of eight would be cut off at the dock's height.
+  for (const char* filter : {"deadreckon", "A:ekf", "B:fastslam"}) {
+    data.tracks.push_back({filter, data.tracks[0].rows});
+  }
+  view.setPlot(core::positionErrorPlot(data));
+  EXPECT_EQ(view.drawnSeries(), 8u);
+  EXPECT_EQ(view.legendLabels(), (std::vector<std::string>{"ekf", "deadreckon", "A:ekf", "B:fastslam"}));
+  EXPECT_EQ(view.title(), "Position error against truth (dashed: 2-sigma bounds)");
+  // The NEES band is shared by all the estimates: it stays in the legend.
+  view.setPlot(core::neesPlot(data));
+  const std::vector<std::string>& labels = view.legendLabels();
+  EXPECT_EQ(labels.size(), 6u);
+  EXPECT_NE(std::find(labels.begin(), labels.end(), "chi-square 95% upper"), labels.end());
 }
 
 TEST(PlotView, RendersAtTheChosenWidthWithTheFiltersColour) {
