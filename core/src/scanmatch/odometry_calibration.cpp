@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -24,6 +25,12 @@ constexpr double kCap1 = 10.83;
 constexpr double kCap2 = 13.82;
 // Directions with less than this share of the data's strongest information count as unknown.
 constexpr double kInformationFloor = 1e-9;
+
+double median(std::vector<double>& values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
 
 // The scale (of k^2) in [lo, hi] with the largest log-likelihood: a log grid, then a golden
 // section around its best point.
@@ -77,6 +84,9 @@ void OdometryCalibrationOptions::check() const {
   if (!(std::isfinite(min_scale) && min_scale > 0.0 && min_scale <= 1.0)) {
     throw std::invalid_argument("odometry calibration min_scale = " + std::to_string(min_scale) + ": must be in (0, 1]");
   }
+  if (!(std::isfinite(bias_t) && bias_t > 0.0)) {
+    throw std::invalid_argument("odometry calibration bias_t = " + std::to_string(bias_t) + ": must be > 0");
+  }
   if (!(std::isfinite(max_scale) && max_scale >= 1.0)) {
     throw std::invalid_argument("odometry calibration max_scale = " + std::to_string(max_scale) + ": must be >= 1");
   }
@@ -98,26 +108,19 @@ Eigen::Matrix3d OdometryCalibration::plausibility(const PoseIncrement& odometry)
 }
 
 void OdometryCalibration::add(const PoseIncrement& raw_odometry, const ScanMatch& match) {
-  const PoseIncrement prior{raw_odometry.delta, match.prior_covariance};
-  // A match with directions left to the odometry is pinned to it there, not a Gaussian
-  // fusion of the two: its data-only motion cannot be recovered, and counting it would make a
-  // tighter prior look confirmed by matches that only copied it.
-  if (!match.matched() || match.degenerate_directions > 0) return;
+  if (!match.matched()) return;
   const Eigen::Matrix3d& H = match.data_information;
-  if (!H.allFinite()) return;
+  if (!H.allFinite() || !match.data_gradient.allFinite()) return;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(0.5 * (H + H.transpose()));
   const double strongest = eigen.eigenvalues().maxCoeff();
   if (!(strongest > 0.0)) return;
   const Eigen::Vector3d h = eigen.eigenvalues().cwiseMax(kInformationFloor * strongest);
   const Eigen::Matrix3d data_covariance =
       eigen.eigenvectors() * h.cwiseInverse().asDiagonal() * eigen.eigenvectors().transpose();
-  const Eigen::FullPivLU<Eigen::Matrix3d> prior_lu(prior.covariance);
-  if (!prior_lu.isInvertible()) return;
-  const Eigen::Matrix3d prior_information = prior_lu.inverse();
-  Eigen::Vector3d from_prior = match.increment.delta.vector() - prior.delta.vector();
-  from_prior.z() = wrapAngle(from_prior.z());
-  // What the scans alone say: (H + L) x = H x_d + L x_prior.
-  Eigen::Vector3d data_only = match.increment.delta.vector() + data_covariance * (prior_information * from_prior);
+  // What the scans alone say, from their own gradient at the match: it does not depend on
+  // the prior, also where the match left a direction to the odometry (a corridor's length,
+  // the translation of a turn on the spot), whose variance then says how little it tells.
+  Eigen::Vector3d data_only = match.increment.delta.vector() - data_covariance * match.data_gradient;
   Eigen::Vector3d difference = data_only - raw_odometry.delta.vector();
   difference.z() = wrapAngle(difference.z());
   if (!difference.allFinite()) return;
@@ -150,7 +153,30 @@ void OdometryCalibration::refit() {
       }
       return sum;
     };
-    heading_scale_ = std::sqrt(bestScale2(lo, hi, logLikelihood));
+    // The scans measure the odometry's noise only down to their own: where the odometry's
+    // scaled variance would fall below the data's, the disagreements are the data's noise and
+    // say nothing of the odometry's (the likelihood then runs to the smallest scale allowed,
+    // and a prior that tight pulls every match towards the odometry's systematic errors, a
+    // turn 3 % short every time). The floor is the median ratio of the two.
+    std::vector<double> ratios;
+    ratios.reserve(heading_.size());
+    for (const HeadingSample& s : heading_) ratios.push_back(s.data_variance_rad2 / s.odometry_variance_rad2);
+    const double floor2 = std::clamp(median(ratios), lo, hi);
+    heading_scale_ = std::sqrt(bestScale2(floor2, hi, logLikelihood));
+    // A systematic error (turns a few percent short, a heading drift per metre) is no noise:
+    // a prior tightened to its size pulls every match towards it. When the disagreements'
+    // median is bias_t standard errors or more from zero (robust: the spread from the median
+    // absolute deviation, so that wrong matches neither make a bias nor hide one), the
+    // heading is not trusted beyond its model.
+    std::vector<double> differences;
+    differences.reserve(heading_.size());
+    for (const HeadingSample& s : heading_) differences.push_back(s.difference_rad);
+    const double centre = median(differences);
+    for (double& d : differences) d = std::abs(d - centre);
+    const double sigma = 1.4826 * median(differences);
+    const double standard_error = 1.2533 * sigma / std::sqrt(static_cast<double>(heading_.size()));
+    heading_biased_ = std::abs(centre) > options_.bias_t * standard_error;
+    if (heading_biased_) heading_scale_ = std::max(heading_scale_, 1.0);
   }
   if (options_.translation && static_cast<int>(translation_.size()) >= options_.min_samples) {
     const auto logLikelihood = [this](double k2) {
@@ -164,7 +190,13 @@ void OdometryCalibration::refit() {
       }
       return sum;
     };
-    translation_scale_ = std::sqrt(bestScale2(lo, hi, logLikelihood));
+    // The same floor, by the traces.
+    std::vector<double> ratios;
+    ratios.reserve(translation_.size());
+    for (const TranslationSample& s : translation_) {
+      ratios.push_back(s.data_covariance_m2.trace() / s.odometry_covariance_m2.trace());
+    }
+    translation_scale_ = std::sqrt(bestScale2(std::clamp(median(ratios), lo, hi), hi, logLikelihood));
   }
 }
 

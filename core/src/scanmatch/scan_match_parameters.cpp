@@ -12,6 +12,10 @@ void defineScanMatchCalibrationParameters(ParameterRegistry& r, const ScanMatche
                                "translation apart); off: the motion model's covariance as it is"));
   r.define(ParameterSpec::integer("scanmatch.calibration_window", d.calibration.window, "", 15, 100000,
                                   "the odometry's calibration is fitted to this many recent matches"));
+  r.define(ParameterSpec::real("scanmatch.calibration_bias_t", d.calibration.bias_t, "", 0.1, 100.0,
+                               "recent heading disagreements whose mean is this many standard errors from 0 "
+                               "are a systematic error: the odometry's heading is then not trusted beyond its "
+                               "model"));
   r.define(ParameterSpec::flag("scanmatch.calibrate_translation", d.calibration.translation,
                                "the calibration scales the odometry's translation covariance too; off: only "
                                "the heading's (a wheel odometry's translation error is mostly systematic)"));
@@ -112,6 +116,7 @@ ScanMatcherOptions scanMatcherOptionsFrom(const ParameterRegistry& r) {
   o.prior_conflict_mahalanobis2 = r.real("scanmatch.prior_conflict_mahalanobis2");
   o.calibration.window = static_cast<int>(r.integer("scanmatch.calibration_window"));
   o.calibration.translation = r.flag("scanmatch.calibrate_translation");
+  o.calibration.bias_t = r.real("scanmatch.calibration_bias_t");
   o.check();
   return o;
 }

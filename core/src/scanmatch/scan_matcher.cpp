@@ -335,6 +335,7 @@ ScanMatch ScanMatcher::solve(const PreparedScan& previous, const PreparedScan& c
   const double inv_sigma2 = 1.0 / (options_.point_sigma_m * options_.point_sigma_m);
   const double c2 = options_.robust_scale_m * options_.robust_scale_m;
   Eigen::Matrix3d data_hessian = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d data_gradient = Eigen::Vector3d::Zero();
   double residual_sum2 = 0.0;
   int paired = 0;
   for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
@@ -385,6 +386,8 @@ ScanMatch ScanMatcher::solve(const PreparedScan& previous, const PreparedScan& c
     }
     xi += step;
     xi.z() = wrapAngle(xi.z());
+    // The data's gradient carried to the new estimate (the residuals are linear in the step).
+    data_gradient = scale * g + data_hessian * step;
     result.iterations = iteration + 1;
     const bool shrunk = iteration >= options_.shrink_iterations;
     if (shrunk && step.head<2>().norm() < 1e-5 && std::abs(step.z()) < 1e-6) break;
@@ -392,6 +395,7 @@ ScanMatch ScanMatcher::solve(const PreparedScan& previous, const PreparedScan& c
 
   result.paired_points = paired;
   result.data_information = data_hessian;
+  result.data_gradient = data_gradient;
   result.rms_residual_m = paired > 0 ? std::sqrt(residual_sum2 / paired) : 0.0;
   if (paired < options_.min_pairs ||
       static_cast<double>(paired) < options_.min_paired_fraction * static_cast<double>(current.points_m.size())) {

@@ -83,11 +83,13 @@ Drift chainedDrift(const ScanMatcherOptions& options, double fan_scale, unsigned
 
 TEST(LocalScanMap, KeyScansBoundTheHeadingDriftOfChainedMatches) {
   // A fan 0.5 % narrower than its nominal angles, 600 scans 5 cm apart: matched each to the
-  // one before (the default), the small errors of every match chain into degrees; matched to
+  // one before, the small errors of every match chain into degrees; matched to
   // 8 key scans one every 0.3 m or 0.15 rad, far fewer errors chain.
-  const Drift chained = chainedDrift(ScanMatcherOptions{}, 0.995, 3);
-  ScanMatcherOptions keyed_options;
-  keyed_options.map = {8, 0.3, 0.15};
+  ScanMatcherOptions chained_options;
+  chained_options.map = {1, 0.0, 0.0};
+  const Drift chained = chainedDrift(chained_options, 0.995, 3);
+  ScanMatcherOptions keyed_options;  // the default
+  ASSERT_EQ(keyed_options.map.key_scans, 8);
   const Drift keyed = chainedDrift(keyed_options, 0.995, 3);
   EXPECT_GT(chained.heading_rad, degreesToRadians(2.5));
   EXPECT_LT(keyed.heading_rad, degreesToRadians(1.5));

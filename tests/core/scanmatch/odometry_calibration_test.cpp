@@ -27,6 +27,8 @@ struct Simulated {
   explicit Simulated(OdometryCalibrationOptions options = withTranslation()) : calibration(options) {}
   OdometryCalibration calibration;
   int outlier_every = 0;  // every n-th match's scans are 20 sigma off (a wrong pairing)
+  double heading_bias_rad = 0.0;  // added to every odometry heading increment
+  double data_scale = 1.0;        // the scans' real noise against the information they claim
 
   void run(double odometry_scale, int steps, std::uint64_t seed) {
     std::mt19937_64 rng(seed);
@@ -40,7 +42,8 @@ struct Simulated {
       const Eigen::Vector3d w(unit(rng), unit(rng), unit(rng));
       const Eigen::Vector3d v(unit(rng), unit(rng), unit(rng));
       PoseIncrement raw{Pose2::fromVector(truth + odometry_scale * model_root * w), model};
-      Eigen::Vector3d scans = truth + data_root * v;
+      raw.delta = Pose2(raw.delta.x(), raw.delta.y(), raw.delta.theta() + heading_bias_rad);
+      Eigen::Vector3d scans = truth + data_scale * data_root * v;
       if (outlier_every > 0 && k % outlier_every == 0) scans += 20.0 * data_root * Eigen::Vector3d(1.0, -1.0, 1.0);
       const PoseIncrement prior = calibration.calibrated(raw);
       const Eigen::Matrix3d prior_information = prior.covariance.inverse();
@@ -52,6 +55,8 @@ struct Simulated {
       match.increment.delta =
           Pose2::fromVector(posterior * (prior_information * raw.delta.vector() + data_information * scans));
       match.increment.covariance = posterior;
+      // The gradient of the scans' cost 0.5 (x - scans)^T H (x - scans) at the match.
+      match.data_gradient = data_information * (match.increment.delta.vector() - scans);
       match.prior_covariance = prior.covariance;
       calibration.add(raw, match);
     }
@@ -119,6 +124,34 @@ TEST(OdometryCalibration, PlausibilityIsNeverNarrowerThanTheModel) {
   const Eigen::Matrix3d wide = worse.calibration.plausibility(odometry);
   EXPECT_NEAR(wide(2, 2), 0.0025 * worse.calibration.headingScale() * worse.calibration.headingScale(), 1e-12);
   EXPECT_GT(wide(0, 0), 0.01 * 4.0);
+}
+
+TEST(OdometryCalibration, IsNeverFinerThanTheScansCanTell) {
+  // An odometry at a fiftieth of its model in heading (0.001 rad of the model's 0.05) and
+  // scans that claim 0.004 rad but are ten times better: the disagreements are all below the
+  // scans' claimed noise, which explains them alone, and the likelihood runs to the smallest
+  // scale allowed (0.01 here). The scans cannot tell the odometry finer than themselves: the
+  // floor is the ratio of their variance to the model's, a scale of 0.004 / 0.05 = 0.08.
+  OdometryCalibrationOptions options = withTranslation();
+  options.min_scale = 0.01;
+  Simulated s(options);
+  s.data_scale = 0.1;
+  s.run(0.02, 200, 17);
+  EXPECT_NEAR(s.calibration.headingScale(), 0.08, 0.004);
+}
+
+TEST(OdometryCalibration, ABiasedHeadingIsNotTrustedBeyondItsModel) {
+  // Noise at a fifth of the model, and 0.03 rad the same way on every increment (a heading
+  // drift per metre): as noise it would be a scale of about 0.65; as a bias it is 1.
+  Simulated biased;
+  biased.heading_bias_rad = 0.03;
+  biased.run(0.2, 200, 18);
+  EXPECT_TRUE(biased.calibration.headingBiased());
+  EXPECT_GE(biased.calibration.headingScale(), 1.0);
+  Simulated unbiased;
+  unbiased.run(0.2, 200, 18);
+  EXPECT_FALSE(unbiased.calibration.headingBiased());
+  EXPECT_NEAR(unbiased.calibration.headingScale(), 0.2, 0.06);
 }
 
 TEST(OdometryCalibration, RefusedMatchesAddNothing) {

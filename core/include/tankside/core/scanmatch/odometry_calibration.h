@@ -5,16 +5,19 @@
 // every small bias of the scans through, while one too tight refuses good matches.
 //
 // Each accepted match gives, besides its estimate, what the scans alone said: the data-only
-// motion x_d = x + H^-1 L (x - x_odom) (H the scans' information, L the prior's, x the match)
-// with covariance H^-1. Over the last `window` matches, the scale k^2 of the odometry's
-// covariance that makes the disagreements x_d - x_odom most likely, each distributed as
-// N(0, k^2 C_odom + H^-1) (each squared distance capped at its 0.999 quantile, so that a bad
-// match does not decide it), is found separately for the heading and (when asked for) for the
-// translation. Because x_d does
-// not depend on the prior, a tighter prior does not make the disagreements smaller and the
-// scale does not run away; a match with directions left to the odometry (pinned to it, not
-// fused) is not counted for the same reason. Until min_samples matches are in, the scale is 1
-// (the model).
+// motion x_d = x - H^-1 g (H the scans' information, g the gradient of their cost at the
+// match x) with covariance H^-1. Over the last `window` matches, the scale k^2 of the
+// odometry's covariance that makes the disagreements x_d - x_odom most likely, each
+// distributed as N(0, k^2 C_odom + H^-1) (each squared distance capped at its 0.999 quantile,
+// so that a bad match does not decide it), is found separately for the heading and (when
+// asked for) for the translation, from the matches whose scans tell at least as much as the
+// odometry's model there. Because x_d does not depend on the prior, a tighter prior does not
+// make the disagreements smaller and the scale does not run away; this holds for a match with
+// directions left to the odometry too (pinned to it, not fused: a corridor's length, the
+// translation of a turn on the spot), whose other directions still count. Until min_samples
+// matches are in, the scale is 1 (the model). The scale is never below what the scans can
+// tell (the median ratio of the data's variance to the model's: below it the disagreements
+// are the scans' noise), and not below 1 while the disagreements are biased (bias_t).
 
 #include <deque>
 
@@ -43,6 +46,10 @@ struct OdometryCalibrationOptions {
   // prior tightened to its size pulls every match part of the way toward the same error, and
   // the trajectory drifts with it (Intel EKF ATE 0.51 -> 1.0 m, ACES 3.1 -> 5.2 m, measured).
   bool translation = false;
+  // The heading's disagreements with a mean this many standard errors from zero are the
+  // odometry's systematic error (or the scans'), not noise: the heading's scale is then kept
+  // at 1 or more. 3: a chance of about 0.3 % for an unbiased odometry.
+  double bias_t = 3.0;
 
   // Throws std::invalid_argument naming the first bad value.
   void check() const;
@@ -65,6 +72,8 @@ class OdometryCalibration {
   void add(const PoseIncrement& raw_odometry, const ScanMatch& match);
 
   double headingScale() const { return heading_scale_; }
+  // Whether the last fit found the heading's disagreements biased (bias_t).
+  bool headingBiased() const { return heading_biased_; }
   double translationScale() const { return translation_scale_; }
   int headingSamples() const { return static_cast<int>(heading_.size()); }
   int translationSamples() const { return static_cast<int>(translation_.size()); }
@@ -86,6 +95,7 @@ class OdometryCalibration {
   std::deque<HeadingSample> heading_;
   std::deque<TranslationSample> translation_;
   double heading_scale_ = 1.0;
+  bool heading_biased_ = false;
   double translation_scale_ = 1.0;
 };
 

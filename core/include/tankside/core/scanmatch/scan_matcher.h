@@ -79,13 +79,13 @@ struct ScanMatcherOptions {
   // (odometry_calibration.h, `calibration`) before it is a match's prior; off: the model's as
   // it is. The plausibility gate stays with the model's covariance (widened where the
   // odometry measured worse, never narrowed), and a refused match hands back the model's.
-  // Off by default. On, an odometry several times better in heading than its model is
-  // trusted (CARMEN Infinite Corridor EKF ATE 28.5 -> 2.2 m, ACES 3.15 -> 1.97 m, Intel 0.51 ->
-  // 0.55 m), but an odometry whose turns are a few percent short every time looks good over a
-  // few dozen matches, and the tightened prior then pulls every match toward its error (the
-  // simulated room of SlamRunner.MatchedDenseScansReplaceOdometryThatDrifts: matched dead
-  // reckoning 0.12 -> 0.48 m).
-  bool calibrate_odometry = false;
+  // On by default: a CARMEN robot's odometry is several times better in heading than the
+  // model made for every robot, and a prior that loose lets every small bias of the scans
+  // through (EKF ATE, frame-to-frame: ACES 3.15 -> 1.95 m, Infinite Corridor 28.5 -> 11.9 m,
+  // Intel 0.51 -> 0.55 m). The calibration measures the odometry no finer than the scans
+  // themselves can, so an odometry whose turns are a few percent short every time is not
+  // trusted beyond what the matches saw (SlamRunner.MatchedDenseScansReplaceOdometryThatDrifts).
+  bool calibrate_odometry = true;
   OdometryCalibrationOptions calibration;
   // A match given a prior tighter than the odometry's model (the calibrated one) that ends
   // beyond this squared Mahalanobis distance of it is made again with the model's covariance
@@ -153,8 +153,11 @@ struct ScanMatch {
   // directions fell below degenerate_information_ratio and were left to the odometry.
   double weakest_information_ratio = 0.0;
   int degenerate_directions = 0;
-  // The scans' own information about (x, y, theta) at the match, without the prior's.
+  // The scans' own information about (x, y, theta) at the match, without the prior's, and
+  // the gradient of their cost there: the scans alone put the motion at
+  // increment - data_information^-1 data_gradient, in every direction, pinned or not.
   Eigen::Matrix3d data_information = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d data_gradient = Eigen::Vector3d::Zero();
   bool matched() const { return status == ScanMatchStatus::kMatched; }
 };
 
