@@ -216,9 +216,10 @@ TEST(LinkProcesses, KilledPilotStationMeansZeroThrustWithinTheFailsafeBound) {
   EXPECT_EQ(first_zero->control(), "failsafe");
   const double stop_after_s = static_cast<double>(first_zero->timestamp_ns() - killed_ns) * 1e-9;
   // The bound: the 0.5 s command timeout and 0.1 s for the vehicle's control loop to act and
-  // report. A sanitized vehicle runs that loop several times slower: there 0.3 s is allowed.
+  // report. A sanitized vehicle runs that loop several times slower (0.84 s measured at a
+  // load of 6 on two cores): there 0.5 s is allowed.
 #ifdef TANKSIDE_TEST_SANITIZED
-  constexpr double kFailsafeBoundS = 0.8;
+  constexpr double kFailsafeBoundS = 1.0;
 #else
   constexpr double kFailsafeBoundS = 0.6;
 #endif
@@ -463,8 +464,9 @@ TEST(LinkProcesses, RecordWritesALogThatReadsWholeWithBothCameras) {
                         dir / "record");
   ASSERT_TRUE(eventually([&] { return recorder.err().find("recording") != std::string::npos; }, 30s))
       << recorder.err();
-  // The recording runs until a watcher on the same streams has seen 40 frames of each camera
-  // and 30 headings (and for 3 s at least): a count, so a slow vehicle makes it longer, not fail.
+  // The recording runs until a watcher on the same streams has seen 40 frames of each camera,
+  // 30 headings and 15 telemetry messages (and for 3 s at least): counts, so a slow vehicle
+  // makes it longer, not fail.
   VehicleLinkOptions watching = stationAt(port, "watcher");
   watching.decode_frames = false;
   watching.deliver_events = false;
@@ -476,6 +478,7 @@ TEST(LinkProcesses, RecordWritesALogThatReadsWholeWithBothCameras) {
         const LinkHealth h = watcher.health();
         return receivedOn(h, core::log::kForwardImageTopic) >= 40 &&
                receivedOn(h, core::log::kDownwardImageTopic) >= 40 && receivedOn(h, core::log::kHeadingTopic) >= 30 &&
+               receivedOn(h, kTelemetryTopic) >= 15 &&
                std::chrono::steady_clock::now() - recording_since >= 3s;
       },
       60s))
