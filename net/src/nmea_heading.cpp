@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include "tankside/core/model/input_file.h"
+
 namespace tankside::net {
 
 namespace {
@@ -91,22 +93,22 @@ NmeaParse parseNmeaHeading(std::string_view line) {
     return p;
   }
   const std::vector<std::string_view> fields = split(body);
-  if (fields[0].size() != 5) return garbage("address field '" + std::string(fields[0]) + "' is not 5 characters");
+  if (fields[0].size() != 5) return garbage("address field '" + core::excerpt(fields[0]) + "' is not 5 characters");
   const std::string_view type = fields[0].substr(2);
   NmeaHeading heading;
   heading.sentence = std::string(type);
   if (type == "HDT" || type == "HDM") {
     if (fields.size() < 3) return garbage(std::string(type) + " with " + std::to_string(fields.size()) + " fields");
     const auto deg = number(fields[1]);
-    if (!deg || *deg < 0.0 || *deg > 360.0) return garbage(std::string(type) + ": heading field '" + std::string(fields[1]) + "'");
-    if (fields[2] != (type == "HDT" ? "T" : "M")) return garbage(std::string(type) + ": reference field '" + std::string(fields[2]) + "'");
+    if (!deg || *deg < 0.0 || *deg > 360.0) return garbage(std::string(type) + ": heading field '" + core::excerpt(fields[1]) + "'");
+    if (fields[2] != (type == "HDT" ? "T" : "M")) return garbage(std::string(type) + ": reference field '" + core::excerpt(fields[2]) + "'");
     heading.heading_deg = *deg;
   } else if (type == "HDG") {
     if (fields.size() < 6) return garbage("HDG with " + std::to_string(fields.size()) + " fields where 6 belong");
     const auto deg = number(fields[1]);
     const auto deviation = signedAngle(fields[2], fields[3]);
     const auto variation = signedAngle(fields[4], fields[5]);
-    if (!deg || *deg < 0.0 || *deg > 360.0) return garbage("HDG: heading field '" + std::string(fields[1]) + "'");
+    if (!deg || *deg < 0.0 || *deg > 360.0) return garbage("HDG: heading field '" + core::excerpt(fields[1]) + "'");
     if (!deviation || !variation) return garbage("HDG: deviation or variation fields are not a number with E/W");
     heading.heading_deg = std::fmod(*deg + *deviation + *variation + 720.0, 360.0);
   } else {

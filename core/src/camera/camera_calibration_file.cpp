@@ -94,7 +94,7 @@ class RosReader {
     try {
       return node.as<double>();
     } catch (const YAML::Exception&) {
-      fail(where(node), field + ": '" + node.Scalar() + "' is not a number");
+      fail(where(node), field + ": '" + excerpt(node.Scalar()) + "' is not a number");
     }
   }
 
@@ -130,7 +130,7 @@ class RosReader {
     if (model.IsDefined() && !model.IsNull()) {
       if (!model.IsScalar() || model.Scalar() != "plumb_bob") {
         fail(where(model), "distortion_model: only plumb_bob is supported, not '" +
-                               (model.IsScalar() ? model.Scalar() : std::string("?")) + "'");
+                               (model.IsScalar() ? excerpt(model.Scalar()) : std::string("?")) + "'");
       }
     }
     const std::vector<double> d = matrix("distortion_coefficients");

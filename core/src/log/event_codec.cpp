@@ -86,7 +86,7 @@ bool finitePose(const tankside::Pose2& p) {
 
 void ImageEncoding::check() const {
   if (format != "jpeg" && format != "png") {
-    throw std::invalid_argument("image format '" + format + "' is not jpeg or png");
+    throw std::invalid_argument("image format '" + excerpt(format) + "' is not jpeg or png");
   }
   if (jpeg_quality < 1 || jpeg_quality > 100) {
     throw std::invalid_argument("jpeg quality " + std::to_string(jpeg_quality) +

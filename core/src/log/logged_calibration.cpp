@@ -4,6 +4,8 @@
 
 #include "foxglove/CameraCalibration.pb.h"
 
+#include "tankside/core/model/input_file.h"
+
 namespace tankside::core::log {
 
 std::optional<CameraModel> readLoggedCalibration(const McapReader& reader, const std::string& topic,
@@ -23,7 +25,7 @@ std::optional<CameraModel> readLoggedCalibration(const McapReader& reader, const
       return true;
     }
     if (c.distortion_model() != "plumb_bob") {
-      complain(m, "distortion model '" + c.distortion_model() + "' is not plumb_bob");
+      complain(m, "distortion model '" + excerpt(c.distortion_model()) + "' is not plumb_bob");
       return true;
     }
     if (c.k_size() != 9 || (c.d_size() != 4 && c.d_size() != 5)) {

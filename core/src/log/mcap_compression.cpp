@@ -6,6 +6,8 @@
 #include <lz4frame.h>
 #include <zstd.h>
 
+#include "tankside/core/model/input_file.h"
+
 namespace tankside::core::log {
 
 struct ChunkCompressor::Codec {
@@ -127,7 +129,7 @@ bool decompressChunk(std::string_view compression, const std::uint8_t* data, std
                      std::string& why) {
   const auto kind = parseCompression(compression);
   if (!kind) {
-    why = "unknown compression '" + std::string(compression) + "'";
+    why = "unknown compression '" + excerpt(compression) + "'";
     return false;
   }
   if (*kind == McapCompression::kNone) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tankside/core/log/mcap_record_decoder.h"
+#include "tankside/core/model/input_file.h"
 
 namespace tankside::core::log {
 
@@ -157,7 +158,7 @@ std::vector<McapMetadata> McapReader::readMetadata(std::vector<McapProblem>* pro
                       metadata, why)) {
       result.push_back(std::move(metadata));
     } else if (problems != nullptr) {
-      problems->push_back({entry.offset, "metadata '" + entry.name + "' is unreadable" +
+      problems->push_back({entry.offset, "metadata '" + excerpt(entry.name) + "' is unreadable" +
                                              (why.empty() ? "" : ": " + why)});
     }
   }

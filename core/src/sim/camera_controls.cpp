@@ -4,6 +4,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "tankside/core/model/input_file.h"
+
 namespace tankside::core {
 
 namespace {
@@ -49,20 +51,20 @@ std::string applyVehicleSetting(CameraControls& controls, const std::string& nam
                                 const std::string& value) {
   if (name == "lasers" || name == "lasers.upper" || name == "lasers.lower") {
     const std::optional<bool> on = onOff(value);
-    if (!on) return name + ": '" + value + "' is neither on nor off";
+    if (!on) return name + ": '" + excerpt(value) + "' is neither on nor off";
     if (name != "lasers.lower") controls.upper_laser_on = *on;
     if (name != "lasers.upper") controls.lower_laser_on = *on;
     return "";
   }
   if (name == "forward_camera.exposure" || name == "down_camera.exposure") {
     const std::optional<double> v = number(value);
-    if (!v) return name + ": '" + value + "' is not a number";
+    if (!v) return name + ": '" + excerpt(value) + "' is not a number";
     if (!exposureInRange(*v)) return name + ": " + value + " is outside [0.05, 20] (1 = nominal)";
     (name == "forward_camera.exposure" ? controls.forward_exposure : controls.downward_exposure) =
         *v;
     return "";
   }
-  return "no setting '" + name + "' (there are " + kVehicleSettingNames + ")";
+  return "no setting '" + excerpt(name) + "' (there are " + kVehicleSettingNames + ")";
 }
 
 }  // namespace tankside::core

@@ -42,9 +42,9 @@ class ScenarioParser {
       if (allowed.count(key) == 0) {
         std::string known;
         for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
-        fail(it->first, "unknown key '" + key + "' in " + where + " (known: " + known + ")");
+        fail(it->first, "unknown key '" + excerpt(key) + "' in " + where + " (known: " + known + ")");
       }
-      if (!seen.insert(key).second) fail(it->first, "'" + key + "' given twice");
+      if (!seen.insert(key).second) fail(it->first, "'" + excerpt(key) + "' given twice");
     }
   }
 

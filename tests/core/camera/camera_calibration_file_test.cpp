@@ -98,6 +98,17 @@ TEST(CameraCalibrationFile, MalformedRosFilesNameTheFieldAndLine) {
   EXPECT_NE(errorOf("- 1\n- 2\n").find("expected a ROS camera_info map"), std::string::npos);
 }
 
+TEST(CameraCalibrationFile, ALongBadValueIsShownCutAndWithoutItsControlBytes) {
+  // Found by calibration_fuzz: 200 bytes of 0xff after the width were echoed whole.
+  const std::string junk(5000, 'x');
+  const std::string width = errorOf(replaced(kRos, "image_width: 640", "image_width: 640\x01" + junk));
+  EXPECT_EQ(width, "cam.yaml:1: image_width: '640?" + std::string(36, 'x') + "...(+4964 chars)' is not a number");
+  EXPECT_LT(width.size(), 200u);
+  const std::string model = errorOf(replaced(kRos, "plumb_bob", "plumb_bob" + junk));
+  EXPECT_LT(model.size(), 200u) << model;
+  EXPECT_NE(model.find("...(+"), std::string::npos) << model;
+}
+
 TEST(CameraCalibrationFile, MalformedFileStorageNamesTheField) {
   const std::string missing = errorOf(replaced(kFileStorage, "distortion_coefficients", "distortion"));
   EXPECT_NE(missing.find("distortion_coefficients: missing"), std::string::npos) << missing;
