@@ -1,6 +1,7 @@
 #include "tankside/core/camera/camera_calibration_file.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -198,6 +199,33 @@ CameraModel parseFileStorage(const std::string& text, const std::string& source)
   return buildModel(width, height, k, d, [&source](const std::string&) { return source; });
 }
 
+// A calibration file is text: UTF-8 without control characters other than tab, CR and LF.
+// Other bytes are refused with their line before any parser sees them (OpenCV's FileStorage
+// parser spent 30 s and 2 GB on one 0xff byte after a key of a 289-byte file).
+void requireText(const std::string& text, const std::string& source) {
+  int line = 1;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t length = 1;
+    if (c >= 0xc2 && c <= 0xdf) length = 2;
+    else if (c >= 0xe0 && c <= 0xef) length = 3;
+    else if (c >= 0xf0 && c <= 0xf4) length = 4;
+    bool ok = c >= 0x20 ? (c < 0x7f || length > 1) : (c == '\t' || c == '\r' || c == '\n');
+    for (std::size_t k = 1; ok && k < length; ++k) {
+      ok = i + k < text.size() && (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
+    }
+    if (!ok) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(c));
+      fail(source + ":" + std::to_string(line),
+           std::string("byte ") + hex + " is not text (a calibration file is UTF-8 YAML or XML)");
+    }
+    if (c == '\n') ++line;
+    i += length;
+  }
+}
+
 bool looksLikeFileStorage(const std::string& text) {
   const std::size_t start = text.find_first_not_of(" \t\r\n");
   if (start == std::string::npos) return false;
@@ -209,6 +237,7 @@ bool looksLikeFileStorage(const std::string& text) {
 
 CameraModel parseCameraCalibration(const std::string& text, const std::string& source) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) fail(source, "the file is empty");
+  requireText(text, source);
   return looksLikeFileStorage(text) ? parseFileStorage(text, source) : parseRos(text, source);
 }
 

@@ -101,12 +101,24 @@ TEST(CameraCalibrationFile, MalformedRosFilesNameTheFieldAndLine) {
 TEST(CameraCalibrationFile, ALongBadValueIsShownCutAndWithoutItsControlBytes) {
   // Found by calibration_fuzz: 200 bytes of 0xff after the width were echoed whole.
   const std::string junk(5000, 'x');
-  const std::string width = errorOf(replaced(kRos, "image_width: 640", "image_width: 640\x01" + junk));
-  EXPECT_EQ(width, "cam.yaml:1: image_width: '640?" + std::string(36, 'x') + "...(+4964 chars)' is not a number");
+  const std::string width = errorOf(replaced(kRos, "image_width: 640", "image_width: 640" + junk));
+  EXPECT_EQ(width, "cam.yaml:1: image_width: '640" + std::string(37, 'x') + "...(+4963 chars)' is not a number");
   EXPECT_LT(width.size(), 200u);
   const std::string model = errorOf(replaced(kRos, "plumb_bob", "plumb_bob" + junk));
   EXPECT_LT(model.size(), 200u) << model;
   EXPECT_NE(model.find("...(+"), std::string::npos) << model;
+}
+
+TEST(CameraCalibrationFile, BytesThatAreNotTextAreRefusedWithTheirLine) {
+  // Found by calibration_fuzz: one 0xff byte after "rows:" of a FileStorage file cost OpenCV's
+  // parser 30 s and 2 GB.
+  EXPECT_EQ(errorOf(replaced(kFileStorage, "   rows: 5", "   rows:\xff" "4")),
+            "cam.yaml:11: byte 0xFF is not text (a calibration file is UTF-8 YAML or XML)");
+  EXPECT_EQ(errorOf(replaced(kRos, "image_height: 480", "image_height: 4\x01")),
+            "cam.yaml:2: byte 0x01 is not text (a calibration file is UTF-8 YAML or XML)");
+  // A truncated UTF-8 sequence is not text either; a whole one is.
+  EXPECT_NE(errorOf(replaced(kRos, "camera_name: forward", "camera_name: \xc3")).find("byte 0xC3"), std::string::npos);
+  EXPECT_NO_THROW(parseCameraCalibration(replaced(kRos, "camera_name: forward", "camera_name: caméra"), "cam.yaml"));
 }
 
 TEST(CameraCalibrationFile, MalformedFileStorageNamesTheField) {
