@@ -98,7 +98,7 @@ TEST(CameraCalibrationFile, MalformedRosFilesNameTheFieldAndLine) {
   EXPECT_NE(errorOf("- 1\n- 2\n").find("expected a ROS camera_info map"), std::string::npos);
 }
 
-TEST(CameraCalibrationFile, ALongBadValueIsShownCutAndWithoutItsControlBytes) {
+TEST(CameraCalibrationFile, ALongBadValueIsShownCutToFortyCharacters) {
   // Found by calibration_fuzz: 200 bytes of 0xff after the width were echoed whole.
   const std::string junk(5000, 'x');
   const std::string width = errorOf(replaced(kRos, "image_width: 640", "image_width: 640" + junk));
