@@ -167,7 +167,7 @@ std::vector<double> storageMatrix(const cv::FileNode& node, const std::string& f
     }
     node >> m;
   } catch (const cv::Exception& e) {
-    fail(source, field + ": not a matrix (" + e.err + ")");
+    fail(source, field + ": not a matrix (" + excerpt(e.err, 120) + ")");
   }
   if (m.empty()) fail(source, field + ": expected an opencv-matrix with rows, cols, dt and data");
   cv::Mat doubles;
@@ -191,11 +191,20 @@ CameraModel parseFileStorage(const std::string& text, const std::string& source)
   }
   if (!storage.isOpened()) fail(source, "not a valid OpenCV FileStorage file");
   const cv::FileNode root = storage.root();
-  const double width = storageNumber(root["image_width"], "image_width", source);
-  const double height = storageNumber(root["image_height"], "image_height", source);
-  const std::vector<double> k = storageMatrix(root["camera_matrix"], "camera_matrix", source);
-  const std::vector<double> d =
-      storageMatrix(root["distortion_coefficients"], "distortion_coefficients", source);
+  // OpenCV asserts (throws) when a node that is not a map is indexed by name.
+  if (!root.isMap()) fail(source, "expected an OpenCV FileStorage map of image_width, camera_matrix, ...");
+  double width = 0.0;
+  double height = 0.0;
+  std::vector<double> k;
+  std::vector<double> d;
+  try {
+    width = storageNumber(root["image_width"], "image_width", source);
+    height = storageNumber(root["image_height"], "image_height", source);
+    k = storageMatrix(root["camera_matrix"], "camera_matrix", source);
+    d = storageMatrix(root["distortion_coefficients"], "distortion_coefficients", source);
+  } catch (const cv::Exception& e) {
+    fail(source, "not a valid OpenCV FileStorage calibration: " + excerpt(e.err, 120));
+  }
   return buildModel(width, height, k, d, [&source](const std::string&) { return source; });
 }
 

@@ -121,6 +121,15 @@ TEST(CameraCalibrationFile, BytesThatAreNotTextAreRefusedWithTheirLine) {
   EXPECT_NO_THROW(parseCameraCalibration(replaced(kRos, "camera_name: forward", "camera_name: caméra"), "cam.yaml"));
 }
 
+TEST(CameraCalibrationFile, AFileStorageThatIsNoMapIsRefused) {
+  // Found by calibration_fuzz: "%YAML:1.0\n--im" made OpenCV throw its own assertion out of
+  // the reader (indexing a node that is not a map).
+  EXPECT_EQ(errorOf("%YAML:1.0\n--im"),
+            "cam.yaml: expected an OpenCV FileStorage map of image_width, camera_matrix, ...");
+  const std::string nested = errorOf("%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: [1, 2]\n");
+  EXPECT_EQ(nested.rfind("cam.yaml: ", 0), 0u) << nested;
+}
+
 TEST(CameraCalibrationFile, MalformedFileStorageNamesTheField) {
   const std::string missing = errorOf(replaced(kFileStorage, "distortion_coefficients", "distortion"));
   EXPECT_NE(missing.find("distortion_coefficients: missing"), std::string::npos) << missing;
