@@ -155,25 +155,45 @@ CameraModel parseRos(const std::string& text, const std::string& source) {
 
 // ---- OpenCV FileStorage ---------------------------------------------------------------
 
+// Camera and distortion matrices are small: 3x3 and 1x5 (or 5x1), 1x4, 1x8.
+constexpr int kMaxMatrixSide = 16;
+
 std::vector<double> storageMatrix(const cv::FileNode& node, const std::string& field,
                                   const std::string& source) {
   if (node.empty()) fail(source, field + ": missing");
-  cv::Mat m;
+  std::vector<double> values;
   try {
     if (node.isSeq()) {
-      std::vector<double> values;
+      if (node.size() > kMaxMatrixSide * kMaxMatrixSide) fail(source, field + ": more numbers than a matrix holds");
       node >> values;
       return values;
     }
-    node >> m;
+    // Read here rather than by OpenCV's matrix reader, which allocates rows x cols from the
+    // file before it looks at the data (calibration_fuzz: "rows: ;" asked for 48 GB).
+    const cv::FileNode rows = node["rows"];
+    const cv::FileNode cols = node["cols"];
+    const cv::FileNode data = node["data"];
+    if (!node.isMap() || !rows.isInt() || !cols.isInt() || !data.isSeq()) {
+      fail(source, field + ": expected an opencv-matrix with rows, cols, dt and data");
+    }
+    const int r = static_cast<int>(rows);
+    const int c = static_cast<int>(cols);
+    if (r < 1 || c < 1 || r > kMaxMatrixSide || c > kMaxMatrixSide) {
+      fail(source, field + ": " + std::to_string(r) + "x" + std::to_string(c) + " is no camera matrix (1 to " +
+                       std::to_string(kMaxMatrixSide) + " rows and columns)");
+    }
+    if (data.size() != static_cast<std::size_t>(r) * static_cast<std::size_t>(c)) {
+      fail(source, field + ": data holds " + std::to_string(data.size()) + " numbers for " + std::to_string(r) + "x" +
+                       std::to_string(c));
+    }
+    for (const cv::FileNode& v : data) {
+      if (!v.isReal() && !v.isInt()) fail(source, field + ": data: expected numbers");
+      values.push_back(v.real());
+    }
   } catch (const cv::Exception& e) {
     fail(source, field + ": not a matrix (" + excerpt(e.err, 120) + ")");
   }
-  if (m.empty()) fail(source, field + ": expected an opencv-matrix with rows, cols, dt and data");
-  cv::Mat doubles;
-  m.convertTo(doubles, CV_64F);
-  doubles = doubles.reshape(1, 1);
-  return std::vector<double>(doubles.begin<double>(), doubles.end<double>());
+  return values;
 }
 
 double storageNumber(const cv::FileNode& node, const std::string& field, const std::string& source) {

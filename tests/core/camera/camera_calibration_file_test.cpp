@@ -130,6 +130,16 @@ TEST(CameraCalibrationFile, AFileStorageThatIsNoMapIsRefused) {
   EXPECT_EQ(nested.rfind("cam.yaml: ", 0), 0u) << nested;
 }
 
+TEST(CameraCalibrationFile, AFileStorageMatrixIsReadOnlyWhenItsSizeAndDataAgree) {
+  // Found by calibration_fuzz: a camera_matrix with "rows: ;" made OpenCV's matrix reader ask
+  // for 48 GB.
+  const std::string untyped = replaced(kFileStorage, "camera_matrix: !!opencv-matrix\n   rows: 3", "camera_matrix:\n   rows: ;");
+  EXPECT_EQ(errorOf(untyped), "cam.yaml: camera_matrix: expected an opencv-matrix with rows, cols, dt and data");
+  EXPECT_EQ(errorOf(replaced(kFileStorage, "   rows: 3", "   rows: 1000000")),
+            "cam.yaml: camera_matrix: 1000000x3 is no camera matrix (1 to 16 rows and columns)");
+  EXPECT_EQ(errorOf(replaced(kFileStorage, "   cols: 3", "   cols: 2")), "cam.yaml: camera_matrix: data holds 9 numbers for 3x2");
+}
+
 TEST(CameraCalibrationFile, MalformedFileStorageNamesTheField) {
   const std::string missing = errorOf(replaced(kFileStorage, "distortion_coefficients", "distortion"));
   EXPECT_NE(missing.find("distortion_coefficients: missing"), std::string::npos) << missing;
