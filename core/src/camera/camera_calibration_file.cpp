@@ -207,7 +207,11 @@ CameraModel parseFileStorage(const std::string& text, const std::string& source)
   try {
     storage.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {
-    fail(source, "not a valid OpenCV FileStorage file: " + e.err);
+    fail(source, "not a valid OpenCV FileStorage file: " + excerpt(e.err, 120));
+  } catch (const std::exception& e) {
+    // OpenCV's parser lets the standard library's own errors out too (calibration_fuzz: a
+    // mangled type tag ended in std::length_error from basic_string).
+    fail(source, std::string("not a valid OpenCV FileStorage file: ") + excerpt(e.what(), 120));
   }
   if (!storage.isOpened()) fail(source, "not a valid OpenCV FileStorage file");
   const cv::FileNode root = storage.root();

@@ -140,6 +140,16 @@ TEST(CameraCalibrationFile, AFileStorageMatrixIsReadOnlyWhenItsSizeAndDataAgree)
   EXPECT_EQ(errorOf(replaced(kFileStorage, "   cols: 3", "   cols: 2")), "cam.yaml: camera_matrix: data holds 9 numbers for 3x2");
 }
 
+TEST(CameraCalibrationFile, AMangledTypeTagIsRefusedNotThrownThrough) {
+  // Found by calibration_fuzz: OpenCV's parser let a std::length_error out.
+  const std::string text =
+      "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!op!opencv-ma.trix\n   rows: 5\n"
+      "   cols: 1\n   dt: d\n   : 640\nimage_height: 4800e-04, -5.0e-04, 0. ]\n";
+  const std::string error = errorOf(text);
+  EXPECT_EQ(error.rfind("cam.yaml: ", 0), 0u) << error;
+  EXPECT_LT(error.size(), 200u) << error;
+}
+
 TEST(CameraCalibrationFile, MalformedFileStorageNamesTheField) {
   const std::string missing = errorOf(replaced(kFileStorage, "distortion_coefficients", "distortion"));
   EXPECT_NE(missing.find("distortion_coefficients: missing"), std::string::npos) << missing;
