@@ -64,11 +64,14 @@ double CorrelationPeaks::peakRatio() const {
   return peaks[1].score / peaks[0].score;
 }
 
-CorrelationPeaks findCorrelationPeaks(const cv::Mat& surface, int lobe_radius_px, int max_peaks) {
+CorrelationPeaks findCorrelationPeaks(const cv::Mat& surface, int lobe_radius_px, int max_peaks,
+                                      const cv::Mat& allowed) {
   CV_Assert(surface.type() == CV_32FC1 && !surface.empty() && max_peaks >= 1);
+  CV_Assert(allowed.empty() || (allowed.type() == CV_8UC1 && allowed.size() == surface.size()));
   CorrelationPeaks result;
   cv::Mat remaining = surface.clone();
   constexpr float kTaken = -std::numeric_limits<float>::infinity();
+  if (!allowed.empty()) remaining.setTo(kTaken, allowed == 0);
   while (static_cast<int>(result.peaks.size()) < max_peaks) {
     double value = 0.0;
     cv::Point location;

@@ -111,11 +111,11 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
                             const VoOptions& options,
                             const std::optional<Eigen::Vector2d>& predicted_shift_px,
                             const std::optional<ShiftPrior>& prior, ShiftDiagnostics* diagnostics) {
-  // A prior is a prediction too, with its own gate.
+  // A prior is a prediction too, with its own gate, where no prediction of its own is given.
   const bool has_prediction = prior.has_value() || predicted_shift_px.has_value();
   const Eigen::Vector2d prediction_px =
-      prior ? prior->shift_px : predicted_shift_px.value_or(Eigen::Vector2d::Zero());
-  const double prediction_gate_px = prior ? prior->gate_px : options.prediction_gate_px;
+      predicted_shift_px ? *predicted_shift_px : prior ? prior->shift_px : Eigen::Vector2d::Zero();
+  const double prediction_gate_px = predicted_shift_px || !prior ? options.prediction_gate_px : prior->gate_px;
   if (previous.size != current.size) {
     throw std::invalid_argument(
         "visual odometry: frames differ in size (" + std::to_string(previous.size.width) + "x" +
@@ -157,7 +157,27 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   cv::Mat surface;
   cv::matchTemplate(current.resampled, templ, surface, cv::TM_CCOEFF_NORMED);
   const int max_peaks = refined ? std::max(2, options.max_candidates) : 2;
-  const CorrelationPeaks peaks = findCorrelationPeaks(surface, options.lobe_radius_px, max_peaks);
+  // With a prior, only peaks within its gate (and a resampled pixel, the surface's step) are
+  // candidates: on a periodic floor the other periods' peaks, as high or higher, are no
+  // rivals of the one the motion is known to be near.
+  cv::Mat allowed;
+  if (refined && prior) {
+    allowed = cv::Mat::zeros(surface.size(), CV_8U);
+    const double reach_px = prior->gate_px + factor;
+    for (int y = 0; y < surface.rows; ++y) {
+      auto* row = allowed.ptr<std::uint8_t>(y);
+      for (int x = 0; x < surface.cols; ++x) {
+        const Eigen::Vector2d coarse(factor * (x - rect.x), factor * (y - rect.y));
+        if ((coarse - prior->shift_px).squaredNorm() <= reach_px * reach_px) row[x] = 1;
+      }
+    }
+  }
+  const CorrelationPeaks peaks = findCorrelationPeaks(surface, options.lobe_radius_px, max_peaks, allowed);
+  if (peaks.peaks.empty()) {
+    return invalid(estimate, "no alignment within " + formatNumber(prior->gate_px) + " px of the predicted shift (" +
+                                 formatNumber(prior->shift_px.x()) + ", " + formatNumber(prior->shift_px.y()) +
+                                 "): the frame does not reach that far");
+  }
   const CorrelationPeak& best = peaks.best();
   if (diagnostics != nullptr) {
     diagnostics->surface = surface.clone();
@@ -262,13 +282,17 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     candidates.push_back(startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0, template_centre_rs));
     candidates.back().surface_ratio = peaks.peakRatio();
   }
-  if (prior) {
-    // The prior is a start of its own: on a periodic floor the period it names need not
-    // be among the highest resampled peaks, which are all about equally high. Its
-    // sub-templates look no farther than its gate allows.
+  // The prior is a start of its own where no peak's start is already close to it: its
+  // period's peak may be low on a faint or blurred frame. Its sub-templates look no farther
+  // than its gate allows.
+  const bool prior_started = prior && std::any_of(candidates.begin(), candidates.end(), [&](const Candidate& c) {
+                               return (c.initial.translation_px - prior->shift_px).norm() <= factor;
+                             });
+  if (prior && !prior_started) {
     candidates.push_back(startFrom(prior->shift_px / factor, 1.0 + prior->gate_px / factor,
                                    Eigen::Vector2d(0.5 * previous.size.width / factor - 0.5,
                                                    0.5 * previous.size.height / factor - 0.5)));
+    candidates.back().surface_ratio = peaks.peakRatio();
   }
   const auto shiftOf = [&](const Candidate& c) {
     const Eigen::Vector2d middle(0.5 * (previous.size.width - 1), 0.5 * (previous.size.height - 1));
@@ -301,7 +325,8 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
       cv::warpAffine(previous.resampled, turned, cv::getRotationMatrix2D(pivot, -angle_deg, 1.0),
                      previous.resampled.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT_101);
       cv::matchTemplate(current.resampled, turned(rect), turned_surface, cv::TM_CCOEFF_NORMED);
-      const CorrelationPeaks turned_peaks = findCorrelationPeaks(turned_surface, options.lobe_radius_px, 2);
+      const CorrelationPeaks turned_peaks = findCorrelationPeaks(turned_surface, options.lobe_radius_px, 2, allowed);
+      if (turned_peaks.peaks.empty()) continue;
       const CorrelationPeak& peak = turned_peaks.best();
       candidates.push_back(startFrom(coarseShift(peak) + peak.subpixel_offset, 2.0, template_centre_rs));
       candidates.back().surface_ratio = turned_peaks.peakRatio();
@@ -344,8 +369,6 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   estimate.score = refinement.score;
   if (rival != nullptr) {
     estimate.peak_ratio = std::max(0.0, rival->refinement.score) / refinement.score;
-  } else if (prior) {
-    estimate.peak_ratio = 0.0;  // the resampled surface's other peaks lie outside the prior's gate
   } else {
     // The surface the solution was found on: a turned template's, where the turn spoilt the
     // template as taken.

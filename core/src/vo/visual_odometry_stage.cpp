@@ -1,6 +1,7 @@
 #include "tankside/core/vo/visual_odometry_stage.h"
 
 #include <chrono>
+#include <cmath>
 #include <utility>
 
 namespace tankside::core {
@@ -44,6 +45,30 @@ VisualOdometryStage& VisualOdometryStage::operator=(const VisualOdometryStage& o
   return *this;
 }
 
+double VisualOdometryStage::framesSinceReference(const EventHeader& current) const {
+  // Sequence numbers count the frames lost upstream too; where they do not increase (a log
+  // without them) or jump implausibly, the frames this stage has seen are counted.
+  const double seen = reference_age_ + 1;
+  if (current.sequence > reference_header_.sequence) {
+    const std::uint64_t counted = current.sequence - reference_header_.sequence;
+    if (counted >= static_cast<std::uint64_t>(seen) && counted <= static_cast<std::uint64_t>(seen) + kMaxLostFrames) {
+      return static_cast<double>(counted);
+    }
+  }
+  return seen;
+}
+
+std::optional<ShiftPrior> VisualOdometryStage::reachableShift(const EventHeader& current,
+                                                              const std::optional<Eigen::Vector2d>& predicted) const {
+  if (options_.method != VoMethod::kRefined || !(options_.max_speed_mps > 0.0)) return std::nullopt;
+  // In double: stamps of a hostile log may be far apart enough to overflow their difference.
+  const double elapsed_s = current.capture.seconds() - reference_header_.capture.seconds();
+  // Stamps that do not tell the time between the frames bound nothing.
+  if (!(elapsed_s > 0.0) || !std::isfinite(elapsed_s)) return std::nullopt;
+  const double reach_px = options_.max_speed_mps * elapsed_s / options_.scale_m_per_px;
+  return ShiftPrior{predicted.value_or(Eigen::Vector2d::Zero()), reach_px + options_.prediction_gate_px};
+}
+
 std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFrame& frame) {
   const auto started = std::chrono::steady_clock::now();
   ++counts_.frames;
@@ -69,17 +94,19 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
 
   last_.has_reference = true;
   last_.reference_sequence = reference_header_.sequence;
-  // The motion since the reference is expected to be one frame's motion per frame elapsed.
+  // The motion since the reference is expected to be one frame's motion per frame elapsed
+  // (frames lost upstream included).
+  const double frames_elapsed = framesSinceReference(frame.header);
   std::optional<Eigen::Vector2d> predicted;
-  if (per_frame_px_) predicted = *per_frame_px_ * (reference_age_ + 1);
-  last_.shift = estimateShift(reference_, current_, options_, predicted);
+  if (per_frame_px_) predicted = *per_frame_px_ * frames_elapsed;
+  last_.shift = estimateShift(reference_, current_, options_, predicted, reachableShift(frame.header, predicted));
   last_.motion = bodyMotionFromShift(last_.shift, options_);
 
   std::optional<TranslationOdometry> odometry;
   if (last_.shift.valid) {
     odometry = TranslationOdometry{frame.header, last_.motion.delta_m, last_.motion.covariance_m2,
                                    last_.motion.rotation_rad, last_.motion.rotation_variance_rad2};
-    per_frame_px_ = Eigen::Vector2d(last_.shift.du_px, last_.shift.dv_px) / (reference_age_ + 1);
+    per_frame_px_ = Eigen::Vector2d(last_.shift.du_px, last_.shift.dv_px) / frames_elapsed;
     ++counts_.increments;
   } else {
     ++counts_.rejected;

@@ -96,6 +96,9 @@ void defineVoParameters(ParameterRegistry& r) {
   r.define(
       ParameterSpec::integer("vo.max_reference_age", d.max_reference_age, "frames", 1, 1000,
                              "refined: failed frames in a row matched against the last good one"));
+  r.define(ParameterSpec::real("vo.max_speed_mps", d.max_speed_mps, "m/s", 0.0, 20.0,
+                               "refined, in the pipeline: the vehicle's top speed over the floor; a "
+                               "shift it cannot reach between two frames is no match (0: no bound)"));
 }
 
 const ParameterRegistry& voParameterCatalogue() { return parameterCatalogue<defineVoParameters>(); }
@@ -121,6 +124,7 @@ VoOptions voOptionsFrom(const ParameterRegistry& r) {
   o.min_rotation_sigma_rad = r.real("vo.min_rotation_sigma_rad");
   o.predict_template = r.flag("vo.predict_template");
   o.max_reference_age = static_cast<int>(r.integer("vo.max_reference_age"));
+  o.max_speed_mps = r.real("vo.max_speed_mps");
   o.noise_score_margin = r.real("vo.noise_score_margin");
   o.min_score_floor = r.real("vo.min_score_floor");
   o.refine_continuations = static_cast<int>(r.integer("vo.refine_continuations"));

@@ -124,6 +124,96 @@ TEST_F(VisualOdometryStageTest, TheRefinedMethodMeasuresTheTurn) {
   EXPECT_FALSE(odometry->rotation_rad.has_value()) << "the paper's method measures no turn";
 }
 
+// A pool floor of 15 cm glazed tiles: every period of the grout grid is a peak about as high
+// as the true one. The vehicle cruises at 0.15 m/s (5 mm a frame at 30 frames a second), and
+// now and then a frame is lost upstream.
+struct TiledRun {
+  std::uint64_t increments = 0;
+  std::uint64_t rejected = 0;
+  double worst_error_m = 0.0;  // of any increment against the true motion
+};
+
+TiledRun runOverTiles(const VoOptions& options) {
+  FloorTextureOptions tiles = FloorTextureOptions::clean();
+  tiles.pattern = FloorPattern::kTiles;
+  const FloorTexture floor(tiles, {0.0, 0.0}, {2.0, 2.0}, 21);
+  const DownwardCameraOptions camera = DownwardCameraOptions::clean();
+  DownwardCameraRenderer renderer(camera, floor, 5);
+  VisualOdometryStage stage(options);
+  const Pose2 step(0.005, 0.0012, 0.0);
+  Pose2 pose(0.7, 0.8, 0.3);
+  Pose2 reference_pose = pose;  // where the stage's reference frame was taken
+  TiledRun run;
+  for (std::uint64_t k = 0; k < 60; ++k) {
+    pose = pose * step;
+    if (k % 17 == 9) continue;  // lost before it reached the station
+    DownwardFrame frame;
+    frame.header.sequence = k;
+    frame.header.capture = Stamp::fromNanoseconds(static_cast<std::int64_t>(k) * 33'333'333);
+    frame.image = renderer.render(pose);
+    const std::uint64_t dropped = stage.counts().references_dropped;
+    const auto odometry = stage.process(frame);
+    if (odometry) {
+      const Pose2 truth = reference_pose.inverse() * pose;
+      run.worst_error_m = std::max(run.worst_error_m, (odometry->delta_m - Eigen::Vector2d(truth.x(), truth.y())).norm());
+      ++run.increments;
+    }
+    // The frame became the reference: matched, first, or the old reference given up.
+    if (odometry || !stage.lastResult().has_reference || stage.counts().references_dropped > dropped) {
+      reference_pose = pose;
+    }
+  }
+  run.rejected = stage.counts().rejected;
+  return run;
+}
+
+TEST(VisualOdometryStageTiles, ATiledFloorIsTrackedWithinWhatTheVehicleCanReach) {
+  const TiledRun bounded = runOverTiles(VoOptions{});
+  EXPECT_GE(bounded.increments, 50u) << bounded.rejected << " frames refused";
+  // Never a neighbouring period (0.15 m off): every increment within a millimetre.
+  EXPECT_LT(bounded.worst_error_m, 1e-3);
+  // Without the bound, the other periods compete with the true one and most frames are
+  // refused as ambiguous (or one is taken): the bound is what tracks the floor.
+  VoOptions unbounded;
+  unbounded.max_speed_mps = 0.0;
+  const TiledRun free = runOverTiles(unbounded);
+  EXPECT_TRUE(free.increments < bounded.increments / 2 || free.worst_error_m > 0.1)
+      << free.increments << " increments, worst " << free.worst_error_m << " m";
+}
+
+TEST_F(VisualOdometryStageTest, AShiftBeyondTheVehiclesTopSpeedIsNoMatch) {
+  VoOptions options;
+  options.max_speed_mps = 0.5;
+  VisualOdometryStage stage(options);
+  const Pose2 a(1.0, 1.0, 0.2);
+  stage.process(frameAt(a, 0));
+  // 40 mm in 33 ms is 1.2 m/s: the floor may well match there, but the vehicle cannot have
+  // moved so far.
+  const DownwardFrame fast = frameAt(a * Pose2(0.04, 0.0, 0.0), 1);
+  EXPECT_FALSE(stage.process(fast).has_value());
+  EXPECT_NE(stage.lastResult().shift.reason.find("no alignment within"), std::string::npos)
+      << stage.lastResult().shift.reason;
+  // A vehicle this fast is told so, and then it is a match.
+  options.max_speed_mps = 2.0;
+  VisualOdometryStage fast_vehicle(options);
+  fast_vehicle.process(frameAt(a, 0));
+  const auto odometry = fast_vehicle.process(fast);
+  ASSERT_TRUE(odometry.has_value()) << fast_vehicle.lastResult().shift.reason;
+  EXPECT_NEAR(odometry->delta_m.x(), 0.04, 2e-4);
+}
+
+TEST_F(VisualOdometryStageTest, StampsThatDoNotIncreaseBoundNothing) {
+  VisualOdometryStage stage(VoOptions{});
+  const Pose2 a(1.0, 1.0, 0.2);
+  DownwardFrame first = frameAt(a, 0);
+  DownwardFrame second = frameAt(a * Pose2(0.04, 0.0, 0.0), 1);
+  second.header.capture = first.header.capture;  // a log whose camera stamps repeat
+  stage.process(first);
+  const auto odometry = stage.process(second);
+  ASSERT_TRUE(odometry.has_value()) << stage.lastResult().shift.reason;
+  EXPECT_NEAR(odometry->delta_m.x(), 0.04, 2e-4);
+}
+
 TEST(BodyMotion, TheTurnFollowsTheCameraToBodyAxes) {
   ShiftEstimate shift;
   shift.dtheta_rad = 0.02;

@@ -20,7 +20,7 @@ struct CorrelationPeak {
 };
 
 struct CorrelationPeaks {
-  // Highest first; each outside the main lobes of those before it. Never empty.
+  // Highest first; each outside the main lobes of those before it. Never empty without a mask.
   std::vector<CorrelationPeak> peaks;
 
   const CorrelationPeak& best() const { return peaks.front(); }
@@ -30,7 +30,10 @@ struct CorrelationPeaks {
 
 // `surface` is CV_32F and not empty. A main lobe is the square of at least `lobe_radius_px`
 // around its maximum, grown along the axes while the surface keeps falling away from the
-// peak. Returns up to `max_peaks` peaks.
-CorrelationPeaks findCorrelationPeaks(const cv::Mat& surface, int lobe_radius_px, int max_peaks);
+// peak. Returns up to `max_peaks` peaks. With `allowed` (CV_8U of the surface's size, not
+// empty) only positions where it is non-zero can be peaks (a gate from a known motion); the
+// result is empty when it allows none.
+CorrelationPeaks findCorrelationPeaks(const cv::Mat& surface, int lobe_radius_px, int max_peaks,
+                                      const cv::Mat& allowed = cv::Mat());
 
 }  // namespace tankside::core

@@ -38,11 +38,13 @@ struct ShiftEstimate {
   Eigen::Matrix2d covariance_px2 = Eigen::Matrix2d::Zero();  // of (du, dv)
 };
 
-// A shift known beforehand within gate_px (a prior from the vehicle's own motion, not a guess
-// from the last frame): only solutions within the gate are considered, and alignment also
-// starts from the prior itself. On a periodic floor (tiles, bricks) the other periods are
-// then no rivals, and the period the prior names is tracked even where it is not among the
-// highest resampled peaks.
+// A shift known beforehand within gate_px (from what the vehicle can physically do, or a
+// motion measured otherwise): only correlation peaks and solutions within the gate are
+// considered, rivals and ambiguity are judged among those alone, and alignment also starts
+// from the prior itself. On a periodic floor (tiles, bricks) the other periods are then no
+// rivals, and the period the prior names is tracked even where it is not among the highest
+// resampled peaks. With a prediction as well, the prediction places the template and lowers
+// the correlation needed (within prediction_gate_px); without, the prior does both.
 struct ShiftPrior {
   Eigen::Vector2d shift_px = Eigen::Vector2d::Zero();
   double gate_px = 3.0;

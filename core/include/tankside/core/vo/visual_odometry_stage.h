@@ -15,6 +15,13 @@
 // whole motion; after that (and always in the paper method) the current frame replaces it
 // and that stretch of motion is lost, which lastResult() and counts() report.
 //
+// A match must also be one the vehicle can make (VoOptions::max_speed_mps): a shift no
+// farther than its top speed reaches in the time between the frames' capture stamps, about no
+// motion while the motion is unknown and about the predicted shift once it is known. On a
+// tiled floor the other periods of the pattern are then no rivals, and one wrong period
+// cannot be taken first and then followed: each bound comes from the vehicle's limits, not
+// from the last match alone. Stamps that do not increase bound nothing.
+//
 // Frames must be 8-bit grey or BGR and all of one size; a frame of another size restarts
 // the stage from it (the camera was changed). Not thread-safe: one stage per pipeline.
 
@@ -71,6 +78,12 @@ class VisualOdometryStage {
   void reset();
 
  private:
+  // A sequence gap larger than this beyond the frames seen is not taken as frames lost.
+  static constexpr std::uint64_t kMaxLostFrames = 100;
+  double framesSinceReference(const EventHeader& current) const;
+  std::optional<ShiftPrior> reachableShift(const EventHeader& current,
+                                           const std::optional<Eigen::Vector2d>& predicted) const;
+
   VoOptions options_;
   FramePreparer preparer_;
   bool restart_ = true;
