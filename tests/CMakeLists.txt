@@ -120,7 +120,7 @@ target_link_libraries(tankside_vo_pairs PUBLIC tankside::core opencv_imgproc PRI
 tankside_add_test(core_vo_test
   SOURCES core/vo/cubic_spline_image_test.cpp core/vo/laplacian_filter_test.cpp core/vo/shift_estimator_test.cpp
           core/vo/visual_odometry_stage_test.cpp core/vo/vo_parameters_test.cpp
-          core/vo/jpeg_noise_test.cpp core/vo/sub_template_start_test.cpp
+          core/vo/jpeg_noise_test.cpp core/vo/sub_template_start_test.cpp core/vo/correlation_peak_test.cpp
   LIBS tankside::core tankside_vo_pairs opencv_imgproc opencv_imgcodecs LABELS core)
 
 tankside_add_test(core_vo_pair_set_test
