@@ -7,6 +7,7 @@
 #include <vector>
 #include <cstdio>
 #include <optional>
+#include <string>
 #include <utility>
 
 #include <QTimer>
@@ -47,6 +48,8 @@ constexpr double kTank[3] = {0.85, 0.88, 0.92};
 constexpr double kVehicle[3] = {0.30, 0.85, 0.95};
 constexpr double kTrack[3] = {0.95, 0.65, 0.25};
 constexpr double kEstimate[3] = {0.95, 0.35, 0.85};
+constexpr double kWarning[3] = {1.00, 0.18, 0.18};  // an estimate not to be trusted
+constexpr double kNote[3] = {0.80, 0.84, 0.90};
 constexpr double kLandmark[3] = {1.00, 0.90, 0.30};
 constexpr double kTentative[3] = {0.55, 0.50, 0.30};
 constexpr double kParticle[3] = {0.60, 0.75, 1.00};
@@ -141,6 +144,8 @@ class MapView::Internals {
   std::size_t particle_count = 0;
   double effective_sample_size = 0.0;
   vtkNew<vtkTextActor> particle_caption;
+  vtkNew<vtkTextActor> consistency_caption;
+  std::string consistency_note;
   // Review layers.
   std::vector<vtkSmartPointer<vtkActor>> reference_tracks;
   // Their names in their colours, down the top-left corner.
@@ -199,6 +204,37 @@ class MapView::Internals {
     char caption[96];
     std::snprintf(caption, sizeof caption, "%zu particles, effective sample size %.1f", drawn, effective_sample_size);
     particle_caption->SetInput(caption);
+  }
+
+  // The filter's own consistency check, said where the pilot looks at its uncertainty.
+  void showConsistency(const core::Snapshot& snapshot) {
+    const core::FilterConsistency& c = snapshot.consistency;
+    const std::string name = snapshot.filter == "ekf"        ? "EKF"
+                             : snapshot.filter == "fastslam" ? "FastSLAM"
+                                                             : snapshot.filter;
+    char ratios[160] = "";
+    std::string text;
+    const bool overconfident = c.state == "overconfident";
+    if (overconfident) {
+      std::snprintf(ratios, sizeof ratios, "innovations %.1fx what its uncertainty explains (bound %.1fx)", c.nis_ratio,
+                    c.upper_ratio);
+      text = name + " overconfident\n" + ratios + "\nthe ellipses" + (particle_count > 0 ? " and the cloud" : "") +
+             " understate its error";
+      if (c.recoveries > 0) {
+        text += ", widened " + std::to_string(c.recoveries) + (c.recoveries == 1 ? " time" : " times") + " to recover";
+      }
+    } else if (c.state == "pessimistic") {
+      std::snprintf(ratios, sizeof ratios, "innovations %.2fx what its uncertainty allows", c.nis_ratio);
+      text = name + " pessimistic: " + ratios;
+    }
+    consistency_note = text;
+    consistency_caption->SetInput(text.c_str());
+    consistency_caption->SetVisibility(consistency_note.empty() ? 0 : 1);
+    const double* colour = overconfident ? kWarning : kNote;
+    consistency_caption->GetTextProperty()->SetColor(colour[0], colour[1], colour[2]);
+    const double* ellipse = overconfident ? kWarning : kEstimate;
+    pose_ellipse->GetProperty()->SetColor(ellipse[0], ellipse[1], ellipse[2]);
+    pose_ellipse->GetProperty()->SetLineWidth(overconfident ? 2.5f : 1.5f);
   }
 
   void rebuildGrid() {
@@ -355,6 +391,16 @@ MapView::MapView(QWidget* parent) : QWidget(parent), internals_(std::make_unique
   in.particle_caption->GetPositionCoordinate()->SetValue(0.985, 0.015);
   in.particle_caption->SetVisibility(0);
   in.renderer->AddViewProp(in.particle_caption);
+  in.consistency_caption->GetTextProperty()->SetFontSize(15);
+  in.consistency_caption->GetTextProperty()->SetBold(1);
+  in.consistency_caption->GetTextProperty()->SetJustificationToCentered();
+  in.consistency_caption->GetTextProperty()->SetVerticalJustificationToTop();
+  in.consistency_caption->GetTextProperty()->SetBackgroundColor(kBackground[0], kBackground[1], kBackground[2]);
+  in.consistency_caption->GetTextProperty()->SetBackgroundOpacity(1.0);
+  in.consistency_caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  in.consistency_caption->GetPositionCoordinate()->SetValue(0.5, 0.975);
+  in.consistency_caption->SetVisibility(0);
+  in.renderer->AddViewProp(in.consistency_caption);
   in.estimate->SetVisibility(0);
 
   in.grid_caption->GetTextProperty()->SetFontSize(14);
@@ -466,6 +512,7 @@ void MapView::setEstimate(const core::Snapshot& snapshot) {
     in.landmark_count = snapshot.landmarks.size();
   }
   in.drawParticles(snapshot.particles);
+  in.showConsistency(snapshot);
   in.render();
 }
 
@@ -492,6 +539,7 @@ void MapView::clearEstimate() {
   in.particle_count = 0;
   in.effective_sample_size = 0.0;
   in.particle_caption->SetVisibility(0);
+  in.showConsistency(core::Snapshot{});
   for (vtkActor* a : {in.estimate_track.Get(), in.pose_ellipse.Get(), in.landmarks.Get(), in.tentative.Get(),
                       in.particles.Get()}) {
     vtkNew<vtkPoints> points;
@@ -506,6 +554,7 @@ std::size_t MapView::estimateTrackLength() const { return internals_->estimate_p
 std::size_t MapView::drawnLandmarks() const { return internals_->landmark_count; }
 std::size_t MapView::drawnParticles() const { return internals_->particle_count; }
 double MapView::drawnEffectiveSampleSize() const { return internals_->effective_sample_size; }
+std::string MapView::drawnConsistencyNote() const { return internals_->consistency_note; }
 
 std::size_t MapView::trackLength() const { return internals_->track_points.size(); }
 

@@ -60,6 +60,11 @@ class MapView : public QWidget {
   // weights), shown beside the cloud; 0 without particles. Particles are coloured by weight,
   // dim blue (least) to bright yellow (most).
   double drawnEffectiveSampleSize() const;
+  // What the map says about the filter's check of its own consistency (Snapshot::consistency):
+  // while it is overconfident, a warning across the top that the ellipses and the cloud
+  // understate its error, and the pose ellipse drawn in the warning colour; while it is
+  // pessimistic, a quieter note. Empty when consistent or not yet known.
+  std::string drawnConsistencyNote() const;
 
   // Review layers, each replaced whole by the state given (nothing accumulates here):
   // reference tracks beside the estimate's, one polyline each in its colour.

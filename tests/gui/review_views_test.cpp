@@ -167,6 +167,45 @@ TEST(PlotPanel, VisiblePlotsAreClippedToEachViewsRange) {
   EXPECT_EQ(panel.view("nees")->cursorTime(), 7.5);
 }
 
+TEST(MapViewLayers, AnOverconfidentFilterIsSaidToBeSoAndItsEllipseStandsOut) {
+  MapView map;
+  map.resize(700, 500);
+  map.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&map));
+  core::Snapshot s;
+  s.filter = "fastslam";
+  s.world_from_body = core::Pose2(1.0, 1.0, 0.0);
+  s.pose_covariance = Eigen::Matrix3d::Identity() * 0.04;  // a 0.4 m 2-sigma circle
+  s.particles = {{core::Pose2(1, 1, 0), 1.0}, {core::Pose2(1.1, 1, 0), 1.0}};
+  s.consistency.state = "consistent";
+  s.consistency.nis_ratio = 1.1;
+  s.consistency.upper_ratio = 1.9;
+  map.setEstimate(s);
+  map.fitView();
+  EXPECT_EQ(map.drawnConsistencyNote(), "");
+  const QColor warning(255, 46, 46);  // the warning colour, as drawn
+  const int calm = pixelsNear(map.renderImage(700), warning);
+
+  s.consistency.state = "overconfident";
+  s.consistency.nis_ratio = 4.31;
+  s.consistency.recoveries = 2;
+  map.setEstimate(s);
+  const std::string note = map.drawnConsistencyNote();
+  EXPECT_EQ(note,
+            "FastSLAM overconfident\ninnovations 4.3x what its uncertainty explains (bound 1.9x)\n"
+            "the ellipses and the cloud understate its error, widened 2 times to recover");
+  EXPECT_GT(pixelsNear(map.renderImage(700), warning), calm + 100);  // the ellipse and the note
+
+  s.consistency.state = "pessimistic";
+  s.consistency.nis_ratio = 0.31;
+  s.filter = "ekf";
+  s.particles.clear();
+  map.setEstimate(s);
+  EXPECT_EQ(map.drawnConsistencyNote(), "EKF pessimistic: innovations 0.31x what its uncertainty allows");
+  map.clearEstimate();
+  EXPECT_EQ(map.drawnConsistencyNote(), "");
+}
+
 TEST(MapViewLayers, ScanCornersLinksAndWeightedParticles) {
   MapView map;
   map.resize(600, 500);
