@@ -12,9 +12,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
-#include <vector>
 
 #include "tankside/core/vo/prepared_frame.h"
 #include "tankside/core/vo/shift_estimator.h"
@@ -49,7 +52,11 @@ void report(benchmark::State& state, Accuracy accuracy) {
       static_cast<double>(accuracy.valid) / static_cast<double>(pairs().size());
 }
 
-void visualOdometryPerFrame(benchmark::State& state, VoMethod method, bool fixed_threshold = false) {
+// bounded: as the pipeline's stage matches once the motion is known, with the shift predicted
+// (here the true one, 1.4 px off) and bounded by what the vehicle's top speed reaches in a
+// frame (vo.max_speed_mps 0.5 m/s over 1/30 s at 1 mm per pixel, plus vo.prediction_gate_px).
+void visualOdometryPerFrame(benchmark::State& state, VoMethod method, bool fixed_threshold = false,
+                            bool bounded = false) {
   cv::setNumThreads(1);  // one core, as the target is stated
   VoOptions options;
   options.method = method;
@@ -64,11 +71,22 @@ void visualOdometryPerFrame(benchmark::State& state, VoMethod method, bool fixed
     options.settled_fraction = 0.0;
   }
   std::vector<tankside::core::PreparedFrame> previous;
-  Accuracy accuracy;
+  std::vector<std::optional<Eigen::Vector2d>> predicted;
+  std::vector<std::optional<tankside::core::ShiftPrior>> bound;
+  const double reach_px = options.max_speed_mps * (1.0 / 30.0) / options.scale_m_per_px + options.prediction_gate_px;
   for (const auto& pair : pairs()) {
+    predicted.emplace_back();
+    bound.emplace_back();
+    if (!bounded) continue;
+    predicted.back() = Eigen::Vector2d(pair.du_px + 1.0, pair.dv_px - 1.0);
+    bound.back() = tankside::core::ShiftPrior{*predicted.back(), reach_px};
+  }
+  Accuracy accuracy;
+  for (std::size_t i = 0; i < pairs().size(); ++i) {
+    const auto& pair = pairs()[i];
     previous.push_back(tankside::core::prepareFrame(pair.previous, options));
     const auto e = tankside::core::estimateShift(
-        previous.back(), tankside::core::prepareFrame(pair.current, options), options);
+        previous.back(), tankside::core::prepareFrame(pair.current, options), options, predicted[i], bound[i]);
     if (!e.valid) continue;
     ++accuracy.valid;
     accuracy.errors_px.push_back(std::hypot(e.du_px - pair.du_px, e.dv_px - pair.dv_px));
@@ -79,7 +97,7 @@ void visualOdometryPerFrame(benchmark::State& state, VoMethod method, bool fixed
   std::size_t k = 0;
   for (auto _ : state) {
     preparer.prepare(pairs()[k].current, current);
-    benchmark::DoNotOptimize(tankside::core::estimateShift(previous[k], current, options));
+    benchmark::DoNotOptimize(tankside::core::estimateShift(previous[k], current, options, predicted[k], bound[k]));
     k = (k + 1) % pairs().size();
   }
   report(state, accuracy);
@@ -90,6 +108,9 @@ void BM_VoRefinedPerFrame(benchmark::State& state) {
 }
 void BM_VoRefinedFixedThresholdPerFrame(benchmark::State& state) {
   visualOdometryPerFrame(state, VoMethod::kRefined, true);
+}
+void BM_VoRefinedBoundedPerFrame(benchmark::State& state) {
+  visualOdometryPerFrame(state, VoMethod::kRefined, false, true);
 }
 void BM_VoPaperPerFrame(benchmark::State& state) {
   visualOdometryPerFrame(state, VoMethod::kPaper);
@@ -127,6 +148,7 @@ void BM_PhaseCorrelatePerFrame(benchmark::State& state) {
 
 BENCHMARK(BM_VoRefinedPerFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoRefinedFixedThresholdPerFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoRefinedBoundedPerFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoPaperPerFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PhaseCorrelatePerFrame)->Unit(benchmark::kMillisecond);
 
