@@ -206,9 +206,13 @@ class LineSearch {
     if (static_cast<int>(hood.size()) < options_.min_inliers) return std::nullopt;
     std::optional<LineFit> fit = fitLine(gather(points_, hood));
     if (!fit) return std::nullopt;
-    const auto on_line = std::count_if(hood.begin(), hood.end(), [&](std::size_t i) {
-      return std::abs(fit->signedDistance(points_.xy[i])) <= options_.inlier_distance_m;
-    });
+    // Is point i within the inlier distance of `line`? Its normal computed once for all points.
+    const auto onLine = [&](const LineFit& line) {
+      return [&, normal = line.normal(), r_m = line.r_m](std::size_t i) {
+        return std::abs(normal.dot(points_.xy[i]) - r_m) <= options_.inlier_distance_m;
+      };
+    };
+    const auto on_line = std::count_if(hood.begin(), hood.end(), onLine(*fit));
     if (static_cast<double>(on_line) <
         options_.min_neighbourhood_inlier_fraction * static_cast<double>(hood.size())) {
       return std::nullopt;
@@ -219,10 +223,9 @@ class LineSearch {
     std::vector<std::size_t> run;
     for (int pass = 0; pass < kMaxRefits; ++pass) {
       std::vector<std::size_t> inliers;
+      const auto near_fit = onLine(*fit);
       for (std::size_t i : remaining) {
-        if (std::abs(fit->signedDistance(points_.xy[i])) <= options_.inlier_distance_m) {
-          inliers.push_back(i);
-        }
+        if (near_fit(i)) inliers.push_back(i);
       }
       std::vector<std::size_t> grown = runNear(*fit, std::move(inliers), points_, centre, options_);
       if (static_cast<int>(grown.size()) < options_.min_inliers) return std::nullopt;

@@ -73,18 +73,16 @@ PointGrid buildPointGrid(const std::vector<Eigen::Vector2d>& points, const std::
 
 namespace {
 
-Eigen::Vector2d transformed(const Eigen::Vector3d& xi, const Eigen::Vector2d& p) {
-  const double c = std::cos(xi.z());
-  const double s = std::sin(xi.z());
-  return {c * p.x() - s * p.y() + xi.x(), s * p.x() + c * p.y() + xi.y()};
-}
-
 // Sum of capped squared point-to-point distances: the coarse heading search's score.
 double alignmentCost(const PreparedScan& previous, const PreparedScan& current,
                      const Eigen::Vector3d& xi, double cap_m) {
+  const double c = std::cos(xi.z());
+  const double s = std::sin(xi.z());
   double cost = 0.0;
   for (std::size_t i = 0; i < current.points_m.size(); i += 2) {
-    cost += nearest(previous, transformed(xi, current.points_m[i]), cap_m).squared_distance_m2;
+    const Eigen::Vector2d& p = current.points_m[i];
+    const Eigen::Vector2d moved(c * p.x() - s * p.y() + xi.x(), s * p.x() + c * p.y() + xi.y());
+    cost += nearest(previous, moved, cap_m).squared_distance_m2;
   }
   return cost;
 }
