@@ -73,9 +73,10 @@ PointGrid buildPointGrid(const std::vector<Eigen::Vector2d>& points, const std::
 
 namespace {
 
-// Sum of capped squared point-to-point distances: the coarse heading search's score.
-double alignmentCost(const PreparedScan& previous, const PreparedScan& current,
-                     const Eigen::Vector3d& xi, double cap_m) {
+// Sum of capped squared point-to-point distances: the coarse heading search's score. The sum
+// only grows, so once it is past `give_up_above` (a better candidate's) the rest is not added.
+double alignmentCost(const PreparedScan& previous, const PreparedScan& current, const Eigen::Vector3d& xi,
+                     double cap_m, double give_up_above) {
   const double c = std::cos(xi.z());
   const double s = std::sin(xi.z());
   double cost = 0.0;
@@ -83,6 +84,7 @@ double alignmentCost(const PreparedScan& previous, const PreparedScan& current,
     const Eigen::Vector2d& p = current.points_m[i];
     const Eigen::Vector2d moved(c * p.x() - s * p.y() + xi.x(), s * p.x() + c * p.y() + xi.y());
     cost += nearest(previous, moved, cap_m).squared_distance_m2;
+    if (cost > give_up_above) break;
   }
   return cost;
 }
@@ -201,17 +203,32 @@ int PreparedScan::nearestWithNormal(const Eigen::Vector2d& p, double max_distanc
     int y1 = 0;
     cellRange(p.x(), grid.origin_m.x(), grid.columns, &x0, &x1);
     cellRange(p.y(), grid.origin_m.y(), grid.rows, &y0, &y1);
-    for (int cy = y0; cy <= y1; ++cy) {
-      for (int cx = x0; cx <= x1; ++cx) {
-        const auto cell = static_cast<std::size_t>(cy * grid.columns + cx);
-        for (int k = grid.cell_start[cell]; k < grid.cell_start[cell + 1]; ++k) {
-          const int j = grid.point_indices[static_cast<std::size_t>(k)];
-          const double d2 = (points_m[static_cast<std::size_t>(j)] - p).squaredNorm();
-          if (d2 < best_d2) {
-            best_d2 = d2;
-            best = j;
-          }
+    const auto searchCell = [&](int cx, int cy) {
+      const auto cell = static_cast<std::size_t>(cy * grid.columns + cx);
+      for (int k = grid.cell_start[cell]; k < grid.cell_start[cell + 1]; ++k) {
+        const int j = grid.point_indices[static_cast<std::size_t>(k)];
+        const double d2 = (points_m[static_cast<std::size_t>(j)] - p).squaredNorm();
+        if (d2 < best_d2) {
+          best_d2 = d2;
+          best = j;
         }
+      }
+    };
+    // The cell holding p first: what it finds bounds the search, and a cell wholly farther
+    // from p than the nearest point so far cannot hold a nearer one.
+    const Eigen::Vector2d local = (p - grid.origin_m) / grid.cell_m;
+    const int home_x = static_cast<int>(std::floor(local.x()));
+    const int home_y = static_cast<int>(std::floor(local.y()));
+    const bool home_inside = home_x >= x0 && home_x <= x1 && home_y >= y0 && home_y <= y1;
+    if (home_inside) searchCell(home_x, home_y);
+    for (int cy = y0; cy <= y1; ++cy) {
+      const double gap_y = grid.cell_m * std::max({0.0, cy - local.y(), local.y() - (cy + 1)});
+      if (gap_y * gap_y >= best_d2) continue;
+      for (int cx = x0; cx <= x1; ++cx) {
+        if (home_inside && cx == home_x && cy == home_y) continue;
+        const double gap_x = grid.cell_m * std::max({0.0, cx - local.x(), local.x() - (cx + 1)});
+        if (gap_x * gap_x + gap_y * gap_y >= best_d2) continue;
+        searchCell(cx, cy);
       }
     }
   }
@@ -317,10 +334,14 @@ ScanMatch ScanMatcher::solve(const PreparedScan& previous, const PreparedScan& c
     double best_cost = std::numeric_limits<double>::infinity();
     double best_offset = 0.0;
     const int steps = static_cast<int>(std::floor(options_.heading_search_rad / options_.heading_search_step_rad));
-    for (int k = -steps; k <= steps; ++k) {
+    // From the odometry's heading outwards, so that a good alignment found early lets the
+    // worse ones further out stop adding their cost as soon as they are beaten.
+    for (int n = 0; n <= 2 * steps; ++n) {
+      const int k = n % 2 == 0 ? n / 2 : -(n + 1) / 2;
       const double offset = k * options_.heading_search_step_rad;
       const Eigen::Vector3d candidate(prior.x(), prior.y(), prior.z() + offset);
-      const double cost = alignmentCost(previous, current, candidate, options_.final_pair_distance_m);
+      const double cost =
+          alignmentCost(previous, current, candidate, options_.final_pair_distance_m, best_cost + 1e-12);
       // Ties go to the smaller offset: the odometry is the better guess when walls agree.
       if (cost < best_cost - 1e-12 || (cost <= best_cost + 1e-12 && std::abs(offset) < std::abs(best_offset))) {
         best_cost = cost;
