@@ -49,7 +49,6 @@ constexpr double kVehicle[3] = {0.30, 0.85, 0.95};
 constexpr double kTrack[3] = {0.95, 0.65, 0.25};
 constexpr double kEstimate[3] = {0.95, 0.35, 0.85};
 constexpr double kWarning[3] = {1.00, 0.18, 0.18};  // an estimate not to be trusted
-constexpr double kNote[3] = {0.80, 0.84, 0.90};
 constexpr double kLandmark[3] = {1.00, 0.90, 0.30};
 constexpr double kTentative[3] = {0.55, 0.50, 0.30};
 constexpr double kParticle[3] = {0.60, 0.75, 1.00};
@@ -223,15 +222,11 @@ class MapView::Internals {
       if (c.recoveries > 0) {
         text += ", widened " + std::to_string(c.recoveries) + (c.recoveries == 1 ? " time" : " times") + " to recover";
       }
-    } else if (c.state == "pessimistic") {
-      std::snprintf(ratios, sizeof ratios, "innovations %.2fx what its uncertainty allows", c.nis_ratio);
-      text = name + " pessimistic: " + ratios;
     }
     consistency_note = text;
     consistency_caption->SetInput(text.c_str());
     consistency_caption->SetVisibility(consistency_note.empty() ? 0 : 1);
-    const double* colour = overconfident ? kWarning : kNote;
-    consistency_caption->GetTextProperty()->SetColor(colour[0], colour[1], colour[2]);
+    consistency_caption->GetTextProperty()->SetColor(kWarning[0], kWarning[1], kWarning[2]);
     const double* ellipse = overconfident ? kWarning : kEstimate;
     pose_ellipse->GetProperty()->SetColor(ellipse[0], ellipse[1], ellipse[2]);
     pose_ellipse->GetProperty()->SetLineWidth(overconfident ? 2.5f : 1.5f);

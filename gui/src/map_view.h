@@ -62,8 +62,9 @@ class MapView : public QWidget {
   double drawnEffectiveSampleSize() const;
   // What the map says about the filter's check of its own consistency (Snapshot::consistency):
   // while it is overconfident, a warning across the top that the ellipses and the cloud
-  // understate its error, and the pose ellipse drawn in the warning colour; while it is
-  // pessimistic, a quieter note. Empty when consistent or not yet known.
+  // understate its error, and the pose ellipse drawn in the warning colour. Empty otherwise: a
+  // pessimistic filter (its uncertainty larger than its errors) misleads no pilot into trusting
+  // it, and the filters' corner noise model is pessimistic on most logs (the simulator's too).
   std::string drawnConsistencyNote() const;
 
   // Review layers, each replaced whole by the state given (nothing accumulates here):
