@@ -1,7 +1,9 @@
 #include "tankside/core/vo/visual_odometry_stage.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace tankside::core {
@@ -37,6 +39,7 @@ VisualOdometryStage::VisualOdometryStage(const VisualOdometryStage& other)
       reference_header_(other.reference_header_),
       reference_age_(other.reference_age_),
       per_frame_px_(other.per_frame_px_),
+      motion_measured_at_s_(other.motion_measured_at_s_),
       last_(other.last_),
       counts_(other.counts_) {}
 
@@ -60,13 +63,27 @@ double VisualOdometryStage::framesSinceReference(const EventHeader& current) con
 
 std::optional<ShiftPrior> VisualOdometryStage::reachableShift(const EventHeader& current,
                                                               const std::optional<Eigen::Vector2d>& predicted) const {
-  if (options_.method != VoMethod::kRefined || !(options_.max_speed_mps > 0.0)) return std::nullopt;
+  if (options_.method != VoMethod::kRefined) return std::nullopt;
   // In double: stamps of a hostile log may be far apart enough to overflow their difference.
   const double elapsed_s = current.capture.seconds() - reference_header_.capture.seconds();
   // Stamps that do not tell the time between the frames bound nothing.
   if (!(elapsed_s > 0.0) || !std::isfinite(elapsed_s)) return std::nullopt;
-  const double reach_px = options_.max_speed_mps * elapsed_s / options_.scale_m_per_px;
-  return ShiftPrior{predicted.value_or(Eigen::Vector2d::Zero()), reach_px + options_.prediction_gate_px};
+  // While the motion is unknown: from no motion, as far as the top speed goes in that time.
+  const double speed_reach_m = options_.max_speed_mps > 0.0 ? options_.max_speed_mps * elapsed_s
+                                                            : std::numeric_limits<double>::infinity();
+  // Once it is known: from the predicted shift, as far as the vehicle's velocity can have
+  // changed since it was measured (the greatest acceleration times the age of the
+  // measurement, from the middle of the interval it was measured over) carries it in that
+  // time; unless that reaches farther than the top speed does.
+  if (predicted && options_.max_acceleration_mps2 > 0.0) {
+    const double age_s = std::max(elapsed_s, current.capture.seconds() - motion_measured_at_s_);
+    const double acceleration_reach_m = options_.max_acceleration_mps2 * age_s * elapsed_s;
+    if (acceleration_reach_m < speed_reach_m) {
+      return ShiftPrior{*predicted, acceleration_reach_m / options_.scale_m_per_px + options_.prediction_gate_px};
+    }
+  }
+  if (!std::isfinite(speed_reach_m)) return std::nullopt;
+  return ShiftPrior{Eigen::Vector2d::Zero(), speed_reach_m / options_.scale_m_per_px + options_.prediction_gate_px};
 }
 
 std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFrame& frame) {
@@ -107,6 +124,7 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
     odometry = TranslationOdometry{frame.header, last_.motion.delta_m, last_.motion.covariance_m2,
                                    last_.motion.rotation_rad, last_.motion.rotation_variance_rad2};
     per_frame_px_ = Eigen::Vector2d(last_.shift.du_px, last_.shift.dv_px) / frames_elapsed;
+    motion_measured_at_s_ = 0.5 * (reference_header_.capture.seconds() + frame.header.capture.seconds());
     ++counts_.increments;
   } else {
     ++counts_.rejected;
@@ -116,10 +134,8 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
   if (keep_reference) {
     ++reference_age_;
   } else {
-    if (!last_.shift.valid) {
-      ++counts_.references_dropped;
-      per_frame_px_.reset();
-    }
+    // The last motion measured stays the prediction, its bound widening with its age.
+    if (!last_.shift.valid) ++counts_.references_dropped;
     std::swap(reference_, current_);
     reference_header_ = frame.header;
     reference_age_ = 0;

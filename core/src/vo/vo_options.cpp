@@ -74,6 +74,7 @@ void VoOptions::check() const {
   requireParameterValue(specs, "vo.min_rotation_sigma_rad", min_rotation_sigma_rad);
   requireParameterValue(specs, "vo.max_reference_age", max_reference_age);
   requireParameterValue(specs, "vo.max_speed_mps", max_speed_mps);
+  requireParameterValue(specs, "vo.max_acceleration_mps2", max_acceleration_mps2);
   const Eigen::Matrix2d m = axes.body_from_image;
   if (std::abs(std::abs(m.determinant()) - 1.0) > 1e-9) {
     throw std::invalid_argument("vo.camera_axes: the axes matrix is not a signed permutation");

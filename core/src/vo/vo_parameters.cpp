@@ -99,6 +99,9 @@ void defineVoParameters(ParameterRegistry& r) {
   r.define(ParameterSpec::real("vo.max_speed_mps", d.max_speed_mps, "m/s", 0.0, 20.0,
                                "refined, in the pipeline: the vehicle's top speed over the floor; a "
                                "shift it cannot reach between two frames is no match (0: no bound)"));
+  r.define(ParameterSpec::real("vo.max_acceleration_mps2", d.max_acceleration_mps2, "m/s^2", 0.0, 100.0,
+                               "refined, in the pipeline: the vehicle's greatest acceleration; a shift "
+                               "farther from the predicted one than it allows is no match (0: no bound)"));
 }
 
 const ParameterRegistry& voParameterCatalogue() { return parameterCatalogue<defineVoParameters>(); }
@@ -125,6 +128,7 @@ VoOptions voOptionsFrom(const ParameterRegistry& r) {
   o.predict_template = r.flag("vo.predict_template");
   o.max_reference_age = static_cast<int>(r.integer("vo.max_reference_age"));
   o.max_speed_mps = r.real("vo.max_speed_mps");
+  o.max_acceleration_mps2 = r.real("vo.max_acceleration_mps2");
   o.noise_score_margin = r.real("vo.noise_score_margin");
   o.min_score_floor = r.real("vo.min_score_floor");
   o.refine_continuations = static_cast<int>(r.integer("vo.refine_continuations"));

@@ -87,7 +87,11 @@ TEST_F(VisualOdometryStageTest, AFrameOfAnotherSizeRestartsTheStage) {
 
 TEST_F(VisualOdometryStageTest, MotionFollowsTheSimulatorsAxesConvention) {
   // Eq. 14 with the default axes: forward motion is +x, leftward +y, whatever the heading.
-  VisualOdometryStage stage(VoOptions{});
+  // The steps turn the motion sideways from one frame to the next, which no vehicle's
+  // acceleration does: geometry only.
+  VoOptions options;
+  options.max_acceleration_mps2 = 0.0;
+  VisualOdometryStage stage(options);
   const Pose2 a(1.2, 0.9, -2.0);
   stage.process(frameAt(a, 0));
   const auto forward = stage.process(frameAt(a * Pose2(0.01, 0.0, 0.0), 1));
@@ -133,7 +137,7 @@ struct TiledRun {
   double worst_error_m = 0.0;  // of any increment against the true motion
 };
 
-TiledRun runOverTiles(const VoOptions& options) {
+TiledRun runOverTiles(const VoOptions& options, int keep_one_in = 0) {
   FloorTextureOptions tiles = FloorTextureOptions::clean();
   tiles.pattern = FloorPattern::kTiles;
   const FloorTexture floor(tiles, {0.0, 0.0}, {2.0, 2.0}, 21);
@@ -144,9 +148,10 @@ TiledRun runOverTiles(const VoOptions& options) {
   Pose2 pose(0.7, 0.8, 0.3);
   Pose2 reference_pose = pose;  // where the stage's reference frame was taken
   TiledRun run;
-  for (std::uint64_t k = 0; k < 60; ++k) {
+  for (std::uint64_t k = 0; k < 60u * static_cast<std::uint64_t>(std::max(1, keep_one_in)); ++k) {
     pose = pose * step;
     if (k % 17 == 9) continue;  // lost before it reached the station
+    if (keep_one_in > 0 && k % static_cast<std::uint64_t>(keep_one_in) != 0) continue;  // a station that keeps up with only some
     DownwardFrame frame;
     frame.header.sequence = k;
     frame.header.capture = Stamp::fromNanoseconds(static_cast<std::int64_t>(k) * 33'333'333);
@@ -179,6 +184,21 @@ TEST(VisualOdometryStageTiles, ATiledFloorIsTrackedWithinWhatTheVehicleCanReach)
   const TiledRun free = runOverTiles(unbounded);
   EXPECT_TRUE(free.increments < bounded.increments / 2 || free.worst_error_m > 0.1)
       << free.increments << " increments, worst " << free.worst_error_m << " m";
+}
+
+TEST(VisualOdometryStageTiles, AStationThatKeepsOnlySomeFramesStillTracksTheTiles) {
+  // Three frames of four lost (a station that cannot keep up): 20 px between the frames it
+  // keeps, 40 px where a frame lost upstream doubles the gap. The top speed alone reaches 70 px
+  // from no motion in that time, 137 px across a double gap: there the pattern's neighbouring
+  // period (150 px off the true shift) competes. The acceleration bound about the predicted
+  // shift reaches 30 px, 92 px across a double gap, and leaves it out.
+  const TiledRun bounded = runOverTiles(VoOptions{}, 4);
+  EXPECT_GE(bounded.increments, 54u) << bounded.rejected << " frames refused";
+  EXPECT_LT(bounded.worst_error_m, 1e-3);
+  VoOptions speed_only;
+  speed_only.max_acceleration_mps2 = 0.0;
+  const TiledRun speed = runOverTiles(speed_only, 4);
+  EXPECT_LT(speed.increments + 5, bounded.increments) << speed.rejected << " frames refused";
 }
 
 TEST_F(VisualOdometryStageTest, AShiftBeyondTheVehiclesTopSpeedIsNoMatch) {

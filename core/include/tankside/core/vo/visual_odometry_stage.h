@@ -15,12 +15,15 @@
 // whole motion; after that (and always in the paper method) the current frame replaces it
 // and that stretch of motion is lost, which lastResult() and counts() report.
 //
-// A match must also be one the vehicle can make (VoOptions::max_speed_mps): a shift no
-// farther than its top speed reaches in the time between the frames' capture stamps, about no
-// motion while the motion is unknown and about the predicted shift once it is known. On a
-// tiled floor the other periods of the pattern are then no rivals, and one wrong period
-// cannot be taken first and then followed: each bound comes from the vehicle's limits, not
-// from the last match alone. Stamps that do not increase bound nothing.
+// A match must also be one the vehicle can make (VoOptions::max_speed_mps and
+// max_acceleration_mps2): while the motion is unknown, a shift no farther from no motion than
+// the top speed reaches in the time between the frames' capture stamps; once it is known, one
+// no farther from the predicted shift than a velocity changed by the greatest acceleration
+// since it was measured carries the vehicle in that time (where that is less than the top
+// speed's reach). The last motion measured stays the prediction when a reference is dropped. On a tiled floor the other periods of the pattern are
+// then no rivals, also when frames are lost; and one wrong period cannot be taken first and
+// then followed, because the first bound comes from the vehicle's top speed, not from a match.
+// Stamps that do not increase bound nothing.
 //
 // Frames must be 8-bit grey or BGR and all of one size; a frame of another size restarts
 // the stage from it (the camera was changed). Not thread-safe: one stage per pipeline.
@@ -93,8 +96,10 @@ class VisualOdometryStage {
   EventHeader reference_header_{};
   int reference_age_ = 0;
   // The last valid per-frame shift, for placing the next template and judging its match;
-  // unknown at the start and after the reference was dropped.
+  // unknown at the start. Measured over the interval whose middle is motion_measured_at_s_
+  // (capture time).
   std::optional<Eigen::Vector2d> per_frame_px_;
+  double motion_measured_at_s_ = 0.0;
   VoFrameResult last_{};
   VoCounts counts_{};
 };

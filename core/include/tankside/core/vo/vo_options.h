@@ -80,12 +80,14 @@ struct VoOptions {
   double min_rotation_sigma_rad = 2e-4;
   bool predict_template = true;      // place the template where the last motion says
   int max_reference_age = 5;         // frames a reference is kept across failed matches
-  // The vehicle's top speed over the floor (the seed paper's vehicle "moves at slow speeds").
-  // The pipeline's stage (visual_odometry_stage.h) accepts only a shift that this speed can
-  // reach in the time between the frames, or, once the motion is known, that differs from the
-  // predicted one by no more than that: on a tiled floor the other periods of the pattern are
-  // then no rivals. 0: no bound, every shift in the frame competes.
+  // The vehicle's top speed over the floor (the seed paper's vehicle "moves at slow speeds")
+  // and its greatest acceleration. The pipeline's stage (visual_odometry_stage.h) accepts only
+  // a shift that this speed can reach in the time between the frames and, once the motion is
+  // known, one that differs from the predicted shift by no more than this acceleration moves
+  // it in that time: on a tiled floor the other periods of the pattern are then no rivals.
+  // 0: no bound of that kind (both 0: every shift in the frame competes).
   double max_speed_mps = 0.5;
+  double max_acceleration_mps2 = 1.0;
 
   // Throws std::invalid_argument naming the first bad value.
   void check() const;
