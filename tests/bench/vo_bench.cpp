@@ -52,9 +52,10 @@ void report(benchmark::State& state, Accuracy accuracy) {
       static_cast<double>(accuracy.valid) / static_cast<double>(pairs().size());
 }
 
-// bounded: as the pipeline's stage matches once the motion is known, with the shift predicted
-// (here the true one, 1.4 px off) and bounded by what the vehicle's top speed reaches in a
-// frame (vo.max_speed_mps 0.5 m/s over 1/30 s at 1 mm per pixel, plus vo.prediction_gate_px).
+// bounded: as the pipeline's stage matches consecutive frames once the motion is known, with
+// the shift predicted (here the true one, 1.4 px off) and bounded by what the greatest
+// acceleration changes in it (vo.max_acceleration_mps2 1 m/s^2, the velocity measured half a
+// frame before the reference, over 1/30 s at 1 mm per pixel, plus vo.prediction_gate_px).
 void visualOdometryPerFrame(benchmark::State& state, VoMethod method, bool fixed_threshold = false,
                             bool bounded = false) {
   cv::setNumThreads(1);  // one core, as the target is stated
@@ -73,7 +74,9 @@ void visualOdometryPerFrame(benchmark::State& state, VoMethod method, bool fixed
   std::vector<tankside::core::PreparedFrame> previous;
   std::vector<std::optional<Eigen::Vector2d>> predicted;
   std::vector<std::optional<tankside::core::ShiftPrior>> bound;
-  const double reach_px = options.max_speed_mps * (1.0 / 30.0) / options.scale_m_per_px + options.prediction_gate_px;
+  const double frame_s = 1.0 / 30.0;
+  const double reach_px =
+      options.max_acceleration_mps2 * 1.5 * frame_s * frame_s / options.scale_m_per_px + options.prediction_gate_px;
   for (const auto& pair : pairs()) {
     predicted.emplace_back();
     bound.emplace_back();
