@@ -56,8 +56,9 @@ void report(benchmark::State& state, Accuracy accuracy) {
 // the shift predicted (here the true one, 1.4 px off) and bounded by what the greatest
 // acceleration changes in it (vo.max_acceleration_mps2 1 m/s^2, the velocity measured half a
 // frame before the reference, over 1/30 s at 1 mm per pixel, plus vo.prediction_gate_px).
+enum class Prediction { kNone, kPredicted, kPredictedAndBounded };
 void visualOdometryPerFrame(benchmark::State& state, VoMethod method, bool fixed_threshold = false,
-                            bool bounded = false) {
+                            Prediction prediction = Prediction::kNone) {
   cv::setNumThreads(1);  // one core, as the target is stated
   VoOptions options;
   options.method = method;
@@ -80,9 +81,11 @@ void visualOdometryPerFrame(benchmark::State& state, VoMethod method, bool fixed
   for (const auto& pair : pairs()) {
     predicted.emplace_back();
     bound.emplace_back();
-    if (!bounded) continue;
+    if (prediction == Prediction::kNone) continue;
     predicted.back() = Eigen::Vector2d(pair.du_px + 1.0, pair.dv_px - 1.0);
-    bound.back() = tankside::core::ShiftPrior{*predicted.back(), reach_px};
+    if (prediction == Prediction::kPredictedAndBounded) {
+      bound.back() = tankside::core::ShiftPrior{*predicted.back(), reach_px};
+    }
   }
   Accuracy accuracy;
   for (std::size_t i = 0; i < pairs().size(); ++i) {
@@ -112,8 +115,13 @@ void BM_VoRefinedPerFrame(benchmark::State& state) {
 void BM_VoRefinedFixedThresholdPerFrame(benchmark::State& state) {
   visualOdometryPerFrame(state, VoMethod::kRefined, true);
 }
+// As the stage matched before the bounds: the prediction places the template and lowers the
+// correlation needed, nothing bounds the shift.
+void BM_VoRefinedPredictedPerFrame(benchmark::State& state) {
+  visualOdometryPerFrame(state, VoMethod::kRefined, false, Prediction::kPredicted);
+}
 void BM_VoRefinedBoundedPerFrame(benchmark::State& state) {
-  visualOdometryPerFrame(state, VoMethod::kRefined, false, true);
+  visualOdometryPerFrame(state, VoMethod::kRefined, false, Prediction::kPredictedAndBounded);
 }
 void BM_VoPaperPerFrame(benchmark::State& state) {
   visualOdometryPerFrame(state, VoMethod::kPaper);
@@ -151,6 +159,7 @@ void BM_PhaseCorrelatePerFrame(benchmark::State& state) {
 
 BENCHMARK(BM_VoRefinedPerFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoRefinedFixedThresholdPerFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoRefinedPredictedPerFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoRefinedBoundedPerFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoPaperPerFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PhaseCorrelatePerFrame)->Unit(benchmark::kMillisecond);
