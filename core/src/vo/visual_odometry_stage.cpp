@@ -116,7 +116,11 @@ std::optional<TranslationOdometry> VisualOdometryStage::process(const DownwardFr
   const double frames_elapsed = framesSinceReference(frame.header);
   std::optional<Eigen::Vector2d> predicted;
   if (per_frame_px_) predicted = *per_frame_px_ * frames_elapsed;
-  last_.shift = estimateShift(reference_, current_, options_, predicted, reachableShift(frame.header, predicted));
+  const std::optional<ShiftPrior> reachable = reachableShift(frame.header, predicted);
+  // A prediction too old to bound the shift better than the top speed does neither places the
+  // template nor lowers the correlation needed.
+  if (reachable && predicted && reachable->shift_px.isZero() && !predicted->isZero()) predicted.reset();
+  last_.shift = estimateShift(reference_, current_, options_, predicted, reachable);
   last_.motion = bodyMotionFromShift(last_.shift, options_);
 
   std::optional<TranslationOdometry> odometry;
