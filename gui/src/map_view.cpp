@@ -226,7 +226,6 @@ class MapView::Internals {
     consistency_note = text;
     consistency_caption->SetInput(text.c_str());
     consistency_caption->SetVisibility(consistency_note.empty() ? 0 : 1);
-    consistency_caption->GetTextProperty()->SetColor(kWarning[0], kWarning[1], kWarning[2]);
     const double* ellipse = overconfident ? kWarning : kEstimate;
     pose_ellipse->GetProperty()->SetColor(ellipse[0], ellipse[1], ellipse[2]);
     pose_ellipse->GetProperty()->SetLineWidth(overconfident ? 2.5f : 1.5f);
@@ -388,6 +387,7 @@ MapView::MapView(QWidget* parent) : QWidget(parent), internals_(std::make_unique
   in.renderer->AddViewProp(in.particle_caption);
   in.consistency_caption->GetTextProperty()->SetFontSize(15);
   in.consistency_caption->GetTextProperty()->SetBold(1);
+  in.consistency_caption->GetTextProperty()->SetColor(kWarning[0], kWarning[1], kWarning[2]);
   in.consistency_caption->GetTextProperty()->SetJustificationToCentered();
   in.consistency_caption->GetTextProperty()->SetVerticalJustificationToTop();
   in.consistency_caption->GetTextProperty()->SetBackgroundColor(kBackground[0], kBackground[1], kBackground[2]);

@@ -116,6 +116,11 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   const Eigen::Vector2d prediction_px =
       predicted_shift_px ? *predicted_shift_px : prior ? prior->shift_px : Eigen::Vector2d::Zero();
   const double prediction_gate_px = predicted_shift_px || !prior ? options.prediction_gate_px : prior->gate_px;
+  // Why a frame with a prior has no answer: nothing within its gate.
+  const auto outsidePrior = [&prior] {
+    return "no alignment within " + formatNumber(prior->gate_px) + " px of the predicted shift (" +
+           formatNumber(prior->shift_px.x()) + ", " + formatNumber(prior->shift_px.y()) + ")";
+  };
   if (previous.size != current.size) {
     throw std::invalid_argument(
         "visual odometry: frames differ in size (" + std::to_string(previous.size.width) + "x" +
@@ -174,9 +179,7 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
   }
   const CorrelationPeaks peaks = findCorrelationPeaks(surface, options.lobe_radius_px, max_peaks, allowed);
   if (peaks.peaks.empty()) {
-    return invalid(estimate, "no alignment within " + formatNumber(prior->gate_px) + " px of the predicted shift (" +
-                                 formatNumber(prior->shift_px.x()) + ", " + formatNumber(prior->shift_px.y()) +
-                                 "): the frame does not reach that far");
+    return invalid(estimate, outsidePrior() + ": the frame does not reach that far");
   }
   const CorrelationPeak& best = peaks.best();
   if (diagnostics != nullptr) {
@@ -346,9 +349,7 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
     }
   }
   if (chosen == nullptr && prior) {
-    return invalid(estimate, "no alignment within " + formatNumber(prior->gate_px) +
-                                 " px of the predicted shift (" + formatNumber(prior->shift_px.x()) + ", " +
-                                 formatNumber(prior->shift_px.y()) + ")");
+    return invalid(estimate, outsidePrior());
   }
   if (chosen == nullptr) {
     const WarpRefinement& first = candidates.front().refinement;
@@ -412,9 +413,7 @@ ShiftEstimate estimateShift(const PreparedFrame& previous, const PreparedFrame& 
                              ", the frames' noise allowing " + formatNumber(noise_limit) +
                              ", unmatched floor reaching " + formatNumber(null_sigma) + " (1 sigma)";
     if (prior) {
-      return invalid(estimate, "no alignment within " + formatNumber(prior->gate_px) + " px of the predicted shift (" +
-                                   formatNumber(prior->shift_px.x()) + ", " + formatNumber(prior->shift_px.y()) +
-                                   ") matches: " + weak);
+      return invalid(estimate, outsidePrior() + " matches: " + weak);
     }
     return invalid(estimate, weak);
   }
